@@ -1,0 +1,13 @@
+//! Landform: a biome-first procedural terrain generator.
+//!
+//! The pipeline, each stage a pure function of the world config, the seed and a world position:
+//! [`noise`] → [`layout`] maps → [`biome`] weights → per-biome shapes blended into a height
+//! ([`world`]). See `ARCHITECTURE.md` for the design.
+//!
+//! # Coordinate system
+//!
+//! Units are metres. Right-handed, +Y up, +X east, +Z south (glTF's convention). A height field
+//! is row-major: row `r` lies at `z = origin_z + r * cell`, column `c` at `x = origin_x + c * cell`.
+
+pub mod noise;
+pub mod seed;

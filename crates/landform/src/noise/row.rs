@@ -1,0 +1,408 @@
+//! The grid kernel: one octave of 2D improved noise along a row of constant y.
+//!
+//! Along a row every sample shares the lattice row, so the gradient hashes depend only on the
+//! lattice column. The kernel hashes each column once ([`Lattice`]), then evaluates the samples
+//! from those per-column coefficients: in plain Rust, or with AVX-512 or AVX2, where a small
+//! window of columns sits in registers and each lane picks its column with a permute instead of
+//! a gather. Every path performs the same f32 operations in the same order as
+//! [`ImprovedNoise::noise2`], without fused multiply-adds, so all of them agree bit for bit.
+
+use super::improved::{fade32, lerp32, split_coordinate, ImprovedNoise, GRAD_X, GRAD_Y};
+
+/// Which instruction set evaluates grid rows. All give identical bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    /// Portable Rust, one sample at a time.
+    Scalar,
+    /// 8 lanes of AVX2 (x86-64).
+    Avx2,
+    /// 16 lanes of AVX-512F with DQ (x86-64).
+    Avx512,
+}
+
+impl Kernel {
+    /// The fastest kernel this CPU supports, detected at run time.
+    #[must_use]
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+            {
+                return Self::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Self::Avx2;
+            }
+        }
+        Self::Scalar
+    }
+
+    /// Every kernel this CPU can run, slowest first.
+    #[must_use]
+    pub fn available() -> Vec<Self> {
+        let best = Self::detect();
+        [Self::Scalar, Self::Avx2, Self::Avx512]
+            .into_iter()
+            .filter(|k| *k as u8 <= best as u8)
+            .collect()
+    }
+
+    /// A short lower-case name: `scalar`, `avx2` or `avx512`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Scalar => "scalar",
+            Self::Avx2 => "avx2",
+            Self::Avx512 => "avx512",
+        }
+    }
+}
+
+/// Room left after the last lattice column so that a SIMD window load never reads past the end.
+const PAD: usize = 32;
+
+/// Per-column gradient coefficients of one lattice row pair, reused across rows by
+/// [`RowScratch`] so that no row allocates.
+#[derive(Debug, Default)]
+struct Lattice {
+    /// `GRAD_X` of the corner hash on lattice row `yi` (used at `dx = fx` or `fx - 1`).
+    gx0: Vec<f32>,
+    /// `GRAD_Y * fy` on lattice row `yi`.
+    gy0: Vec<f32>,
+    /// `GRAD_X` on lattice row `yi + 1`.
+    gx1: Vec<f32>,
+    /// `GRAD_Y * (fy - 1)` on lattice row `yi + 1`.
+    gy1: Vec<f32>,
+}
+
+impl Lattice {
+    fn fill(&mut self, noise: &ImprovedNoise, first_cell: f64, columns: usize, y: f64) {
+        let (yi, fy) = split_coordinate(y);
+        let len = columns + PAD;
+        for v in [&mut self.gx0, &mut self.gy0, &mut self.gx1, &mut self.gy1] {
+            v.clear();
+            v.resize(len, 0.0);
+        }
+        let first = first_cell.rem_euclid(256.0) as usize;
+        for k in 0..columns {
+            let (h0, h1) = noise.column_hashes(first + k, yi);
+            let (h0, h1) = (usize::from(h0 & 15), usize::from(h1 & 15));
+            self.gx0[k] = GRAD_X[h0];
+            self.gy0[k] = GRAD_Y[h0] * fy;
+            self.gx1[k] = GRAD_X[h1];
+            self.gy1[k] = GRAD_Y[h1] * (fy - 1.0);
+        }
+    }
+}
+
+/// Reusable buffers for row evaluation; one per thread.
+#[derive(Debug)]
+pub struct RowScratch {
+    lattice: Lattice,
+    kernel: Kernel,
+}
+
+impl Default for RowScratch {
+    fn default() -> Self {
+        Self::new(Kernel::detect())
+    }
+}
+
+impl RowScratch {
+    /// Scratch space that evaluates rows with `kernel`. A kernel the CPU lacks falls back to
+    /// [`Kernel::detect`].
+    #[must_use]
+    pub fn new(kernel: Kernel) -> Self {
+        let kernel = if Kernel::available().contains(&kernel) {
+            kernel
+        } else {
+            Kernel::detect()
+        };
+        Self {
+            lattice: Lattice::default(),
+            kernel,
+        }
+    }
+
+    /// The kernel in use.
+    #[must_use]
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+}
+
+/// The affine map from a world coordinate to a lattice coordinate: `(w + offset) * frequency + shift`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Axis {
+    pub offset: f64,
+    pub frequency: f64,
+    pub shift: f64,
+}
+
+impl Axis {
+    #[inline]
+    pub fn lattice(&self, w: f64) -> f64 {
+        (w + self.offset) * self.frequency + self.shift
+    }
+}
+
+/// Adds `amplitude * noise2(axis_x(x), y)` to `acc[i]` for each `x = xs[i]`.
+///
+/// `xs` must be non-decreasing (a grid row); `y` is the row's lattice coordinate.
+pub(crate) fn accumulate_octave(
+    noise: &ImprovedNoise,
+    xs: &[f64],
+    axis_x: Axis,
+    y: f64,
+    amplitude: f32,
+    acc: &mut [f32],
+    scratch: &mut RowScratch,
+) {
+    assert_eq!(xs.len(), acc.len(), "one accumulator per sample");
+    let (Some(&first), Some(&last)) = (xs.first(), xs.last()) else {
+        return;
+    };
+    debug_assert!(xs.windows(2).all(|w| w[0] <= w[1]), "row must be sorted");
+    let first_cell = axis_x.lattice(first).floor();
+    let last_cell = axis_x.lattice(last).floor();
+    // Column k is lattice cell first_cell + k; a sample in column j also needs column j + 1.
+    let span = last_cell - first_cell;
+    if span > 2.0 * xs.len() as f64 {
+        // Far more lattice columns than samples (the noise aliases at this spacing anyway):
+        // hashing every column would cost more than sampling each point on its own.
+        for (a, &x) in acc.iter_mut().zip(xs) {
+            *a += amplitude * noise.noise2(axis_x.lattice(x), y);
+        }
+        return;
+    }
+    let columns = span as usize + 2;
+    scratch.lattice.fill(noise, first_cell, columns, y);
+    let v = fade32(split_coordinate(y).1);
+    let row = Row {
+        lattice: &scratch.lattice,
+        axis_x,
+        first_cell,
+        v,
+        amplitude,
+    };
+    match scratch.kernel {
+        Kernel::Scalar => row.scalar(xs, acc),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `RowScratch::new` only keeps a SIMD kernel the CPU reports.
+        Kernel::Avx512 => unsafe { row.avx512(xs, acc) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Kernel::Avx2 => unsafe { row.avx2(xs, acc) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => row.scalar(xs, acc),
+    }
+}
+
+struct Row<'a> {
+    lattice: &'a Lattice,
+    axis_x: Axis,
+    first_cell: f64,
+    v: f32,
+    amplitude: f32,
+}
+
+impl Row<'_> {
+    /// One sample: the operations of `ImprovedNoise::noise2`, from the cached columns.
+    #[inline(always)]
+    fn sample(&self, x: f64) -> f32 {
+        let t = self.axis_x.lattice(x);
+        let cell = t.floor();
+        let fx = (t - cell) as f32;
+        let j = (cell - self.first_cell) as usize;
+        let l = self.lattice;
+        let g00 = l.gx0[j] * fx + l.gy0[j];
+        let g10 = l.gx0[j + 1] * (fx - 1.0) + l.gy0[j + 1];
+        let g01 = l.gx1[j] * fx + l.gy1[j];
+        let g11 = l.gx1[j + 1] * (fx - 1.0) + l.gy1[j + 1];
+        let u = fade32(fx);
+        lerp32(self.v, lerp32(u, g00, g10), lerp32(u, g01, g11))
+    }
+
+    fn scalar(&self, xs: &[f64], acc: &mut [f32]) {
+        for (a, &x) in acc.iter_mut().zip(xs) {
+            *a += self.amplitude * self.sample(x);
+        }
+    }
+
+    /// 16 samples at a time. Each lane's column lies in a 32-column window starting at the first
+    /// lane's column, fetched with one two-table permute per coefficient. Where the row's
+    /// frequency is so high that 16 samples span more than 30 columns, those lanes go scalar.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    unsafe fn avx512(&self, xs: &[f64], acc: &mut [f32]) {
+        use std::arch::x86_64::*;
+        const LANES: usize = 16;
+        let l = self.lattice;
+        let columns = l.gx0.len();
+        let offset = _mm512_set1_pd(self.axis_x.offset);
+        let frequency = _mm512_set1_pd(self.axis_x.frequency);
+        let shift = _mm512_set1_pd(self.axis_x.shift);
+        let first_cell = _mm512_set1_pd(self.first_cell);
+        let one = _mm512_set1_ps(1.0);
+        let six = _mm512_set1_ps(6.0);
+        let fifteen = _mm512_set1_ps(15.0);
+        let ten = _mm512_set1_ps(10.0);
+        let v = _mm512_set1_ps(self.v);
+        let amplitude = _mm512_set1_ps(self.amplitude);
+        let max_rel = _mm512_set1_epi32(30);
+        let n = xs.len() / LANES * LANES;
+        let mut i = 0;
+        while i < n {
+            // Lattice coordinates in f64, two halves of eight lanes.
+            let half = |k: usize| {
+                // SAFETY: i + k + 8 <= n <= xs.len().
+                let x = unsafe { _mm512_loadu_pd(xs.as_ptr().add(i + k)) };
+                let t = _mm512_add_pd(_mm512_mul_pd(_mm512_add_pd(x, offset), frequency), shift);
+                let cell = _mm512_roundscale_pd::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(t);
+                let fx = _mm512_cvtpd_ps(_mm512_sub_pd(t, cell));
+                let j = _mm512_cvttpd_epi32(_mm512_sub_pd(cell, first_cell));
+                (fx, j)
+            };
+            let (fx_lo, j_lo) = half(0);
+            let (fx_hi, j_hi) = half(8);
+            let fx = _mm512_insertf32x8::<1>(_mm512_castps256_ps512(fx_lo), fx_hi);
+            let j = _mm512_inserti32x8::<1>(_mm512_castsi256_si512(j_lo), j_hi);
+            let j0 = _mm_cvtsi128_si32(_mm512_castsi512_si128(j));
+            let rel = _mm512_sub_epi32(j, _mm512_set1_epi32(j0));
+            let fits = _mm512_cmpgt_epi32_mask(rel, max_rel) == 0
+                && j0 >= 0
+                && (j0 as usize) + 2 * LANES <= columns;
+            if !fits {
+                for k in i..i + LANES {
+                    acc[k] += self.amplitude * self.sample(xs[k]);
+                }
+                i += LANES;
+                continue;
+            }
+            let rel1 = _mm512_add_epi32(rel, _mm512_set1_epi32(1));
+            let base = j0 as usize;
+            let pick = |table: &[f32], idx: __m512i| {
+                // SAFETY: base + 32 <= columns == table.len(), checked by `fits`.
+                unsafe {
+                    let lo = _mm512_loadu_ps(table.as_ptr().add(base));
+                    let hi = _mm512_loadu_ps(table.as_ptr().add(base + LANES));
+                    _mm512_permutex2var_ps(lo, idx, hi)
+                }
+            };
+            let fx1 = _mm512_sub_ps(fx, one);
+            let g00 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx0, rel), fx), pick(&l.gy0, rel));
+            let g10 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx0, rel1), fx1), pick(&l.gy0, rel1));
+            let g01 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx1, rel), fx), pick(&l.gy1, rel));
+            let g11 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx1, rel1), fx1), pick(&l.gy1, rel1));
+            // fade(fx) = fx * fx * fx * (fx * (fx * 6 - 15) + 10), in that order.
+            let inner = _mm512_add_ps(
+                _mm512_mul_ps(fx, _mm512_sub_ps(_mm512_mul_ps(fx, six), fifteen)),
+                ten,
+            );
+            let u = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(fx, fx), fx), inner);
+            let lerp = |t: __m512, a: __m512, b: __m512| {
+                _mm512_add_ps(a, _mm512_mul_ps(t, _mm512_sub_ps(b, a)))
+            };
+            let value = lerp(v, lerp(u, g00, g10), lerp(u, g01, g11));
+            // SAFETY: i + LANES <= n <= acc.len() (the lengths are asserted equal).
+            unsafe {
+                let dst = acc.as_mut_ptr().add(i);
+                _mm512_storeu_ps(
+                    dst,
+                    _mm512_add_ps(_mm512_loadu_ps(dst), _mm512_mul_ps(amplitude, value)),
+                );
+            }
+            i += LANES;
+        }
+        self.scalar(&xs[n..], &mut acc[n..]);
+    }
+
+    /// 8 samples at a time: a 16-column window from two in-lane permutes and a blend.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn avx2(&self, xs: &[f64], acc: &mut [f32]) {
+        use std::arch::x86_64::*;
+        const LANES: usize = 8;
+        let l = self.lattice;
+        let columns = l.gx0.len();
+        let offset = _mm256_set1_pd(self.axis_x.offset);
+        let frequency = _mm256_set1_pd(self.axis_x.frequency);
+        let shift = _mm256_set1_pd(self.axis_x.shift);
+        let first_cell = _mm256_set1_pd(self.first_cell);
+        let one = _mm256_set1_ps(1.0);
+        let six = _mm256_set1_ps(6.0);
+        let fifteen = _mm256_set1_ps(15.0);
+        let ten = _mm256_set1_ps(10.0);
+        let v = _mm256_set1_ps(self.v);
+        let amplitude = _mm256_set1_ps(self.amplitude);
+        let seven = _mm256_set1_epi32(7);
+        let n = xs.len() / LANES * LANES;
+        let mut i = 0;
+        while i < n {
+            let half = |k: usize| {
+                // SAFETY: i + k + 4 <= n <= xs.len().
+                let x = unsafe { _mm256_loadu_pd(xs.as_ptr().add(i + k)) };
+                let t = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(x, offset), frequency), shift);
+                let cell = _mm256_floor_pd(t);
+                let fx = _mm256_cvtpd_ps(_mm256_sub_pd(t, cell));
+                let j = _mm256_cvttpd_epi32(_mm256_sub_pd(cell, first_cell));
+                (fx, j)
+            };
+            let (fx_lo, j_lo) = half(0);
+            let (fx_hi, j_hi) = half(4);
+            let fx = _mm256_set_m128(fx_hi, fx_lo);
+            let j = _mm256_set_m128i(j_hi, j_lo);
+            let j0 = _mm_cvtsi128_si32(j_lo);
+            let rel = _mm256_sub_epi32(j, _mm256_set1_epi32(j0));
+            let too_far = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(
+                rel,
+                _mm256_set1_epi32(14),
+            )));
+            if too_far != 0 || j0 < 0 || (j0 as usize) + 2 * LANES > columns {
+                for k in i..i + LANES {
+                    acc[k] += self.amplitude * self.sample(xs[k]);
+                }
+                i += LANES;
+                continue;
+            }
+            let rel1 = _mm256_add_epi32(rel, _mm256_set1_epi32(1));
+            let base = j0 as usize;
+            let pick = |table: &[f32], idx: __m256i| {
+                // SAFETY: base + 16 <= columns == table.len(), checked above.
+                unsafe {
+                    let lo = _mm256_loadu_ps(table.as_ptr().add(base));
+                    let hi = _mm256_loadu_ps(table.as_ptr().add(base + LANES));
+                    let from_lo = _mm256_permutevar8x32_ps(lo, idx);
+                    let from_hi = _mm256_permutevar8x32_ps(hi, idx);
+                    let use_hi = _mm256_castsi256_ps(_mm256_cmpgt_epi32(idx, seven));
+                    _mm256_blendv_ps(from_lo, from_hi, use_hi)
+                }
+            };
+            let fx1 = _mm256_sub_ps(fx, one);
+            let g00 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx0, rel), fx), pick(&l.gy0, rel));
+            let g10 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx0, rel1), fx1), pick(&l.gy0, rel1));
+            let g01 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx1, rel), fx), pick(&l.gy1, rel));
+            let g11 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx1, rel1), fx1), pick(&l.gy1, rel1));
+            let inner = _mm256_add_ps(
+                _mm256_mul_ps(fx, _mm256_sub_ps(_mm256_mul_ps(fx, six), fifteen)),
+                ten,
+            );
+            let u = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(fx, fx), fx), inner);
+            let lerp = |t: __m256, a: __m256, b: __m256| {
+                _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)))
+            };
+            let value = lerp(v, lerp(u, g00, g10), lerp(u, g01, g11));
+            // SAFETY: i + LANES <= n <= acc.len() (the lengths are asserted equal).
+            unsafe {
+                let dst = acc.as_mut_ptr().add(i);
+                _mm256_storeu_ps(
+                    dst,
+                    _mm256_add_ps(_mm256_loadu_ps(dst), _mm256_mul_ps(amplitude, value)),
+                );
+            }
+            i += LANES;
+        }
+        self.scalar(&xs[n..], &mut acc[n..]);
+    }
+}
