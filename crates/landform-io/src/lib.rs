@@ -1,1 +1,22 @@
-//! x
+//! Landform's files: 16-bit heightmaps (PNG and RAW r16), splat maps, preview pictures and the
+//! JSON metadata that says what the pixels mean.
+//!
+//! This crate owns file formats and nothing of the pipeline: it takes grids from
+//! [`landform::WorldGrid`] and writes them. Outputs go to a staging folder beside the target
+//! ([`OutputDir`]) and appear only once complete.
+
+mod error;
+mod heightmap;
+mod images;
+mod metadata;
+mod output;
+mod preview;
+mod splat;
+
+pub use error::IoError;
+pub use heightmap::{quantize_heights, write_png16, write_r16, HeightRange};
+pub use images::{write_gray8, write_rgb8, write_rgba8};
+pub use metadata::{BiomeInfo, StageTime, WorldMetadata};
+pub use output::OutputDir;
+pub use preview::{biome_map, layout_ramp, relief, LAYOUT_RAMP_COLOURS};
+pub use splat::splat_weights;

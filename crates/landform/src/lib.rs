@@ -11,3 +11,14 @@
 
 pub mod noise;
 pub mod seed;
+pub mod biome;
+pub mod config;
+pub mod curve;
+pub mod layout;
+pub mod world;
+
+pub use biome::{BiomeConfig, BlendConfig, Combine, Rule};
+pub use config::{ConfigError, WorldConfig};
+pub use layout::{LayoutMap, LayoutValues};
+pub use noise::NoiseSettings;
+pub use world::{Region, Sample, World, WorldGrid};

@@ -1,0 +1,190 @@
+//! Flags, parsed by clap into plain structs, then resolved into pipeline objects.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{anyhow, Context};
+use clap::{Args, Parser, Subcommand};
+use landform::{Region, WorldConfig};
+
+use crate::Failure;
+
+/// Biome-first procedural worlds: heightmaps, splat maps and previews from a seed.
+#[derive(Debug, Parser)]
+#[command(name = "landform", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Generate a world region and write its heightmaps, maps and previews to a folder.
+    Generate(GenerateArgs),
+    /// List or print the embedded presets.
+    #[command(subcommand)]
+    Preset(PresetCommand),
+    /// Measure noise and world generation speed against peer libraries, side by side.
+    Bench(BenchArgs),
+}
+
+/// `landform preset ...`
+#[derive(Debug, Subcommand)]
+pub enum PresetCommand {
+    /// List the embedded presets.
+    List,
+    /// Print a preset's TOML, to start a config from.
+    Show {
+        /// Preset name.
+        name: String,
+    },
+}
+
+/// Which world, and which part of it.
+#[derive(Debug, Args, Clone)]
+pub struct WorldArgs {
+    /// World config file (TOML).
+    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
+    pub config: Option<PathBuf>,
+    /// Embedded preset (see `landform preset list`). By default `default`.
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+    /// Override the config's world seed.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Samples per side, `W` or `WxH`.
+    #[arg(long, value_name = "W[xH]", default_value = "1024", value_parser = parse_size)]
+    pub size: (usize, usize),
+    /// Metres between samples. By default the config's `cell`.
+    #[arg(long, value_name = "M")]
+    pub cell: Option<f64>,
+    /// World position of the first sample, `X,Z` metres.
+    #[arg(long, value_name = "X,Z", default_value = "0,0", value_parser = parse_origin, allow_hyphen_values = true)]
+    pub origin: [f64; 2],
+    /// Allow sizes whose memory estimate exceeds 2 GiB.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `landform generate`
+#[derive(Debug, Args)]
+pub struct GenerateArgs {
+    /// The world and region.
+    #[command(flatten)]
+    pub world: WorldArgs,
+    /// Output folder; written beside itself and moved into place when complete.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `landform bench`
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Grid side in samples.
+    #[arg(long, default_value_t = 1024)]
+    pub size: usize,
+    /// Timed repetitions per contender (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    pub repeat: usize,
+}
+
+fn parse_size(s: &str) -> Result<(usize, usize), String> {
+    let parse = |t: &str| {
+        t.trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|&v| v > 0)
+            .ok_or_else(|| format!("`{t}` is not a positive whole number of samples"))
+    };
+    match s.split_once(['x', 'X']) {
+        Some((w, h)) => Ok((parse(w)?, parse(h)?)),
+        None => parse(s).map(|w| (w, w)),
+    }
+}
+
+fn parse_origin(s: &str) -> Result<[f64; 2], String> {
+    let (x, z) = s
+        .split_once(',')
+        .ok_or_else(|| format!("`{s}` is not `X,Z`"))?;
+    let parse = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{t}` is not a finite number of metres"))
+    };
+    Ok([parse(x)?, parse(z)?])
+}
+
+/// Memory the generate pipeline needs per sample, in bytes, for `biomes` biomes: heights,
+/// weights and layout planes (f32), quantised heights, and the preview and splat images.
+#[must_use]
+pub fn bytes_per_sample(biomes: usize) -> usize {
+    4 + 4 * biomes + 16 + 2 * 2 + 3 * 3 + biomes + 4 * biomes.div_ceil(4)
+}
+
+/// The refusal limit for `--force`-less runs.
+pub const MEMORY_LIMIT: u64 = 2 << 30;
+
+impl WorldArgs {
+    /// Loads the config (file or preset) and applies the overrides.
+    ///
+    /// # Errors
+    /// Bad input (exit code 2): unreadable file, invalid config, unknown preset.
+    pub fn config(&self) -> Result<WorldConfig, Failure> {
+        let mut config = match (&self.config, &self.preset) {
+            (Some(path), _) => load_config(path)?,
+            (None, preset) => {
+                let name = preset.as_deref().unwrap_or("default");
+                WorldConfig::preset(name).map_err(|e| Failure::input(anyhow!("--preset: {e}")))?
+            }
+        };
+        if let Some(seed) = self.seed {
+            config.seed = seed;
+        }
+        Ok(config)
+    }
+
+    /// The region to generate, refusing sizes over the memory limit unless `--force`.
+    ///
+    /// # Errors
+    /// Bad input (exit code 2).
+    pub fn region(&self, config: &WorldConfig) -> Result<Region, Failure> {
+        let (width, height) = self.size;
+        let cell = self.cell.unwrap_or(config.cell);
+        let region = Region {
+            origin: self.origin,
+            cell,
+            width,
+            height,
+        };
+        region
+            .validate()
+            .map_err(|e| Failure::input(anyhow!("--{e}")))?;
+        let estimate = (width as u64)
+            .saturating_mul(height as u64)
+            .saturating_mul(bytes_per_sample(config.biomes.len()) as u64);
+        if estimate > MEMORY_LIMIT && !self.force {
+            return Err(Failure::input(anyhow!(
+                "--size {width}x{height} needs about {:.1} GiB of memory, over the {} GiB limit; \
+                 pass --force to go ahead, or use a smaller size",
+                estimate as f64 / f64::from(1u32 << 30),
+                MEMORY_LIMIT >> 30
+            )));
+        }
+        Ok(region)
+    }
+}
+
+/// Reads and validates a config file.
+///
+/// # Errors
+/// Bad input (exit code 2), naming the file.
+pub fn load_config(path: &Path) -> Result<WorldConfig, Failure> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("--config {}: cannot read", path.display()))
+        .map_err(Failure::input)?;
+    WorldConfig::from_toml_str(&text)
+        .map_err(|e| Failure::input(anyhow!("{}: {e}", path.display())))
+}

@@ -1,0 +1,161 @@
+//! `landform bench` and the kernels the criterion benchmarks share: Landform's fBm grid against
+//! the `noise` and `libnoise` crates on the same grid, and the default world per point.
+//!
+//! The grid: `size x size` points one unit apart, fBm of 8 octaves, persistence 0.5,
+//! lacunarity 2, first-octave frequency 1/256 per unit (so the 8th octave has half a lattice
+//! cell per sample), one thread.
+
+use std::time::Instant;
+
+use landform::noise::{Fbm, Kernel, NoiseSettings, RowScratch};
+use landform::{Region, World, WorldConfig};
+
+use crate::args::BenchArgs;
+use crate::Failure;
+
+/// The noise settings of the comparison.
+#[must_use]
+pub fn bench_settings() -> NoiseSettings {
+    NoiseSettings {
+        seed: 1,
+        octaves: 8,
+        persistence: 0.5,
+        lacunarity: 2.0,
+        scale: 256.0,
+        offset: [0.0, 0.0],
+    }
+}
+
+/// Landform's fBm over the grid with `kernel`, one thread; returns the checksum of the values.
+#[must_use]
+pub fn landform_grid(size: usize, kernel: Kernel) -> f64 {
+    let fbm = Fbm::new(&bench_settings(), 0);
+    let mut scratch = RowScratch::new(kernel);
+    let xs: Vec<f64> = (0..size).map(|c| c as f64).collect();
+    let mut row = vec![0.0f32; size];
+    let mut sum = 0.0f64;
+    for r in 0..size {
+        fbm.sample_row(&xs, r as f64, &mut row, &mut scratch);
+        sum += row.iter().map(|&v| f64::from(v)).sum::<f64>();
+    }
+    sum
+}
+
+/// The `noise` crate's `Fbm<Perlin>` over the same grid.
+#[must_use]
+pub fn noise_rs_grid(size: usize) -> f64 {
+    use noise::{MultiFractal, NoiseFn};
+    let s = bench_settings();
+    let fbm = noise::Fbm::<noise::Perlin>::new(1)
+        .set_octaves(s.octaves as usize)
+        .set_frequency(1.0 / s.scale)
+        .set_lacunarity(s.lacunarity)
+        .set_persistence(s.persistence);
+    let mut sum = 0.0;
+    for r in 0..size {
+        for c in 0..size {
+            sum += fbm.get([c as f64, r as f64]);
+        }
+    }
+    sum
+}
+
+/// The `libnoise` crate's improved-Perlin fBm over the same grid.
+#[must_use]
+pub fn libnoise_grid(size: usize) -> f64 {
+    use libnoise::prelude::*;
+    let s = bench_settings();
+    let fbm = Source::<2>::improved_perlin(1).fbm(
+        s.octaves,
+        1.0 / s.scale,
+        s.lacunarity,
+        s.persistence,
+    );
+    let mut sum = 0.0;
+    for r in 0..size {
+        for c in 0..size {
+            sum += fbm.sample([c as f64, r as f64]);
+        }
+    }
+    sum
+}
+
+/// The default world over `size x size` samples at its own cell size, on the rayon pool.
+///
+/// # Panics
+/// Never for the embedded default preset.
+#[must_use]
+pub fn default_world_grid(world: &World, size: usize) -> f32 {
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: world.config().cell,
+        width: size,
+        height: size,
+    };
+    let grid = world.generate(&region).expect("valid region");
+    grid.heights[grid.heights.len() / 2]
+}
+
+fn median_seconds(repeat: usize, mut f: impl FnMut()) -> f64 {
+    f(); // warm caches and lazily initialised state
+    let mut t: Vec<f64> = (0..repeat.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// Runs `landform bench`.
+///
+/// # Errors
+/// Bad arguments (exit code 2).
+pub fn run(args: &BenchArgs) -> Result<(), Failure> {
+    if args.size == 0 {
+        return Err(Failure::input(anyhow::anyhow!("--size must be at least 1")));
+    }
+    let n = args.size;
+    let samples = (n * n) as f64;
+    println!(
+        "(a) 2D fBm, 8 octaves, persistence 0.5, lacunarity 2, {n}x{n} grid, one thread; median of {}",
+        args.repeat
+    );
+    println!("{:<28} {:>12} {:>10}", "contender", "Msamples/s", "ratio");
+    let mut rows: Vec<(String, f64)> = Vec::new();
+    let t = median_seconds(args.repeat, || {
+        std::hint::black_box(noise_rs_grid(n));
+    });
+    rows.push(("noise 0.9 Fbm<Perlin>".into(), samples / t / 1e6));
+    let t = median_seconds(args.repeat, || {
+        std::hint::black_box(libnoise_grid(n));
+    });
+    rows.push(("libnoise 1.2 improved fBm".into(), samples / t / 1e6));
+    for kernel in Kernel::available() {
+        let t = median_seconds(args.repeat, || {
+            std::hint::black_box(landform_grid(n, kernel));
+        });
+        rows.push((format!("landform ({})", kernel.name()), samples / t / 1e6));
+    }
+    let base = rows[1].1;
+    for (name, rate) in &rows {
+        println!("{name:<28} {rate:>12.1} {:>9.2}x", rate / base);
+    }
+    println!("(ratio: against libnoise)");
+
+    let world = World::new(&WorldConfig::preset("default").map_err(Failure::other)?)
+        .map_err(Failure::other)?;
+    let threads = rayon::current_num_threads();
+    let t = median_seconds(args.repeat, || {
+        std::hint::black_box(default_world_grid(&world, n));
+    });
+    let ns = t * 1e9 / samples;
+    println!(
+        "\n(b) default world, {n}x{n} samples, {threads} threads: {:.1} ms, {ns:.1} ns per point, {:.1} ns per point per core",
+        t * 1e3,
+        ns * threads as f64
+    );
+    Ok(())
+}

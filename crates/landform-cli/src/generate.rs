@@ -1,0 +1,91 @@
+//! `landform generate`.
+
+use std::io::IsTerminal;
+use std::time::Instant;
+
+use anyhow::anyhow;
+use indicatif::{ProgressBar, ProgressStyle};
+use landform::World;
+use landform_io::{OutputDir, StageTime, WorldMetadata};
+
+use crate::args::GenerateArgs;
+use crate::world_files::{config_digest, write_world_files};
+use crate::Failure;
+
+/// A progress bar over `total` steps on stderr when it is a terminal; hidden otherwise.
+#[must_use]
+pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// Runs `landform generate`.
+///
+/// # Errors
+/// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
+pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
+    let config = args.world.config()?;
+    let region = args.world.region(&config)?;
+    let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
+    let out = OutputDir::create(&args.out).map_err(Failure::other)?;
+
+    let started = Instant::now();
+    let bar = progress_bar(region.height as u64, "rows");
+    let grid = world
+        .generate_with_progress(&region, &|n| bar.inc(n as u64))
+        .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    bar.finish_and_clear();
+    let generated = started.elapsed().as_secs_f64();
+
+    let started = Instant::now();
+    let written = write_world_files(&out, &config, &grid).map_err(Failure::other)?;
+    let encoded = started.elapsed().as_secs_f64();
+
+    let mut files = written.files;
+    files.push(("world.json".into(), "this file".into()));
+    let meta = WorldMetadata {
+        generator: format!("landform {}", env!("CARGO_PKG_VERSION")),
+        seed: config.seed,
+        config_digest: config_digest(&config),
+        size: [region.width, region.height],
+        cell: region.cell,
+        origin: region.origin,
+        height_range: written.range,
+        height_step: written.range.step(),
+        biomes: written.biomes,
+        files,
+        timings: vec![
+            StageTime {
+                stage: "generate (layout, weights, blend)".into(),
+                seconds: generated,
+            },
+            StageTime {
+                stage: "encode files".into(),
+                seconds: encoded,
+            },
+        ],
+    };
+    meta.write(&out.file("world.json")).map_err(Failure::other)?;
+    let target = out.commit().map_err(Failure::other)?;
+    eprintln!(
+        "wrote {}x{} samples ({:.0} m x {:.0} m, heights {:.1} to {:.1} m) to {} in {:.2} s",
+        region.width,
+        region.height,
+        region.width as f64 * region.cell,
+        region.height as f64 * region.cell,
+        written.range.min,
+        written.range.max,
+        target.display(),
+        generated + encoded
+    );
+    Ok(())
+}

@@ -1,0 +1,121 @@
+//! Writing a generated grid as the files of `landform generate`.
+
+use landform::{LayoutMap, WorldConfig, WorldGrid};
+use landform_io::{
+    biome_map, layout_ramp, quantize_heights, relief, splat_weights, write_gray8, write_png16,
+    write_r16, write_rgb8, write_rgba8, BiomeInfo, HeightRange, IoError, OutputDir,
+    LAYOUT_RAMP_COLOURS,
+};
+use sha2::{Digest, Sha256};
+
+/// A biome name made safe for a file name: lower case ASCII letters, digits, `-` and `_`.
+#[must_use]
+pub fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// SHA-256 of the config's canonical TOML, in hex.
+#[must_use]
+pub fn config_digest(config: &WorldConfig) -> String {
+    Sha256::digest(config.to_toml().as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// What [`write_world_files`] wrote.
+#[derive(Debug)]
+pub struct Written {
+    /// Metres of the heightmaps' 0 and 65535.
+    pub range: HeightRange,
+    /// File name and what it holds.
+    pub files: Vec<(String, String)>,
+    /// Biomes with their splat channels.
+    pub biomes: Vec<BiomeInfo>,
+}
+
+/// Writes heightmaps, layout maps, biome map, weights, splat maps and the relief into `out`.
+///
+/// # Errors
+/// If a file cannot be written.
+pub fn write_world_files(
+    out: &OutputDir,
+    config: &WorldConfig,
+    grid: &WorldGrid,
+) -> Result<Written, IoError> {
+    let (w, h) = (grid.region.width, grid.region.height);
+    let mut files = Vec::new();
+    let mut note = |name: &str, what: &str| files.push((name.to_string(), what.to_string()));
+
+    let (min, max) = grid.height_range();
+    let range = HeightRange { min, max };
+    let q = quantize_heights(&grid.heights, range);
+    write_png16(&out.file("heightmap.png"), w, h, &q)?;
+    note("heightmap.png", "16-bit grey heights; height_range gives the metres of 0 and 65535");
+    write_r16(&out.file("heightmap.r16"), &q)?;
+    note("heightmap.r16", "RAW u16 little-endian heights, row-major, same scale as heightmap.png");
+
+    for map in LayoutMap::ALL {
+        let name = format!("{}.png", map.name());
+        let rgb = layout_ramp(&grid.layout[map.index()], LAYOUT_RAMP_COLOURS[map.index()]);
+        write_rgb8(&out.file(&name), w, h, rgb)?;
+        note(&name, "layout map, black at 0 to its colour at 1");
+    }
+
+    let colours: Vec<[u8; 3]> = config.biomes.iter().map(|b| b.color).collect();
+    write_rgb8(&out.file("biome.png"), w, h, biome_map(grid, &colours))?;
+    note("biome.png", "colour of the dominant biome");
+
+    for (b, biome) in config.biomes.iter().enumerate() {
+        let name = format!("weight_{}.png", file_stem(&biome.name));
+        let grey = grid.weights[b]
+            .iter()
+            .map(|&v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
+            .collect();
+        write_gray8(&out.file(&name), w, h, grey)?;
+        note(&name, "8-bit weight of one biome, 255 = 1");
+    }
+
+    let splat = splat_weights(&grid.weights, grid.heights.len());
+    let mut biomes: Vec<BiomeInfo> = config
+        .biomes
+        .iter()
+        .map(|b| BiomeInfo {
+            name: b.name.clone(),
+            color: b.color,
+            splat_channel: None,
+        })
+        .collect();
+    for (k, group) in splat.chunks(4).enumerate() {
+        let name = if k == 0 {
+            "splat.png".to_string()
+        } else {
+            format!("splat_{k}.png")
+        };
+        let mut rgba = vec![0u8; w * h * 4];
+        for (ch, plane) in group.iter().enumerate() {
+            for (i, &v) in plane.iter().enumerate() {
+                rgba[i * 4 + ch] = v;
+            }
+            biomes[k * 4 + ch].splat_channel = Some(format!("{name}:{}", ["R", "G", "B", "A"][ch]));
+        }
+        write_rgba8(&out.file(&name), w, h, rgba)?;
+        note(&name, "biome weights as RGBA channels; all splat channels of a pixel sum to 255");
+    }
+
+    write_rgb8(&out.file("relief.png"), w, h, relief(grid, &colours))?;
+    note("relief.png", "hill-shaded terrain in weight-blended biome colours");
+    Ok(Written {
+        range,
+        files,
+        biomes,
+    })
+}

@@ -1,0 +1,65 @@
+//! `world.json`: what a generated world's files mean.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::{HeightRange, IoError};
+
+/// One biome as the metadata lists it.
+#[derive(Debug, Clone, Serialize)]
+pub struct BiomeInfo {
+    /// Name.
+    pub name: String,
+    /// sRGB colour.
+    pub color: [u8; 3],
+    /// The splat image and channel holding its weight, e.g. `"splat.png:R"`.
+    pub splat_channel: Option<String>,
+}
+
+/// Seconds a pipeline stage took.
+#[derive(Debug, Clone, Serialize)]
+pub struct StageTime {
+    /// Stage name.
+    pub stage: String,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+/// The contents of `world.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorldMetadata {
+    /// Landform's version.
+    pub generator: String,
+    /// World seed.
+    pub seed: u64,
+    /// SHA-256 of the config's canonical TOML.
+    pub config_digest: String,
+    /// Samples per row and rows.
+    pub size: [usize; 2],
+    /// Metres between samples.
+    pub cell: f64,
+    /// World position of sample (0, 0), `[x, z]` metres.
+    pub origin: [f64; 2],
+    /// Metres of the 16-bit heightmaps' 0 and 65535.
+    pub height_range: HeightRange,
+    /// Metres per 16-bit step.
+    pub height_step: f64,
+    /// The biomes in config order.
+    pub biomes: Vec<BiomeInfo>,
+    /// Files written, with what each holds.
+    pub files: Vec<(String, String)>,
+    /// Time per stage.
+    pub timings: Vec<StageTime>,
+}
+
+impl WorldMetadata {
+    /// Writes the metadata as pretty JSON.
+    ///
+    /// # Errors
+    /// If the file cannot be written.
+    pub fn write(&self, path: &Path) -> Result<(), IoError> {
+        let text = serde_json::to_string_pretty(self).expect("metadata serialises");
+        std::fs::write(path, text + "\n").map_err(IoError::io(path))
+    }
+}

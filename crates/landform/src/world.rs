@@ -1,0 +1,370 @@
+//! The world: layout, biome weights and per-biome shapes blended into one height function.
+//!
+//! `World` owns the prepared samplers; [`World::sample`] is the definition of the world at a
+//! point, and [`World::generate`] fills a [`Region`] in parallel with exactly the same values.
+
+use rayon::prelude::*;
+
+use crate::biome::{biome_weights, BiomeConfig, BlendConfig, MAX_BIOMES};
+use crate::config::{ConfigError, WorldConfig, MAX_COORDINATE};
+use crate::curve::Curve;
+use crate::layout::{Layout, LayoutMap, LayoutValues};
+use crate::noise::{Fbm, RowScratch};
+use crate::seed::derive_seed;
+
+/// Everything the world says about one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Height in metres.
+    pub height: f32,
+    /// One weight per biome, in config order, summing to 1.
+    pub weights: Vec<f32>,
+    /// The layout maps' values.
+    pub layout: LayoutValues,
+}
+
+/// A rectangular grid of sample points: `width x height` samples, `cell` metres apart, the first
+/// at `origin` (`[x, z]`). Sample `(c, r)` lies at [`Region::x_at`]`(c)`, [`Region::z_at`]`(r)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Region {
+    /// World position of sample (0, 0), metres, `[x, z]`.
+    pub origin: [f64; 2],
+    /// Metres between neighbouring samples.
+    pub cell: f64,
+    /// Samples per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+}
+
+impl Region {
+    /// The x of column `c`: `origin_x + c * cell`.
+    #[must_use]
+    #[inline]
+    pub fn x_at(&self, c: usize) -> f64 {
+        self.origin[0] + c as f64 * self.cell
+    }
+
+    /// The z of row `r`: `origin_z + r * cell`.
+    #[must_use]
+    #[inline]
+    pub fn z_at(&self, r: usize) -> f64 {
+        self.origin[1] + r as f64 * self.cell
+    }
+
+    /// Number of samples.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.width * self.height
+    }
+
+    /// Whether the region has no samples.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Checks the region is usable: finite origin within range, positive cell, at least one
+    /// sample.
+    ///
+    /// # Errors
+    /// Names the first bad field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: String| ConfigError::Invalid {
+            field: field.to_string(),
+            message,
+        };
+        if !(self.cell.is_finite() && self.cell > 0.0) {
+            return Err(bad("cell", format!("must be above 0, got {}", self.cell)));
+        }
+        if self.width == 0 || self.height == 0 {
+            return Err(bad(
+                "size",
+                format!("must be at least 1x1, got {}x{}", self.width, self.height),
+            ));
+        }
+        for (axis, o, n) in [
+            ("x", self.origin[0], self.width),
+            ("z", self.origin[1], self.height),
+        ] {
+            let far = o + n as f64 * self.cell;
+            if !o.is_finite() || o.abs() > MAX_COORDINATE || far.abs() > MAX_COORDINATE {
+                return Err(bad(
+                    &format!("origin.{axis}"),
+                    format!("the region must lie within ±{MAX_COORDINATE:e} m, got {o}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A filled region: heights, weights and layout maps, each row-major `width x height`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldGrid {
+    /// The region the grid covers.
+    pub region: Region,
+    /// Heights in metres.
+    pub heights: Vec<f32>,
+    /// One plane per biome, in config order.
+    pub weights: Vec<Vec<f32>>,
+    /// One plane per layout map, in [`LayoutMap::ALL`] order.
+    pub layout: [Vec<f32>; 4],
+}
+
+impl WorldGrid {
+    /// The height at column `c`, row `r`.
+    #[must_use]
+    pub fn height(&self, c: usize, r: usize) -> f32 {
+        self.heights[r * self.region.width + c]
+    }
+
+    /// The smallest and largest height (0, 0 for an empty grid).
+    #[must_use]
+    pub fn height_range(&self) -> (f32, f32) {
+        self.heights
+            .iter()
+            .fold(None, |acc: Option<(f32, f32)>, &h| {
+                Some(acc.map_or((h, h), |(lo, hi)| (lo.min(h), hi.max(h))))
+            })
+            .unwrap_or((0.0, 0.0))
+    }
+
+    /// The index of the biome with the largest weight at each sample (the first on ties).
+    #[must_use]
+    pub fn dominant_biomes(&self) -> Vec<u8> {
+        (0..self.heights.len())
+            .map(|i| {
+                let mut best = 0;
+                for b in 1..self.weights.len() {
+                    if self.weights[b][i] > self.weights[best][i] {
+                        best = b;
+                    }
+                }
+                best as u8
+            })
+            .collect()
+    }
+}
+
+#[derive(Debug, Clone)]
+struct BiomeShape {
+    fbm: Fbm,
+    curve: Option<Curve>,
+    baseline: f64,
+    multiplier: f64,
+}
+
+impl BiomeShape {
+    /// The biome's own height in metres from its noise value.
+    #[inline]
+    fn height(&self, noise: f32) -> f64 {
+        let shaped = match &self.curve {
+            Some(c) => c.eval(f64::from(noise)),
+            None => f64::from(noise),
+        };
+        self.baseline + self.multiplier * shaped
+    }
+}
+
+/// A prepared world: sample it anywhere, or fill regions.
+#[derive(Debug, Clone)]
+pub struct World {
+    config: WorldConfig,
+    layout: Layout,
+    shapes: Vec<BiomeShape>,
+}
+
+impl World {
+    /// Validates `config` and prepares its samplers.
+    ///
+    /// # Errors
+    /// Whatever [`WorldConfig::validate`] finds.
+    pub fn new(config: &WorldConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let shapes = config
+            .biomes
+            .iter()
+            .map(|b| BiomeShape {
+                fbm: Fbm::new(&b.noise, derive_seed(config.seed, &format!("biome/{}", b.name))),
+                curve: b
+                    .curve
+                    .as_ref()
+                    .map(|k| Curve::new(k).expect("validated curve")),
+                baseline: b.baseline,
+                multiplier: b.height_multiplier,
+            })
+            .collect();
+        Ok(Self {
+            layout: Layout::new(&config.layout, config.seed),
+            config: config.clone(),
+            shapes,
+        })
+    }
+
+    /// The config this world was made from.
+    #[must_use]
+    pub fn config(&self) -> &WorldConfig {
+        &self.config
+    }
+
+    /// The biomes, in config order.
+    #[must_use]
+    pub fn biomes(&self) -> &[BiomeConfig] {
+        &self.config.biomes
+    }
+
+    fn blend(&self) -> &BlendConfig {
+        &self.config.blend
+    }
+
+    /// The elevation term in metres.
+    #[inline]
+    fn elevation_term(&self, layout: &LayoutValues) -> f64 {
+        self.config.elevation_base
+            + self.config.elevation_height * f64::from(layout.get(LayoutMap::Elevation))
+    }
+
+    /// Height from layout, weights and each biome's noise value (read only where its weight is
+    /// not 0). The single definition that points and grids share.
+    #[inline]
+    fn blend_height(&self, layout: &LayoutValues, weights: &[f32], noise: impl Fn(usize) -> f32) -> f32 {
+        let mut h = 0.0f64;
+        for (b, &w) in weights.iter().enumerate() {
+            if w > 0.0 {
+                h += f64::from(w) * self.shapes[b].height(noise(b));
+            }
+        }
+        (self.elevation_term(layout) + h) as f32
+    }
+
+    /// Height, weights and layout at world point `(x, z)` in metres.
+    #[must_use]
+    pub fn sample(&self, x: f64, z: f64) -> Sample {
+        let layout = self.layout.sample(x, z);
+        let mut weights = vec![0.0; self.shapes.len()];
+        biome_weights(self.biomes(), self.blend(), &layout, &mut weights);
+        let height = self.blend_height(&layout, &weights, |b| self.shapes[b].fbm.sample(x, z));
+        Sample {
+            height,
+            weights,
+            layout,
+        }
+    }
+
+    /// Height in metres at world point `(x, z)`; equal to `sample(x, z).height`.
+    #[must_use]
+    pub fn height_at(&self, x: f64, z: f64) -> f32 {
+        let layout = self.layout.sample(x, z);
+        let mut weights = [0.0; MAX_BIOMES];
+        let weights = &mut weights[..self.shapes.len()];
+        biome_weights(self.biomes(), self.blend(), &layout, weights);
+        self.blend_height(&layout, weights, |b| self.shapes[b].fbm.sample(x, z))
+    }
+
+    /// Fills `region` on the rayon thread pool. Every value equals [`Self::sample`] at
+    /// `(region.x_at(c), region.z_at(r))` bit for bit, whatever the region or thread count.
+    ///
+    /// # Errors
+    /// If the region is invalid (see [`Region::validate`]).
+    pub fn generate(&self, region: &Region) -> Result<WorldGrid, ConfigError> {
+        self.generate_with_progress(region, &|_| {})
+    }
+
+    /// [`Self::generate`], calling `progress(rows)` as rows finish (from worker threads).
+    ///
+    /// # Errors
+    /// If the region is invalid (see [`Region::validate`]).
+    pub fn generate_with_progress(
+        &self,
+        region: &Region,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<WorldGrid, ConfigError> {
+        region.validate()?;
+        let (w, n_biomes) = (region.width, self.shapes.len());
+        let xs: Vec<f64> = (0..w).map(|c| region.x_at(c)).collect();
+        // One row of every output per task; rows are independent, so any split gives the same bytes.
+        let rows: Vec<RowOut> = (0..region.height)
+            .into_par_iter()
+            .map_init(RowScratch::default, |scratch, r| {
+                let out = self.row(&xs, region.z_at(r), n_biomes, scratch);
+                progress(1);
+                out
+            })
+            .collect();
+        let mut grid = WorldGrid {
+            region: *region,
+            heights: Vec::with_capacity(region.len()),
+            weights: vec![Vec::with_capacity(region.len()); n_biomes],
+            layout: std::array::from_fn(|_| Vec::with_capacity(region.len())),
+        };
+        for row in rows {
+            grid.heights.extend_from_slice(&row.heights);
+            for (plane, src) in grid.weights.iter_mut().zip(row.weights.chunks_exact(w)) {
+                plane.extend_from_slice(src);
+            }
+            for (plane, src) in grid.layout.iter_mut().zip(&row.layout) {
+                plane.extend_from_slice(src);
+            }
+        }
+        Ok(grid)
+    }
+
+    fn row(&self, xs: &[f64], z: f64, n_biomes: usize, scratch: &mut RowScratch) -> RowOut {
+        let w = xs.len();
+        let layout: [Vec<f32>; 4] = LayoutMap::ALL.map(|m| {
+            let mut v = vec![0.0; w];
+            self.layout.sample_row(m, xs, z, &mut v, scratch);
+            v
+        });
+        let values: Vec<LayoutValues> = (0..w)
+            .map(|i| LayoutValues(std::array::from_fn(|m| layout[m][i])))
+            .collect();
+        // Weights biome-major: weights[b * w + i].
+        let mut weights = vec![0.0f32; n_biomes * w];
+        let mut point = [0.0f32; MAX_BIOMES];
+        for (i, v) in values.iter().enumerate() {
+            biome_weights(self.biomes(), self.blend(), v, &mut point[..n_biomes]);
+            for b in 0..n_biomes {
+                weights[b * w + i] = point[b];
+            }
+        }
+        // Each biome's noise only over the runs of samples where its weight is not 0.
+        let mut noise = vec![0.0f32; n_biomes * w];
+        for b in 0..n_biomes {
+            let wb = &weights[b * w..(b + 1) * w];
+            let nb = &mut noise[b * w..(b + 1) * w];
+            let mut start = 0;
+            while start < w {
+                if wb[start] <= 0.0 {
+                    start += 1;
+                    continue;
+                }
+                let end = wb[start..].iter().position(|&x| x <= 0.0).map_or(w, |e| start + e);
+                self.shapes[b]
+                    .fbm
+                    .sample_row(&xs[start..end], z, &mut nb[start..end], scratch);
+                start = end;
+            }
+        }
+        let heights = (0..w)
+            .map(|i| {
+                for b in 0..n_biomes {
+                    point[b] = weights[b * w + i];
+                }
+                self.blend_height(&values[i], &point[..n_biomes], |b| noise[b * w + i])
+            })
+            .collect();
+        RowOut {
+            heights,
+            weights,
+            layout,
+        }
+    }
+}
+
+struct RowOut {
+    heights: Vec<f32>,
+    weights: Vec<f32>,
+    layout: [Vec<f32>; 4],
+}
