@@ -65,12 +65,8 @@ pub fn noise_rs_grid(size: usize) -> f64 {
 pub fn libnoise_grid(size: usize) -> f64 {
     use libnoise::prelude::*;
     let s = bench_settings();
-    let fbm = Source::<2>::improved_perlin(1).fbm(
-        s.octaves,
-        1.0 / s.scale,
-        s.lacunarity,
-        s.persistence,
-    );
+    let fbm =
+        Source::<2>::improved_perlin(1).fbm(s.octaves, 1.0 / s.scale, s.lacunarity, s.persistence);
     let mut sum = 0.0;
     for r in 0..size {
         for c in 0..size {

@@ -74,7 +74,8 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
             },
         ],
     };
-    meta.write(&out.file("world.json")).map_err(Failure::other)?;
+    meta.write(&out.file("world.json"))
+        .map_err(Failure::other)?;
     let target = out.commit().map_err(Failure::other)?;
     eprintln!(
         "wrote {}x{} samples ({:.0} m x {:.0} m, heights {:.1} to {:.1} m) to {} in {:.2} s",

@@ -59,9 +59,15 @@ pub fn write_world_files(
     let range = HeightRange { min, max };
     let q = quantize_heights(&grid.heights, range);
     write_png16(&out.file("heightmap.png"), w, h, &q)?;
-    note("heightmap.png", "16-bit grey heights; height_range gives the metres of 0 and 65535");
+    note(
+        "heightmap.png",
+        "16-bit grey heights; height_range gives the metres of 0 and 65535",
+    );
     write_r16(&out.file("heightmap.r16"), &q)?;
-    note("heightmap.r16", "RAW u16 little-endian heights, row-major, same scale as heightmap.png");
+    note(
+        "heightmap.r16",
+        "RAW u16 little-endian heights, row-major, same scale as heightmap.png",
+    );
 
     for map in LayoutMap::ALL {
         let name = format!("{}.png", map.name());
@@ -108,11 +114,17 @@ pub fn write_world_files(
             biomes[k * 4 + ch].splat_channel = Some(format!("{name}:{}", ["R", "G", "B", "A"][ch]));
         }
         write_rgba8(&out.file(&name), w, h, rgba)?;
-        note(&name, "biome weights as RGBA channels; all splat channels of a pixel sum to 255");
+        note(
+            &name,
+            "biome weights as RGBA channels; all splat channels of a pixel sum to 255",
+        );
     }
 
     write_rgb8(&out.file("relief.png"), w, h, relief(grid, &colours))?;
-    note("relief.png", "hill-shaded terrain in weight-blended biome colours");
+    note(
+        "relief.png",
+        "hill-shaded terrain in weight-blended biome colours",
+    );
     Ok(Written {
         range,
         files,

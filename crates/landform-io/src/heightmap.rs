@@ -47,7 +47,12 @@ pub fn quantize_heights(heights: &[f32], range: HeightRange) -> Vec<u16> {
 ///
 /// # Errors
 /// If the file cannot be written.
-pub fn write_png16(path: &Path, width: usize, height: usize, values: &[u16]) -> Result<(), IoError> {
+pub fn write_png16(
+    path: &Path,
+    width: usize,
+    height: usize,
+    values: &[u16],
+) -> Result<(), IoError> {
     let img = image::ImageBuffer::<image::Luma<u16>, _>::from_raw(
         width as u32,
         height as u32,

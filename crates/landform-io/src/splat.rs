@@ -40,7 +40,11 @@ mod tests {
 
     #[test]
     fn channels_sum_to_255() {
-        let w = vec![vec![0.333, 0.5, 1.0], vec![0.333, 0.25, 0.0], vec![0.334, 0.25, 0.0]];
+        let w = vec![
+            vec![0.333, 0.5, 1.0],
+            vec![0.333, 0.25, 0.0],
+            vec![0.334, 0.25, 0.0],
+        ];
         let s = splat_weights(&w, 3);
         for i in 0..3 {
             let sum: u32 = s.iter().map(|p| u32::from(p[i])).sum();

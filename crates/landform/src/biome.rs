@@ -55,23 +55,6 @@ fn default_softness() -> f64 {
     0.1
 }
 
-impl Rule {
-    /// The rule's value for map value `v`: 1 inside, a smoothstep down to 0 across the edge.
-    #[must_use]
-    #[inline]
-    pub fn value(&self, v: f64) -> f64 {
-        let outside = if v < self.min {
-            self.min - v
-        } else if v > self.max {
-            v - self.max
-        } else {
-            return 1.0;
-        };
-        let t = (outside / self.softness).min(1.0);
-        1.0 - t * t * (3.0 - 2.0 * t)
-    }
-}
-
 /// One biome (a `[[biome]]` table).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -109,24 +92,6 @@ fn default_multiplier() -> f64 {
     100.0
 }
 
-impl BiomeConfig {
-    /// The biome's raw presence at a point, before the blending factor.
-    #[must_use]
-    pub fn presence(&self, layout: &LayoutValues) -> f64 {
-        if self.rules.is_empty() {
-            return 1.0;
-        }
-        let values = self
-            .rules
-            .iter()
-            .map(|r| r.value(f64::from(layout.get(r.map))));
-        match self.combine {
-            Combine::Add => values.sum(),
-            Combine::Multiply => values.product(),
-        }
-    }
-}
-
 /// Settings of the blend between biomes (`[blend]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -151,37 +116,168 @@ impl Default for BlendConfig {
 
 /// Keeps the normalisation defined (and continuous) where no biome's rules hold: each weight is
 /// `(p_i + EPSILON) / (sum p + n * EPSILON)`, so a point no rule covers gets equal weights.
-const EPSILON: f64 = 1e-9;
+const EPSILON: f32 = 1e-9;
 
-/// The weights of `biomes` at a point with layout values `layout`, written to `out[..biomes.len()]`.
-/// They sum to 1 (to f32 rounding).
-pub fn biome_weights(
-    biomes: &[BiomeConfig],
-    blend: &BlendConfig,
-    layout: &LayoutValues,
-    out: &mut [f32],
-) {
-    let n = biomes.len();
-    let mut p = [0.0f64; MAX_BIOMES];
-    let mut sum = 0.0;
-    for (pi, b) in p.iter_mut().zip(biomes) {
-        let raw = b.presence(layout);
-        *pi = if blend.factor == 1.0 {
-            raw
-        } else if blend.factor == 2.0 {
-            raw * raw
-        } else {
-            raw.powf(blend.factor)
-        } + EPSILON;
-        sum += *pi;
+#[derive(Debug, Clone, Copy)]
+struct CompiledRule {
+    map: usize,
+    min: f32,
+    max: f32,
+    inv_softness: f32,
+}
+
+/// The weight rules of a world's biomes and blend, prepared for evaluation at many points.
+///
+/// Points and rows share one implementation ([`BiomeWeights::weights_row`]; a point is a row of
+/// one), written as element-wise loops that the compiler vectorises, so both give the same bits.
+#[derive(Debug, Clone)]
+pub struct BiomeWeights {
+    /// Rules of all biomes, back to back; biome `b` owns `rules[ranges[b].0..ranges[b].1]`.
+    rules: Vec<CompiledRule>,
+    ranges: Vec<(usize, usize, Combine)>,
+    factor: f32,
+    min_weight: f32,
+}
+
+impl BiomeWeights {
+    /// Prepares `biomes` and `blend` (a validated config's).
+    #[must_use]
+    pub fn new(biomes: &[BiomeConfig], blend: &BlendConfig) -> Self {
+        let mut rules = Vec::new();
+        let mut ranges = Vec::new();
+        for b in biomes {
+            let start = rules.len();
+            rules.extend(b.rules.iter().map(|r| CompiledRule {
+                map: r.map.index(),
+                min: r.min as f32,
+                max: r.max as f32,
+                inv_softness: (1.0 / r.softness) as f32,
+            }));
+            ranges.push((start, rules.len(), b.combine));
+        }
+        Self {
+            rules,
+            ranges,
+            factor: blend.factor as f32,
+            min_weight: blend.min_weight as f32,
+        }
     }
-    let mut kept = 0.0;
-    for pi in p.iter_mut().take(n) {
-        *pi = (*pi / sum - blend.min_weight).max(0.0);
-        kept += *pi;
+
+    /// Number of biomes.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.ranges.len()
     }
-    // The largest normalised weight is at least 1/n > min_weight, so `kept` > 0.
-    for (o, pi) in out.iter_mut().zip(&p[..n]) {
-        *o = (pi / kept) as f32;
+
+    /// Whether there are no biomes (never, for a valid config).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.ranges.is_empty()
+    }
+
+    /// The weights at one point with layout values `layout`, written to `out[..self.len()]`.
+    pub fn weights(&self, layout: &LayoutValues, out: &mut [f32]) {
+        let maps = layout.0;
+        let mut planes: Vec<&mut [f32]> = out.chunks_mut(1).take(self.len()).collect();
+        let maps = [&maps[0..1], &maps[1..2], &maps[2..3], &maps[3..4]];
+        self.weights_row(maps, &mut planes, &mut [0.0], &mut [0.0]);
+    }
+
+    /// The weights along a row: `out[b][i]` for biome `b` at sample `i`, from the layout planes
+    /// `maps[m][i]`. `sum` and `kept` are scratch, one element per sample. Weights sum to 1 (to
+    /// f32 rounding) and are continuous in the layout values.
+    pub fn weights_row(
+        &self,
+        maps: [&[f32]; 4],
+        out: &mut [&mut [f32]],
+        sum: &mut [f32],
+        kept: &mut [f32],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2. The body is the same IEEE operations per element
+                // (no fused multiply-add, no reassociation), so it matches the portable build.
+                unsafe { self.weights_row_avx2(maps, out, sum, kept) };
+                return;
+            }
+        }
+        self.weights_row_body(maps, out, sum, kept);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn weights_row_avx2(
+        &self,
+        maps: [&[f32]; 4],
+        out: &mut [&mut [f32]],
+        sum: &mut [f32],
+        kept: &mut [f32],
+    ) {
+        self.weights_row_body(maps, out, sum, kept);
+    }
+
+    #[inline(always)]
+    fn weights_row_body(
+        &self,
+        maps: [&[f32]; 4],
+        out: &mut [&mut [f32]],
+        sum: &mut [f32],
+        kept: &mut [f32],
+    ) {
+        sum.fill(0.0);
+        kept.fill(0.0);
+        for (plane, &(start, end, combine)) in out.iter_mut().zip(&self.ranges) {
+            let plane = &mut **plane;
+            let rules = &self.rules[start..end];
+            let identity = if rules.is_empty() || combine == Combine::Multiply {
+                1.0
+            } else {
+                0.0
+            };
+            plane.fill(identity);
+            for r in rules {
+                for (o, &v) in plane.iter_mut().zip(maps[r.map]) {
+                    // 1 inside [min, max]; a smoothstep down to 0 across the soft edge.
+                    let outside = (r.min - v).max(v - r.max);
+                    let t = (outside * r.inv_softness).clamp(0.0, 1.0);
+                    let value = 1.0 - t * t * (3.0 - 2.0 * t);
+                    *o = match combine {
+                        Combine::Add => *o + value,
+                        Combine::Multiply => *o * value,
+                    };
+                }
+            }
+            for (o, s) in plane.iter_mut().zip(sum.iter_mut()) {
+                let raw = *o;
+                let powered = if self.factor == 1.0 {
+                    raw
+                } else if self.factor == 2.0 {
+                    raw * raw
+                } else {
+                    raw.powf(self.factor)
+                };
+                *o = powered + EPSILON;
+                *s += *o;
+            }
+        }
+        for s in sum.iter_mut() {
+            *s = 1.0 / *s;
+        }
+        for plane in out.iter_mut() {
+            for ((o, &inv), k) in plane.iter_mut().zip(sum.iter()).zip(kept.iter_mut()) {
+                *o = (*o * inv - self.min_weight).max(0.0);
+                *k += *o;
+            }
+        }
+        // The largest normalised weight is at least 1/n > min_weight, so `kept` > 0.
+        for k in kept.iter_mut() {
+            *k = 1.0 / *k;
+        }
+        for plane in out.iter_mut() {
+            for (o, &inv) in plane.iter_mut().zip(kept.iter()) {
+                *o *= inv;
+            }
+        }
     }
 }

@@ -10,7 +10,8 @@
 pub struct Curve {
     xs: Vec<f64>,
     ys: Vec<f64>,
-    tangents: Vec<f64>,
+    /// Per segment, the cubic `c0 + d * (c1 + d * (c2 + d * c3))` in `d = x - xs[i]`.
+    segments: Vec<[f64; 4]>,
 }
 
 /// Why a list of keys is not a curve.
@@ -27,7 +28,9 @@ pub enum CurveError {
         index: usize,
     },
     /// Key inputs must strictly increase.
-    #[error("key inputs must increase strictly, but key {index} ({x}) is not above the one before it")]
+    #[error(
+        "key inputs must increase strictly, but key {index} ({x}) is not above the one before it"
+    )]
     NotIncreasing {
         /// Index of the offending key.
         index: usize,
@@ -85,7 +88,20 @@ impl Curve {
                 tangents[i + 1] = t * b * secants[i];
             }
         }
-        Ok(Self { xs, ys, tangents })
+        // The Hermite segment between keys i and i+1, expanded into powers of (x - xs[i]).
+        let segments = (0..n - 1)
+            .map(|i| {
+                let h = xs[i + 1] - xs[i];
+                let (m0, m1, s) = (tangents[i], tangents[i + 1], secants[i]);
+                [
+                    ys[i],
+                    m0,
+                    (3.0 * s - 2.0 * m0 - m1) / h,
+                    (m0 + m1 - 2.0 * s) / (h * h),
+                ]
+            })
+            .collect();
+        Ok(Self { xs, ys, segments })
     }
 
     /// The identity on [0, 1].
@@ -104,20 +120,12 @@ impl Curve {
         if x >= self.xs[n - 1] {
             return self.ys[n - 1];
         }
-        // Keys are few (a handful): a linear scan beats a binary search here.
-        let i = self.xs.iter().rposition(|&k| k <= x).unwrap_or(0).min(n - 2);
-        let h = self.xs[i + 1] - self.xs[i];
-        let t = (x - self.xs[i]) / h;
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-        let h10 = t3 - 2.0 * t2 + t;
-        let h01 = -2.0 * t3 + 3.0 * t2;
-        let h11 = t3 - t2;
-        h00 * self.ys[i]
-            + h10 * h * self.tangents[i]
-            + h01 * self.ys[i + 1]
-            + h11 * h * self.tangents[i + 1]
+        // Keys are few (a handful): counting the inner keys at or below x finds the segment
+        // without a data-dependent branch, which a binary search or a scan would mispredict.
+        let i = self.xs[1..n - 1].iter().filter(|&&k| k <= x).count();
+        let d = x - self.xs[i];
+        let [c0, c1, c2, c3] = self.segments[i];
+        c0 + d * (c1 + d * (c2 + d * c3))
     }
 }
 

@@ -132,7 +132,10 @@ impl Layout {
             let c = config.map(m);
             MapSampler {
                 fbm: Fbm::new(&c.noise, derive_seed(seed, &format!("layout/{}", m.name()))),
-                curve: c.curve.as_ref().map(|k| Curve::new(k).expect("validated curve")),
+                curve: c
+                    .curve
+                    .as_ref()
+                    .map(|k| Curve::new(k).expect("validated curve")),
             }
         });
         Self { maps }

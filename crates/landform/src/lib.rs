@@ -9,12 +9,12 @@
 //! Units are metres. Right-handed, +Y up, +X east, +Z south (glTF's convention). A height field
 //! is row-major: row `r` lies at `z = origin_z + r * cell`, column `c` at `x = origin_x + c * cell`.
 
-pub mod noise;
-pub mod seed;
 pub mod biome;
 pub mod config;
 pub mod curve;
 pub mod layout;
+pub mod noise;
+pub mod seed;
 pub mod world;
 
 pub use biome::{BiomeConfig, BlendConfig, Combine, Rule};

@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use crate::biome::{biome_weights, BiomeConfig, BlendConfig, MAX_BIOMES};
+use crate::biome::{BiomeConfig, BiomeWeights, MAX_BIOMES};
 use crate::config::{ConfigError, WorldConfig, MAX_COORDINATE};
 use crate::curve::Curve;
 use crate::layout::{Layout, LayoutMap, LayoutValues};
@@ -172,6 +172,7 @@ impl BiomeShape {
 pub struct World {
     config: WorldConfig,
     layout: Layout,
+    weights: BiomeWeights,
     shapes: Vec<BiomeShape>,
 }
 
@@ -186,7 +187,10 @@ impl World {
             .biomes
             .iter()
             .map(|b| BiomeShape {
-                fbm: Fbm::new(&b.noise, derive_seed(config.seed, &format!("biome/{}", b.name))),
+                fbm: Fbm::new(
+                    &b.noise,
+                    derive_seed(config.seed, &format!("biome/{}", b.name)),
+                ),
                 curve: b
                     .curve
                     .as_ref()
@@ -197,6 +201,7 @@ impl World {
             .collect();
         Ok(Self {
             layout: Layout::new(&config.layout, config.seed),
+            weights: BiomeWeights::new(&config.biomes, &config.blend),
             config: config.clone(),
             shapes,
         })
@@ -214,10 +219,6 @@ impl World {
         &self.config.biomes
     }
 
-    fn blend(&self) -> &BlendConfig {
-        &self.config.blend
-    }
-
     /// The elevation term in metres.
     #[inline]
     fn elevation_term(&self, layout: &LayoutValues) -> f64 {
@@ -228,7 +229,12 @@ impl World {
     /// Height from layout, weights and each biome's noise value (read only where its weight is
     /// not 0). The single definition that points and grids share.
     #[inline]
-    fn blend_height(&self, layout: &LayoutValues, weights: &[f32], noise: impl Fn(usize) -> f32) -> f32 {
+    fn blend_height(
+        &self,
+        layout: &LayoutValues,
+        weights: &[f32],
+        noise: impl Fn(usize) -> f32,
+    ) -> f32 {
         let mut h = 0.0f64;
         for (b, &w) in weights.iter().enumerate() {
             if w > 0.0 {
@@ -243,7 +249,7 @@ impl World {
     pub fn sample(&self, x: f64, z: f64) -> Sample {
         let layout = self.layout.sample(x, z);
         let mut weights = vec![0.0; self.shapes.len()];
-        biome_weights(self.biomes(), self.blend(), &layout, &mut weights);
+        self.weights.weights(&layout, &mut weights);
         let height = self.blend_height(&layout, &weights, |b| self.shapes[b].fbm.sample(x, z));
         Sample {
             height,
@@ -258,7 +264,7 @@ impl World {
         let layout = self.layout.sample(x, z);
         let mut weights = [0.0; MAX_BIOMES];
         let weights = &mut weights[..self.shapes.len()];
-        biome_weights(self.biomes(), self.blend(), &layout, weights);
+        self.weights.weights(&layout, weights);
         self.blend_height(&layout, weights, |b| self.shapes[b].fbm.sample(x, z))
     }
 
@@ -281,90 +287,85 @@ impl World {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<WorldGrid, ConfigError> {
         region.validate()?;
-        let (w, n_biomes) = (region.width, self.shapes.len());
+        let (w, n) = (region.width, region.len());
+        let n_biomes = self.shapes.len();
         let xs: Vec<f64> = (0..w).map(|c| region.x_at(c)).collect();
-        // One row of every output per task; rows are independent, so any split gives the same bytes.
-        let rows: Vec<RowOut> = (0..region.height)
-            .into_par_iter()
-            .map_init(RowScratch::default, |scratch, r| {
-                let out = self.row(&xs, region.z_at(r), n_biomes, scratch);
-                progress(1);
-                out
-            })
-            .collect();
         let mut grid = WorldGrid {
             region: *region,
-            heights: Vec::with_capacity(region.len()),
-            weights: vec![Vec::with_capacity(region.len()); n_biomes],
-            layout: std::array::from_fn(|_| Vec::with_capacity(region.len())),
+            heights: vec![0.0; n],
+            weights: vec![vec![0.0; n]; n_biomes],
+            layout: std::array::from_fn(|_| vec![0.0; n]),
         };
-        for row in rows {
-            grid.heights.extend_from_slice(&row.heights);
-            for (plane, src) in grid.weights.iter_mut().zip(row.weights.chunks_exact(w)) {
-                plane.extend_from_slice(src);
-            }
-            for (plane, src) in grid.layout.iter_mut().zip(&row.layout) {
-                plane.extend_from_slice(src);
-            }
-        }
+        // Hand each row of every plane to one task. Rows are independent, so any split of the
+        // work over threads gives the same bytes.
+        let mut weight_rows: Vec<_> = grid.weights.iter_mut().map(|p| p.chunks_mut(w)).collect();
+        let mut layout_rows = grid.layout.each_mut().map(|p| p.chunks_mut(w));
+        let rows: Vec<RowTarget<'_>> = grid
+            .heights
+            .chunks_mut(w)
+            .enumerate()
+            .map(|(r, heights)| RowTarget {
+                z: region.z_at(r),
+                heights,
+                weights: weight_rows
+                    .iter_mut()
+                    .map(|it| it.next().expect("row"))
+                    .collect(),
+                layout: layout_rows.each_mut().map(|it| it.next().expect("row")),
+            })
+            .collect();
+        rows.into_par_iter()
+            .for_each_init(RowScratch::default, |scratch, mut row| {
+                self.fill_row(&xs, &mut row, scratch);
+                progress(1);
+            });
         Ok(grid)
     }
 
-    fn row(&self, xs: &[f64], z: f64, n_biomes: usize, scratch: &mut RowScratch) -> RowOut {
-        let w = xs.len();
-        let layout: [Vec<f32>; 4] = LayoutMap::ALL.map(|m| {
-            let mut v = vec![0.0; w];
-            self.layout.sample_row(m, xs, z, &mut v, scratch);
-            v
-        });
-        let values: Vec<LayoutValues> = (0..w)
-            .map(|i| LayoutValues(std::array::from_fn(|m| layout[m][i])))
-            .collect();
-        // Weights biome-major: weights[b * w + i].
-        let mut weights = vec![0.0f32; n_biomes * w];
-        let mut point = [0.0f32; MAX_BIOMES];
-        for (i, v) in values.iter().enumerate() {
-            biome_weights(self.biomes(), self.blend(), v, &mut point[..n_biomes]);
-            for b in 0..n_biomes {
-                weights[b * w + i] = point[b];
-            }
+    fn fill_row(&self, xs: &[f64], row: &mut RowTarget<'_>, scratch: &mut RowScratch) {
+        let (w, z) = (xs.len(), row.z);
+        let n_biomes = self.shapes.len();
+        for (m, out) in LayoutMap::ALL.into_iter().zip(row.layout.iter_mut()) {
+            self.layout.sample_row(m, xs, z, out, scratch);
         }
+        let (mut sum, mut kept) = (vec![0.0; w], vec![0.0; w]);
+        let maps = row.layout.each_ref().map(|p| &**p);
+        self.weights
+            .weights_row(maps, &mut row.weights, &mut sum, &mut kept);
         // Each biome's noise only over the runs of samples where its weight is not 0.
         let mut noise = vec![0.0f32; n_biomes * w];
-        for b in 0..n_biomes {
-            let wb = &weights[b * w..(b + 1) * w];
-            let nb = &mut noise[b * w..(b + 1) * w];
+        for (b, (wb, nb)) in row.weights.iter().zip(noise.chunks_mut(w)).enumerate() {
             let mut start = 0;
             while start < w {
                 if wb[start] <= 0.0 {
                     start += 1;
                     continue;
                 }
-                let end = wb[start..].iter().position(|&x| x <= 0.0).map_or(w, |e| start + e);
+                let end = wb[start..]
+                    .iter()
+                    .position(|&x| x <= 0.0)
+                    .map_or(w, |e| start + e);
                 self.shapes[b]
                     .fbm
                     .sample_row(&xs[start..end], z, &mut nb[start..end], scratch);
                 start = end;
             }
         }
-        let heights = (0..w)
-            .map(|i| {
-                for b in 0..n_biomes {
-                    point[b] = weights[b * w + i];
-                }
-                self.blend_height(&values[i], &point[..n_biomes], |b| noise[b * w + i])
-            })
-            .collect();
-        RowOut {
-            heights,
-            weights,
-            layout,
+        let mut point = [0.0f32; MAX_BIOMES];
+        for (i, h) in row.heights.iter_mut().enumerate() {
+            for (p, plane) in point.iter_mut().zip(&row.weights) {
+                *p = plane[i];
+            }
+            let values = LayoutValues(std::array::from_fn(|m| row.layout[m][i]));
+            *h = self.blend_height(&values, &point[..n_biomes], |b| noise[b * w + i]);
         }
     }
 }
 
-struct RowOut {
-    heights: Vec<f32>,
-    weights: Vec<f32>,
-    layout: [Vec<f32>; 4],
+/// One row of every output plane.
+struct RowTarget<'a> {
+    z: f64,
+    heights: &'a mut [f32],
+    weights: Vec<&'a mut [f32]>,
+    layout: [&'a mut [f32]; 4],
 }

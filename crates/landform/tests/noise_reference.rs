@@ -81,7 +81,11 @@ mod java {
             lerp(
                 v,
                 lerp(u, grad(p(aa), x, y, z), grad(p(ba), x - 1.0, y, z)),
-                lerp(u, grad(p(ab), x, y - 1.0, z), grad(p(bb), x - 1.0, y - 1.0, z)),
+                lerp(
+                    u,
+                    grad(p(ab), x, y - 1.0, z),
+                    grad(p(bb), x - 1.0, y - 1.0, z),
+                ),
             ),
             lerp(
                 v,

@@ -1,0 +1,35 @@
+//! Generates the default world at 1024x1024 and prints its height range and timing.
+//!
+//! `cargo run --release -p landform --example default_world [SIZE]`
+
+use std::time::Instant;
+
+use landform::{Region, World, WorldConfig};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let size: usize = std::env::args()
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(1024);
+    let config = WorldConfig::preset("default")?;
+    let world = World::new(&config)?;
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: config.cell,
+        width: size,
+        height: size,
+    };
+    for _ in 0..5 {
+        let start = Instant::now();
+        let grid = world.generate(&region)?;
+        let t = start.elapsed().as_secs_f64();
+        let (lo, hi) = grid.height_range();
+        println!(
+            "{size}x{size}: heights {lo:.1}..{hi:.1} m, {:.1} ms, {:.1} ns/point",
+            t * 1e3,
+            t * 1e9 / region.len() as f64
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,247 @@
+//! The world's contract: grids equal points bit for bit, any thread count gives the same bytes,
+//! weights sum to 1 and are continuous across biome borders, and the default world is stable.
+
+use landform::seed::{fnv1a64, SplitMix64};
+use landform::{Region, World, WorldConfig};
+
+fn default_world() -> World {
+    World::new(&WorldConfig::preset("default").unwrap()).unwrap()
+}
+
+fn presets() -> Vec<World> {
+    landform::config::PRESETS
+        .iter()
+        .map(|(name, _)| World::new(&WorldConfig::preset(name).unwrap()).unwrap())
+        .collect()
+}
+
+fn grid_hash(world: &World, region: &Region) -> u64 {
+    let grid = world.generate(region).unwrap();
+    let mut bytes = Vec::new();
+    for h in &grid.heights {
+        bytes.extend_from_slice(&h.to_bits().to_le_bytes());
+    }
+    for plane in grid.weights.iter().chain(grid.layout.iter()) {
+        for v in plane {
+            bytes.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+    }
+    fnv1a64(&bytes)
+}
+
+#[test]
+fn grid_equals_point_sampling_bit_for_bit() {
+    let mut rng = SplitMix64::new(11);
+    for world in presets() {
+        for _ in 0..6 {
+            let region = Region {
+                origin: [
+                    (rng.next_f64() - 0.5) * 40_000.0,
+                    (rng.next_f64() - 0.5) * 40_000.0,
+                ],
+                cell: 0.5 + rng.next_f64() * 30.0,
+                width: 1 + rng.below(70) as usize,
+                height: 1 + rng.below(20) as usize,
+            };
+            let grid = world.generate(&region).unwrap();
+            for r in 0..region.height {
+                for c in 0..region.width {
+                    let i = r * region.width + c;
+                    let s = world.sample(region.x_at(c), region.z_at(r));
+                    assert_eq!(
+                        s.height.to_bits(),
+                        grid.heights[i].to_bits(),
+                        "height at ({c}, {r}) of {region:?}: point {} grid {}",
+                        s.height,
+                        grid.heights[i]
+                    );
+                    assert_eq!(
+                        s.height.to_bits(),
+                        world.height_at(region.x_at(c), region.z_at(r)).to_bits()
+                    );
+                    for (b, w) in s.weights.iter().enumerate() {
+                        assert_eq!(w.to_bits(), grid.weights[b][i].to_bits(), "weight {b}");
+                    }
+                    for (m, v) in s.layout.0.iter().enumerate() {
+                        assert_eq!(v.to_bits(), grid.layout[m][i].to_bits(), "layout map {m}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn overlapping_regions_agree_where_they_share_points() {
+    let world = default_world();
+    let a = Region {
+        origin: [-512.0, 96.0],
+        cell: 4.0,
+        width: 96,
+        height: 40,
+    };
+    let b = Region {
+        origin: [-512.0 + 4.0 * 37.0, 96.0 + 4.0 * 11.0],
+        cell: 4.0,
+        width: 50,
+        height: 20,
+    };
+    let (ga, gb) = (world.generate(&a).unwrap(), world.generate(&b).unwrap());
+    for r in 0..b.height {
+        for c in 0..50 {
+            assert_eq!(
+                gb.height(c, r).to_bits(),
+                ga.height(c + 37, r + 11).to_bits()
+            );
+        }
+    }
+}
+
+#[test]
+fn one_and_two_threads_give_the_same_bytes() {
+    let world = default_world();
+    let region = Region {
+        origin: [1000.0, -3000.0],
+        cell: 4.0,
+        width: 300,
+        height: 200,
+    };
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| grid_hash(&world, &region))
+    };
+    assert_eq!(run(1), run(2));
+    assert_eq!(run(1), run(3));
+}
+
+#[test]
+fn other_seeds_give_other_worlds() {
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: 8.0,
+        width: 64,
+        height: 64,
+    };
+    let mut config = WorldConfig::preset("default").unwrap();
+    let a = grid_hash(&World::new(&config).unwrap(), &region);
+    config.seed += 1;
+    let b = grid_hash(&World::new(&config).unwrap(), &region);
+    assert_ne!(a, b);
+}
+
+/// The default world's bytes. This changes only when the pipeline's definition changes; update
+/// it deliberately, with the reason in the commit message.
+#[test]
+fn default_world_golden_hash() {
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: 16.0,
+        width: 128,
+        height: 128,
+    };
+    let got = grid_hash(&default_world(), &region);
+    let expected = 0x2408_38cb_e7a1_9251_u64;
+    assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
+}
+
+#[test]
+fn weights_sum_to_one_everywhere() {
+    let mut rng = SplitMix64::new(3);
+    for world in presets() {
+        for _ in 0..20_000 {
+            let s = world.sample((rng.next_f64() - 0.5) * 1e5, (rng.next_f64() - 0.5) * 1e5);
+            let sum: f64 = s.weights.iter().map(|&w| f64::from(w)).sum();
+            assert!(
+                (sum - 1.0).abs() <= 1e-6,
+                "weights {:?} sum to {sum}",
+                s.weights
+            );
+            assert!(s.weights.iter().all(|&w| (0.0..=1.0).contains(&w)));
+        }
+    }
+}
+
+/// Points 1 mm apart, chosen where biomes blend (no weight above 0.9), never differ by more than
+/// `WEIGHT_STEP` in any weight or `HEIGHT_STEP` metres in height. The bounds follow from the
+/// slopes: a rule's smoothstep rises at most 1.5 / softness per map unit, the steepest layout
+/// map changes by well under 0.01 per metre, so a weight moves by far less than 1e-4 per mm;
+/// heights of a few hundred metres blended by such weights, plus biome slopes below 10 m per m,
+/// move by well under 0.02 m per mm.
+#[test]
+fn weights_and_heights_are_continuous_across_biome_borders() {
+    const WEIGHT_STEP: f32 = 1e-4;
+    const HEIGHT_STEP: f32 = 0.02;
+    let mut rng = SplitMix64::new(8);
+    for world in presets() {
+        let (mut borders, mut worst_w, mut worst_h) = (0, 0.0f32, 0.0f32);
+        while borders < 3_000 {
+            let (x, z) = ((rng.next_f64() - 0.5) * 3e4, (rng.next_f64() - 0.5) * 3e4);
+            let a = world.sample(x, z);
+            if a.weights.iter().any(|&w| w > 0.9) {
+                continue;
+            }
+            borders += 1;
+            let angle = rng.next_f64() * std::f64::consts::TAU;
+            let b = world.sample(x + 1e-3 * angle.cos(), z + 1e-3 * angle.sin());
+            for (wa, wb) in a.weights.iter().zip(&b.weights) {
+                worst_w = worst_w.max((wa - wb).abs());
+            }
+            worst_h = worst_h.max((a.height - b.height).abs());
+        }
+        eprintln!(
+            "{}: worst weight step {worst_w:e}, worst height step {worst_h:e} m per mm",
+            world.config().seed
+        );
+        assert!(
+            worst_w <= WEIGHT_STEP,
+            "weight jumped by {worst_w} over 1 mm"
+        );
+        assert!(
+            worst_h <= HEIGHT_STEP,
+            "height jumped by {worst_h} m over 1 mm"
+        );
+    }
+}
+
+#[test]
+fn regions_out_of_range_are_refused() {
+    let world = default_world();
+    let bad = [
+        Region {
+            origin: [0.0, 0.0],
+            cell: 0.0,
+            width: 4,
+            height: 4,
+        },
+        Region {
+            origin: [0.0, 0.0],
+            cell: f64::NAN,
+            width: 4,
+            height: 4,
+        },
+        Region {
+            origin: [f64::INFINITY, 0.0],
+            cell: 1.0,
+            width: 4,
+            height: 4,
+        },
+        Region {
+            origin: [0.0, 2e9],
+            cell: 1.0,
+            width: 4,
+            height: 4,
+        },
+        Region {
+            origin: [0.0, 0.0],
+            cell: 1.0,
+            width: 0,
+            height: 4,
+        },
+    ];
+    for region in bad {
+        assert!(world.generate(&region).is_err(), "{region:?} accepted");
+    }
+}
