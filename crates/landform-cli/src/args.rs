@@ -57,7 +57,7 @@ pub struct WorldArgs {
     #[arg(long, value_name = "W[xH]", default_value = "1024", value_parser = parse_size)]
     pub size: (usize, usize),
     /// Metres between samples. By default the config's `cell`.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub cell: Option<f64>,
     /// World position of the first sample, `X,Z` metres.
     #[arg(long, value_name = "X,Z", default_value = "0,0", value_parser = parse_origin, allow_hyphen_values = true)]

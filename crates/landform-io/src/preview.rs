@@ -40,7 +40,7 @@ pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
     let (w, h) = (grid.region.width, grid.region.height);
     let cell = grid.region.cell as f32;
     let light = {
-        let l = [-1.0f32, 1.4142, -1.0];
+        let l = [-1.0f32, std::f32::consts::SQRT_2, -1.0];
         let n = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
         l.map(|c| c / n)
     };

@@ -95,8 +95,8 @@ fn rule_on_unknown_map_is_an_error() {
 #[test]
 fn values_out_of_range_name_their_field() {
     let cases = [
-        ("octaves = 7,", "octaves = 0,", "biome[0].noise.octaves"),
-        ("octaves = 7,", "octaves = 17,", "biome[0].noise.octaves"),
+        ("octaves = 7, persistence = 0.48", "octaves = 0, persistence = 0.48", "biome[0].noise.octaves"),
+        ("octaves = 7, persistence = 0.48", "octaves = 17, persistence = 0.48", "biome[0].noise.octaves"),
         ("scale = 900.0", "scale = 0.0", "biome[0].noise.scale"),
         ("scale = 900.0", "scale = -3.0", "biome[0].noise.scale"),
         ("lacunarity = 2.1", "lacunarity = 0.9", "biome[2].noise.lacunarity"),

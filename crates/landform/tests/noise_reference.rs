@@ -105,6 +105,7 @@ mod java {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // 3.14 is the reference's own example point, not pi
 fn reference_value_published_with_the_java_code() {
     // The value the reference prints for its own example point.
     let got = ImprovedNoise::reference().noise3(3.14, 42.0, 7.0);

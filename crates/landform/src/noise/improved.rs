@@ -187,7 +187,7 @@ impl ImprovedNoise {
 
     /// 2D improved noise: the reference's plane z = 0, computed in f32 from f64 coordinates.
     /// Agrees with `noise3(x, y, 0.0)` to about 1e-6 and with the grid kernels of
-    /// [`crate::noise::NoiseRow`] bit for bit. The result lies in [-1, 1].
+    /// [`crate::noise::Fbm::sample_row`] bit for bit. The result lies in [-1, 1].
     #[must_use]
     #[inline]
     pub fn noise2(&self, x: f64, y: f64) -> f32 {

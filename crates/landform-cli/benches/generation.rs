@@ -1,0 +1,44 @@
+//! Criterion benchmarks, side by side in one run: Landform's fBm grid against the `noise` and
+//! `libnoise` crates (issue: 8 octaves, 1024x1024, one thread), and the default world per point
+//! on all cores. `cargo bench -p landform-cli`; `landform bench` prints the same comparison as a
+//! table of ratios.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use landform::noise::Kernel;
+use landform::{World, WorldConfig};
+use landform_cli::bench::{default_world_grid, landform_grid, libnoise_grid, noise_rs_grid};
+use std::hint::black_box;
+
+const SIZE: usize = 1024;
+
+fn fbm_grid(c: &mut Criterion) {
+    let mut group = c.benchmark_group("fbm_8_octaves_1024x1024_one_thread");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements((SIZE * SIZE) as u64));
+    group.bench_function("noise_fbm_perlin", |b| {
+        b.iter(|| black_box(noise_rs_grid(SIZE)))
+    });
+    group.bench_function("libnoise_improved_fbm", |b| {
+        b.iter(|| black_box(libnoise_grid(SIZE)))
+    });
+    for kernel in Kernel::available() {
+        group.bench_function(format!("landform_{}", kernel.name()), |b| {
+            b.iter(|| black_box(landform_grid(SIZE, kernel)));
+        });
+    }
+    group.finish();
+}
+
+fn default_world(c: &mut Criterion) {
+    let world = World::new(&WorldConfig::preset("default").unwrap()).unwrap();
+    let mut group = c.benchmark_group("default_world_1024x1024_all_cores");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements((SIZE * SIZE) as u64));
+    group.bench_function("generate", |b| {
+        b.iter(|| black_box(default_world_grid(&world, SIZE)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, fbm_grid, default_world);
+criterion_main!(benches);

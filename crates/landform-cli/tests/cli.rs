@@ -1,0 +1,261 @@
+//! The `landform` command end to end at small sizes.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn landform(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_landform"))
+        .args(args)
+        .output()
+        .expect("run landform")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Decodes a 16-bit grey PNG with the `png` crate directly.
+fn read_png16(path: &Path) -> (u32, u32, Vec<u16>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.bit_depth, png::BitDepth::Sixteen);
+    assert_eq!(info.color_type, png::ColorType::Grayscale);
+    let values = buf[..info.buffer_size()]
+        .chunks_exact(2)
+        .map(|b| u16::from_be_bytes([b[0], b[1]]))
+        .collect();
+    (info.width, info.height, values)
+}
+
+fn read_rgba(path: &Path) -> Vec<u8> {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgba);
+    buf.truncate(info.buffer_size());
+    buf
+}
+
+#[test]
+fn generate_writes_every_file_consistently() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("world");
+    let o = landform(&[
+        "generate",
+        "--size",
+        "48x32",
+        "--cell",
+        "16",
+        "--origin",
+        "-200,300",
+        "--seed",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in [
+        "heightmap.png",
+        "heightmap.r16",
+        "elevation.png",
+        "temperature.png",
+        "humidity.png",
+        "erosion.png",
+        "biome.png",
+        "splat.png",
+        "relief.png",
+        "world.json",
+        "weight_mountains.png",
+        "weight_desert.png",
+        "weight_volcanic.png",
+        "weight_plains.png",
+    ] {
+        assert!(out.join(name).is_file(), "{name} missing");
+    }
+    let (w, h, png16) = read_png16(&out.join("heightmap.png"));
+    assert_eq!((w, h), (48, 32));
+    let raw = std::fs::read(out.join("heightmap.r16")).unwrap();
+    let r16: Vec<u16> = raw
+        .chunks_exact(2)
+        .map(|b| u16::from_le_bytes([b[0], b[1]]))
+        .collect();
+    assert_eq!(png16, r16, "PNG and r16 hold the same heights");
+    assert_eq!(*r16.iter().min().unwrap(), 0);
+    assert_eq!(*r16.iter().max().unwrap(), 65535);
+
+    let rgba = read_rgba(&out.join("splat.png"));
+    for px in rgba.chunks_exact(4) {
+        assert_eq!(px.iter().map(|&v| u32::from(v)).sum::<u32>(), 255);
+    }
+
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("world.json")).unwrap()).unwrap();
+    assert_eq!(meta["seed"], 5);
+    assert_eq!(meta["size"], serde_json::json!([48, 32]));
+    assert_eq!(meta["cell"], 16.0);
+    assert_eq!(meta["origin"], serde_json::json!([-200.0, 300.0]));
+    assert_eq!(meta["biomes"].as_array().unwrap().len(), 4);
+    assert_eq!(meta["biomes"][0]["splat_channel"], "splat.png:R");
+    assert_eq!(meta["config_digest"].as_str().unwrap().len(), 64);
+    let (lo, hi) = (
+        meta["height_range"]["min"].as_f64().unwrap(),
+        meta["height_range"]["max"].as_f64().unwrap(),
+    );
+    assert!(lo < hi);
+
+    // The heights in the files are the library's heights, to within one 16-bit step.
+    let config = landform::WorldConfig {
+        seed: 5,
+        ..landform::WorldConfig::preset("default").unwrap()
+    };
+    let world = landform::World::new(&config).unwrap();
+    let step = (hi - lo) / 65535.0;
+    for (i, &q) in r16.iter().enumerate() {
+        let (c, r) = (i % 48, i / 48);
+        let metres = f64::from(world.height_at(-200.0 + c as f64 * 16.0, 300.0 + r as f64 * 16.0));
+        let decoded = lo + f64::from(q) * step;
+        assert!((metres - decoded).abs() <= step * 0.51 + 1e-4, "sample {i}");
+    }
+
+    // Same command, same bytes.
+    let again = dir.path().join("again");
+    let o = landform(&[
+        "generate",
+        "--size",
+        "48x32",
+        "--cell",
+        "16",
+        "--origin",
+        "-200,300",
+        "--seed",
+        "5",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    for name in ["heightmap.r16", "splat.png", "relief.png", "biome.png"] {
+        assert_eq!(
+            std::fs::read(out.join(name)).unwrap(),
+            std::fs::read(again.join(name)).unwrap()
+        );
+    }
+    // Nothing but the outputs is left beside them.
+    let mut names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["again", "world"]);
+}
+
+fn assert_refused(args: &[&str], needle: &str, out: &Path) {
+    let o = landform(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains(needle), "{args:?}: `{needle}` not in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // One message (clap adds a "try --help" hint line to usage errors).
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error")).count(),
+        1,
+        "one message: {err}"
+    );
+    assert!(!out.exists(), "{} was created", out.display());
+    let parent = out.parent().unwrap();
+    let leftovers: Vec<_> = std::fs::read_dir(parent).unwrap().collect();
+    assert!(leftovers.iter().all(|e| !e
+        .as_ref()
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains("partial")));
+}
+
+#[test]
+fn bad_input_exits_2_with_one_message_and_no_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let cfg = dir.path().join("bad.toml");
+    let c = cfg.to_str().unwrap();
+    let default = landform::WorldConfig::preset_text("default").unwrap();
+
+    std::fs::write(&cfg, "seed = 1\ncell = = 4\n").unwrap();
+    assert_refused(
+        &["generate", "--config", c, "--out", o],
+        "line 2, column 8",
+        &out,
+    );
+
+    std::fs::write(
+        &cfg,
+        default.replacen(
+            "octaves = 7, persistence = 0.48",
+            "octaves = 0, persistence = 0.48",
+            1,
+        ),
+    )
+    .unwrap();
+    assert_refused(
+        &["generate", "--config", c, "--out", o],
+        "biome[0].noise.octaves",
+        &out,
+    );
+
+    std::fs::write(&cfg, default.replacen("scale = 900.0", "scale = nan", 1)).unwrap();
+    assert_refused(
+        &["generate", "--config", c, "--out", o],
+        "biome[0].noise.scale",
+        &out,
+    );
+
+    std::fs::write(
+        &cfg,
+        default.replacen("seed = 2026", "seed = 2026\nsed = 1", 1),
+    )
+    .unwrap();
+    assert_refused(&["generate", "--config", c, "--out", o], "sed", &out);
+
+    assert_refused(
+        &["generate", "--config", "/nonexistent/x.toml", "--out", o],
+        "cannot read",
+        &out,
+    );
+    assert_refused(
+        &["generate", "--preset", "nope", "--out", o],
+        "unknown preset",
+        &out,
+    );
+    assert_refused(&["generate", "--size", "0", "--out", o], "--size", &out);
+    assert_refused(
+        &["generate", "--cell", "-1", "--size", "8", "--out", o],
+        "cell",
+        &out,
+    );
+    assert_refused(
+        &["generate", "--origin", "nan,0", "--out", o],
+        "--origin",
+        &out,
+    );
+    assert_refused(&["generate", "--size", "100000", "--out", o], "GiB", &out);
+}
+
+#[test]
+fn preset_list_and_show() {
+    let o = landform(&["preset", "list"]);
+    assert!(o.status.success());
+    let list = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        list.contains("default") && list.contains("islands"),
+        "{list}"
+    );
+    let o = landform(&["preset", "show", "islands"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    landform::WorldConfig::from_toml_str(&text).unwrap();
+    let o = landform(&["preset", "show", "nope"]);
+    assert_eq!(o.status.code(), Some(2));
+}
