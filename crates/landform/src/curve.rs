@@ -8,11 +8,17 @@
 /// A monotone cubic remap curve. Build one with [`Curve::new`]; the keys are validated there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
-    xs: Vec<f64>,
-    ys: Vec<f64>,
-    /// Per segment, the cubic `c0 + d * (c1 + d * (c2 + d * c3))` in `d = x - xs[i]`.
-    segments: Vec<[f64; 4]>,
+    /// Key inputs, in f32 as evaluated.
+    xs: Vec<f32>,
+    /// The last key's output, held beyond the last key.
+    end: f32,
+    /// Per segment, the cubic `c0 + d * (c1 + d * (c2 + d * c3))` in `d = x - xs[i]`, computed
+    /// in f64 from the keys and stored in f32.
+    segments: Vec<[f32; 4]>,
 }
+
+/// Values evaluated together by [`Curve::remap_slice`]: one AVX2 register of f32.
+const LANES: usize = 8;
 
 /// Why a list of keys is not a curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -99,9 +105,14 @@ impl Curve {
                     (3.0 * s - 2.0 * m0 - m1) / h,
                     (m0 + m1 - 2.0 * s) / (h * h),
                 ]
+                .map(|c| c as f32)
             })
             .collect();
-        Ok(Self { xs, ys, segments })
+        Ok(Self {
+            xs: xs.iter().map(|&x| x as f32).collect(),
+            end: ys[n - 1] as f32,
+            segments,
+        })
     }
 
     /// The identity on [0, 1].
@@ -110,22 +121,82 @@ impl Curve {
         Self::new(&[[0.0, 0.0], [1.0, 1.0]]).expect("two increasing finite keys")
     }
 
-    /// The curve's value at `x`; the end values outside the keys.
+    /// The curve's value at `x`; the end values outside the keys. The same operations as
+    /// [`Curve::remap_slice`], one lane of them.
     #[must_use]
-    pub fn eval(&self, x: f64) -> f64 {
+    pub fn eval(&self, x: f32) -> f32 {
+        self.eval_lanes([x; LANES])[0]
+    }
+
+    /// Replaces each value `v` with `eval(v)` clamped to `[lo, hi]`, bit for bit; vectorised
+    /// with AVX2 where the CPU has it.
+    pub fn remap_slice(&self, values: &mut [f32], lo: f32, hi: f32) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2; the body is the same IEEE operations per lane.
+                unsafe { self.remap_slice_avx2(values, lo, hi) };
+                return;
+            }
+        }
+        self.remap_slice_body(values, lo, hi);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn remap_slice_avx2(&self, values: &mut [f32], lo: f32, hi: f32) {
+        self.remap_slice_body(values, lo, hi);
+    }
+
+    #[inline(always)]
+    fn remap_slice_body(&self, values: &mut [f32], lo: f32, hi: f32) {
+        let mut chunks = values.chunks_exact_mut(LANES);
+        for chunk in &mut chunks {
+            let y = self.eval_lanes(chunk.try_into().expect("LANES values"));
+            for (v, y) in chunk.iter_mut().zip(y) {
+                *v = y.clamp(lo, hi);
+            }
+        }
+        let rest = chunks.into_remainder();
+        if !rest.is_empty() {
+            let mut lanes = [self.xs[0]; LANES];
+            lanes[..rest.len()].copy_from_slice(rest);
+            let y = self.eval_lanes(lanes);
+            for (v, y) in rest.iter_mut().zip(y) {
+                *v = y.clamp(lo, hi);
+            }
+        }
+    }
+
+    /// The curve at `LANES` points: clamp to the keys, pick each lane's segment with compares
+    /// and selects (no data-dependent branch), evaluate the cubic. Fixed-width lane arrays that
+    /// the compiler keeps in vector registers.
+    #[inline(always)]
+    fn eval_lanes(&self, x: [f32; LANES]) -> [f32; LANES] {
         let n = self.xs.len();
-        if x <= self.xs[0] {
-            return self.ys[0];
+        let (first, last) = (self.xs[0], self.xs[n - 1]);
+        let mut xc = x;
+        for v in &mut xc {
+            *v = v.clamp(first, last);
         }
-        if x >= self.xs[n - 1] {
-            return self.ys[n - 1];
+        let mut start = [first; LANES];
+        let mut coef = self.segments[0].map(|c| [c; LANES]);
+        for (&k, segment) in self.xs[1..n - 1].iter().zip(&self.segments[1..]) {
+            for l in 0..LANES {
+                let inside = xc[l] >= k;
+                start[l] = if inside { k } else { start[l] };
+                for p in 0..4 {
+                    coef[p][l] = if inside { segment[p] } else { coef[p][l] };
+                }
+            }
         }
-        // Keys are few (a handful): counting the inner keys at or below x finds the segment
-        // without a data-dependent branch, which a binary search or a scan would mispredict.
-        let i = self.xs[1..n - 1].iter().filter(|&&k| k <= x).count();
-        let d = x - self.xs[i];
-        let [c0, c1, c2, c3] = self.segments[i];
-        c0 + d * (c1 + d * (c2 + d * c3))
+        let mut y = [0.0; LANES];
+        for l in 0..LANES {
+            let d = xc[l] - start[l];
+            let v = coef[0][l] + d * (coef[1][l] + d * (coef[2][l] + d * coef[3][l]));
+            y[l] = if xc[l] >= last { self.end } else { v };
+        }
+        y
     }
 }
 
@@ -137,7 +208,7 @@ mod tests {
     fn passes_through_keys_and_holds_ends() {
         let c = Curve::new(&[[0.0, 0.0], [0.4, 0.1], [1.0, 1.0]]).unwrap();
         assert_eq!(c.eval(0.0), 0.0);
-        assert!((c.eval(0.4) - 0.1).abs() < 1e-12);
+        assert!((c.eval(0.4) - 0.1).abs() < 1e-7);
         assert_eq!(c.eval(1.0), 1.0);
         assert_eq!(c.eval(-3.0), 0.0);
         assert_eq!(c.eval(7.0), 1.0);
@@ -147,20 +218,30 @@ mod tests {
     fn flat_keys_give_a_plateau() {
         let c = Curve::new(&[[0.0, 0.0], [0.3, 0.2], [0.7, 0.2], [1.0, 1.0]]).unwrap();
         for i in 0..=100 {
-            let x = 0.3 + 0.4 * f64::from(i) / 100.0;
-            assert!((c.eval(x) - 0.2).abs() < 1e-12, "plateau broken at {x}");
+            let x = 0.3 + 0.4 * i as f32 / 100.0;
+            assert!((c.eval(x) - 0.2).abs() < 1e-7, "plateau broken at {x}");
         }
     }
 
     #[test]
     fn monotone_keys_give_a_monotone_curve() {
         let c = Curve::new(&[[0.0, 0.0], [0.1, 0.8], [0.2, 0.81], [1.0, 1.0]]).unwrap();
-        let mut last = f64::NEG_INFINITY;
+        let mut last = f32::NEG_INFINITY;
         for i in 0..=10_000 {
-            let y = c.eval(f64::from(i) / 10_000.0);
+            let y = c.eval(i as f32 / 10_000.0);
             assert!(y >= last, "curve fell at step {i}");
             last = y;
         }
+    }
+
+    #[test]
+    fn remap_slice_matches_eval_bit_for_bit() {
+        let c =
+            Curve::new(&[[0.0, 0.0], [0.3, 0.05], [0.5, 0.5], [0.7, 0.95], [1.0, 1.0]]).unwrap();
+        let mut values: Vec<f32> = (0..1000).map(|i| i as f32 / 800.0 - 0.1).collect();
+        let expected: Vec<f32> = values.iter().map(|&v| c.eval(v)).collect();
+        c.remap_slice(&mut values, f32::MIN, f32::MAX);
+        assert_eq!(values, expected);
     }
 
     #[test]

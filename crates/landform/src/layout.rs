@@ -109,11 +109,11 @@ struct MapSampler {
 }
 
 impl MapSampler {
+    /// Applies the map's curve (if any), keeping values in [0, 1].
     #[inline]
-    fn remap(&self, v: f32) -> f32 {
-        match &self.curve {
-            Some(c) => c.eval(f64::from(v)).clamp(0.0, 1.0) as f32,
-            None => v,
+    fn remap(&self, values: &mut [f32]) {
+        if let Some(c) = &self.curve {
+            c.remap_slice(values, 0.0, 1.0);
         }
     }
 }
@@ -144,7 +144,11 @@ impl Layout {
     /// The four values at world point `(x, z)`.
     #[must_use]
     pub fn sample(&self, x: f64, z: f64) -> LayoutValues {
-        LayoutValues(self.maps.each_ref().map(|m| m.remap(m.fbm.sample(x, z))))
+        LayoutValues(self.maps.each_ref().map(|m| {
+            let mut v = [m.fbm.sample(x, z)];
+            m.remap(&mut v);
+            v[0]
+        }))
     }
 
     /// Fills `out` with `map`'s values along a row, bit for bit equal to [`Self::sample`].
@@ -158,10 +162,6 @@ impl Layout {
     ) {
         let m = &self.maps[map.index()];
         m.fbm.sample_row(xs, z, out, scratch);
-        if m.curve.is_some() {
-            for v in out.iter_mut() {
-                *v = m.remap(*v);
-            }
-        }
+        m.remap(out);
     }
 }

@@ -156,14 +156,21 @@ struct BiomeShape {
 }
 
 impl BiomeShape {
-    /// The biome's own height in metres from its noise value.
-    #[inline]
-    fn height(&self, noise: f32) -> f64 {
-        let shaped = match &self.curve {
-            Some(c) => c.eval(f64::from(noise)),
-            None => f64::from(noise),
-        };
-        self.baseline + self.multiplier * shaped
+    /// The biome's remapped noise along (part of) a row: its fBm, then its curve.
+    fn shaped_row(&self, xs: &[f64], z: f64, out: &mut [f32], scratch: &mut RowScratch) {
+        self.fbm.sample_row(xs, z, out, scratch);
+        if let Some(c) = &self.curve {
+            c.remap_slice(out, f32::MIN, f32::MAX);
+        }
+    }
+
+    /// [`Self::shaped_row`] at one point, bit for bit.
+    fn shaped(&self, x: f64, z: f64) -> f32 {
+        let mut v = [self.fbm.sample(x, z)];
+        if let Some(c) = &self.curve {
+            c.remap_slice(&mut v, f32::MIN, f32::MAX);
+        }
+        v[0]
     }
 }
 
@@ -219,29 +226,85 @@ impl World {
         &self.config.biomes
     }
 
-    /// The elevation term in metres.
-    #[inline]
-    fn elevation_term(&self, layout: &LayoutValues) -> f64 {
-        self.config.elevation_base
-            + self.config.elevation_height * f64::from(layout.get(LayoutMap::Elevation))
-    }
-
-    /// Height from layout, weights and each biome's noise value (read only where its weight is
-    /// not 0). The single definition that points and grids share.
-    #[inline]
-    fn blend_height(
+    /// Heights along a row from the elevation map, the weights (`weights[b][i]`) and each
+    /// biome's remapped noise (`noise[b * n + i]`, read only where the weight is above 0).
+    /// `acc` is scratch. The single definition that points (rows of one) and
+    /// grids share:
+    /// `elevation_base + elevation_height * e + Σ_b w_b (baseline_b + multiplier_b * curve_b(noise_b))`.
+    fn blend_row(
         &self,
-        layout: &LayoutValues,
-        weights: &[f32],
-        noise: impl Fn(usize) -> f32,
-    ) -> f32 {
-        let mut h = 0.0f64;
-        for (b, &w) in weights.iter().enumerate() {
-            if w > 0.0 {
-                h += f64::from(w) * self.shapes[b].height(noise(b));
+        elevation: &[f32],
+        weights: &[&[f32]],
+        noise: &[f32],
+        acc: &mut [f64],
+        out: &mut [f32],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2; the body is the same IEEE operations per element.
+                unsafe { self.blend_row_avx2(elevation, weights, noise, acc, out) };
+                return;
             }
         }
-        (self.elevation_term(layout) + h) as f32
+        self.blend_row_body(elevation, weights, noise, acc, out);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn blend_row_avx2(
+        &self,
+        elevation: &[f32],
+        weights: &[&[f32]],
+        noise: &[f32],
+        acc: &mut [f64],
+        out: &mut [f32],
+    ) {
+        self.blend_row_body(elevation, weights, noise, acc, out);
+    }
+
+    #[inline(always)]
+    fn blend_row_body(
+        &self,
+        elevation: &[f32],
+        weights: &[&[f32]],
+        noise: &[f32],
+        acc: &mut [f64],
+        out: &mut [f32],
+    ) {
+        let n = out.len();
+        acc.fill(0.0);
+        for ((shape, wb), nb) in self.shapes.iter().zip(weights).zip(noise.chunks(n)) {
+            for ((a, &w), &v) in acc.iter_mut().zip(wb.iter()).zip(nb.iter()) {
+                let term = f64::from(w) * (shape.baseline + shape.multiplier * f64::from(v));
+                *a += if w > 0.0 { term } else { 0.0 };
+            }
+        }
+        let (base, height) = (self.config.elevation_base, self.config.elevation_height);
+        for ((o, &e), &a) in out.iter_mut().zip(elevation).zip(acc.iter()) {
+            *o = (base + height * f64::from(e) + a) as f32;
+        }
+    }
+
+    /// Weights, noise and height at one point, through the row functions (a row of one).
+    fn point(&self, x: f64, z: f64, layout: &LayoutValues, weights: &mut [f32]) -> f32 {
+        self.weights.weights(layout, weights);
+        let mut noise = [0.0f32; MAX_BIOMES];
+        for (b, shape) in self.shapes.iter().enumerate() {
+            if weights[b] > 0.0 {
+                noise[b] = shape.shaped(x, z);
+            }
+        }
+        let planes: Vec<&[f32]> = weights.chunks(1).collect();
+        let mut out = [0.0f32];
+        self.blend_row(
+            &[layout.get(LayoutMap::Elevation)],
+            &planes,
+            &noise[..self.shapes.len()],
+            &mut [0.0],
+            &mut out,
+        );
+        out[0]
     }
 
     /// Height, weights and layout at world point `(x, z)` in metres.
@@ -249,8 +312,7 @@ impl World {
     pub fn sample(&self, x: f64, z: f64) -> Sample {
         let layout = self.layout.sample(x, z);
         let mut weights = vec![0.0; self.shapes.len()];
-        self.weights.weights(&layout, &mut weights);
-        let height = self.blend_height(&layout, &weights, |b| self.shapes[b].fbm.sample(x, z));
+        let height = self.point(x, z, &layout, &mut weights);
         Sample {
             height,
             weights,
@@ -263,9 +325,7 @@ impl World {
     pub fn height_at(&self, x: f64, z: f64) -> f32 {
         let layout = self.layout.sample(x, z);
         let mut weights = [0.0; MAX_BIOMES];
-        let weights = &mut weights[..self.shapes.len()];
-        self.weights.weights(&layout, weights);
-        self.blend_height(&layout, weights, |b| self.shapes[b].fbm.sample(x, z))
+        self.point(x, z, &layout, &mut weights[..self.shapes.len()])
     }
 
     /// Fills `region` on the rayon thread pool. Every value equals [`Self::sample`] at
@@ -345,20 +405,19 @@ impl World {
                     .iter()
                     .position(|&x| x <= 0.0)
                     .map_or(w, |e| start + e);
-                self.shapes[b]
-                    .fbm
-                    .sample_row(&xs[start..end], z, &mut nb[start..end], scratch);
+                self.shapes[b].shaped_row(&xs[start..end], z, &mut nb[start..end], scratch);
                 start = end;
             }
         }
-        let mut point = [0.0f32; MAX_BIOMES];
-        for (i, h) in row.heights.iter_mut().enumerate() {
-            for (p, plane) in point.iter_mut().zip(&row.weights) {
-                *p = plane[i];
-            }
-            let values = LayoutValues(std::array::from_fn(|m| row.layout[m][i]));
-            *h = self.blend_height(&values, &point[..n_biomes], |b| noise[b * w + i]);
-        }
+        let weights: Vec<&[f32]> = row.weights.iter().map(|p| &**p).collect();
+        let mut acc = vec![0.0f64; w];
+        self.blend_row(
+            row.layout[LayoutMap::Elevation.index()],
+            &weights,
+            &noise,
+            &mut acc,
+            row.heights,
+        );
     }
 }
 

@@ -143,7 +143,7 @@ fn default_world_golden_hash() {
         height: 128,
     };
     let got = grid_hash(&default_world(), &region);
-    let expected = 0xaef0_0a5b_c67e_b6ab_u64;
+    let expected = 0x75ee_9653_0ee9_a8eb_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
 }
 
