@@ -77,14 +77,22 @@ struct Lattice {
 }
 
 impl Lattice {
-    fn fill(&mut self, noise: &ImprovedNoise, first_cell: f64, columns: usize, y: f64) {
+    fn fill(&mut self, noise: &ImprovedNoise, first_cell: f64, columns: usize, y: f64, vbmi: bool) {
         let (yi, fy) = split_coordinate(y);
-        let len = columns + PAD;
+        // Whole blocks of 64 for the byte-permute path, then room for a SIMD window past the end.
+        let len = columns.next_multiple_of(64) + PAD;
         for v in [&mut self.gx0, &mut self.gy0, &mut self.gx1, &mut self.gy1] {
             v.clear();
             v.resize(len, 0.0);
         }
         let first = first_cell.rem_euclid(256.0) as usize;
+        #[cfg(target_arch = "x86_64")]
+        if vbmi {
+            // SAFETY: `vbmi` is only set when the CPU reports AVX-512 F, BW and VBMI.
+            unsafe { self.fill_vbmi(noise, first, columns, yi, fy) };
+            return;
+        }
+        let _ = vbmi;
         for k in 0..columns {
             let (h0, h1) = noise.column_hashes(first + k, yi);
             let (h0, h1) = (usize::from(h0 & 15), usize::from(h1 & 15));
@@ -94,6 +102,86 @@ impl Lattice {
             self.gy1[k] = GRAD_Y[h1] * (fy - 1.0);
         }
     }
+
+    /// The same table lookups for 64 columns at a time: the 256-byte permutation sits in four
+    /// registers and each lookup is two byte permutes and a blend on the index's top bit; byte
+    /// arithmetic wraps modulo 256 exactly as the reference's doubled table does.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw,avx512vbmi")]
+    unsafe fn fill_vbmi(
+        &mut self,
+        noise: &ImprovedNoise,
+        first: usize,
+        columns: usize,
+        yi: usize,
+        fy: f32,
+    ) {
+        use std::arch::x86_64::*;
+        let perm = noise.permutation();
+        // SAFETY: `perm` has 256 bytes: four loads of 64.
+        let t =
+            unsafe { [0, 64, 128, 192].map(|o| _mm512_loadu_si512(perm.as_ptr().add(o).cast())) };
+        let lookup = |idx: __m512i| {
+            let lo = _mm512_permutex2var_epi8(t[0], idx, t[1]);
+            let hi = _mm512_permutex2var_epi8(t[2], idx, t[3]);
+            _mm512_mask_blend_epi8(_mm512_movepi8_mask(idx), lo, hi)
+        };
+        let iota: [u8; 64] = std::array::from_fn(|i| i as u8);
+        // SAFETY: 64 bytes.
+        let iota = unsafe { _mm512_loadu_si512(iota.as_ptr().cast()) };
+        let y = _mm512_set1_epi8(yi as u8 as i8);
+        let one = _mm512_set1_epi8(1);
+        // SAFETY: 16 f32 each.
+        let (grad_x, grad_y) = unsafe {
+            (
+                _mm512_loadu_ps(GRAD_X.as_ptr()),
+                _mm512_loadu_ps(GRAD_Y.as_ptr()),
+            )
+        };
+        let fy0 = _mm512_set1_ps(fy);
+        let fy1 = _mm512_set1_ps(fy - 1.0);
+        let mut k = 0;
+        while k < columns {
+            let xi = _mm512_add_epi8(_mm512_set1_epi8((first + k) as u8 as i8), iota);
+            let a = _mm512_add_epi8(lookup(xi), y);
+            let h0 = lookup(lookup(a));
+            let h1 = lookup(lookup(_mm512_add_epi8(a, one)));
+            let mut h0b = [0u8; 64];
+            let mut h1b = [0u8; 64];
+            // SAFETY: 64-byte buffers.
+            unsafe {
+                _mm512_storeu_si512(h0b.as_mut_ptr().cast(), h0);
+                _mm512_storeu_si512(h1b.as_mut_ptr().cast(), h1);
+            }
+            for q in 0..4 {
+                // SAFETY: 16 bytes from a 64-byte buffer; k + 16 * q + 16 <= len (len is a
+                // multiple of 64 above columns).
+                unsafe {
+                    let i0 = _mm512_cvtepu8_epi32(_mm_loadu_si128(h0b.as_ptr().add(16 * q).cast()));
+                    let i1 = _mm512_cvtepu8_epi32(_mm_loadu_si128(h1b.as_ptr().add(16 * q).cast()));
+                    // permutexvar reads the low 4 bits of each index: `hash & 15`.
+                    let at = k + 16 * q;
+                    _mm512_storeu_ps(
+                        self.gx0.as_mut_ptr().add(at),
+                        _mm512_permutexvar_ps(i0, grad_x),
+                    );
+                    _mm512_storeu_ps(
+                        self.gy0.as_mut_ptr().add(at),
+                        _mm512_mul_ps(_mm512_permutexvar_ps(i0, grad_y), fy0),
+                    );
+                    _mm512_storeu_ps(
+                        self.gx1.as_mut_ptr().add(at),
+                        _mm512_permutexvar_ps(i1, grad_x),
+                    );
+                    _mm512_storeu_ps(
+                        self.gy1.as_mut_ptr().add(at),
+                        _mm512_mul_ps(_mm512_permutexvar_ps(i1, grad_y), fy1),
+                    );
+                }
+            }
+            k += 64;
+        }
+    }
 }
 
 /// Reusable buffers for row evaluation; one per thread.
@@ -101,6 +189,8 @@ impl Lattice {
 pub struct RowScratch {
     lattice: Lattice,
     kernel: Kernel,
+    /// Whether the AVX-512 kernel may hash lattice columns with byte permutes (VBMI).
+    vbmi: bool,
 }
 
 impl Default for RowScratch {
@@ -119,9 +209,16 @@ impl RowScratch {
         } else {
             Kernel::detect()
         };
+        #[cfg(target_arch = "x86_64")]
+        let vbmi = kernel == Kernel::Avx512
+            && std::arch::is_x86_feature_detected!("avx512bw")
+            && std::arch::is_x86_feature_detected!("avx512vbmi");
+        #[cfg(not(target_arch = "x86_64"))]
+        let vbmi = false;
         Self {
             lattice: Lattice::default(),
             kernel,
+            vbmi,
         }
     }
 
@@ -177,7 +274,9 @@ pub(crate) fn accumulate_octave(
         return;
     }
     let columns = span as usize + 2;
-    scratch.lattice.fill(noise, first_cell, columns, y);
+    scratch
+        .lattice
+        .fill(noise, first_cell, columns, y, scratch.vbmi);
     let v = fade32(split_coordinate(y).1);
     let row = Row {
         lattice: &scratch.lattice,
