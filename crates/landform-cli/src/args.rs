@@ -76,6 +76,9 @@ pub struct GenerateArgs {
     /// Output folder; written beside itself and moved into place when complete.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Erode the world (the config's `[erosion]` settings) and write its masks and flow map.
+    #[arg(long)]
+    pub erosion: bool,
 }
 
 /// `landform bench`

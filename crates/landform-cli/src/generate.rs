@@ -6,10 +6,10 @@ use std::time::Instant;
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use landform::World;
-use landform_io::{OutputDir, StageTime, WorldMetadata};
+use landform_io::{ErosionInfo, OutputDir, StageTime, WorldMetadata};
 
 use crate::args::GenerateArgs;
-use crate::world_files::{config_digest, write_world_files};
+use crate::world_files::{config_digest, write_erosion_files, write_world_files};
 use crate::Failure;
 
 /// A progress bar over `total` steps on stderr when it is a terminal; hidden otherwise.
@@ -40,17 +40,58 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
 
     let started = Instant::now();
     let bar = progress_bar(region.height as u64, "rows");
-    let grid = world
+    let mut grid = world
         .generate_with_progress(&region, &|n| bar.inc(n as u64))
         .map_err(|e| Failure::input(anyhow!("{e}")))?;
     bar.finish_and_clear();
     let generated = started.elapsed().as_secs_f64();
 
+    let mut timings = vec![StageTime {
+        stage: "generate (layout, weights, blend)".into(),
+        seconds: generated,
+    }];
+    let mut eroded = None;
+    if args.erosion {
+        let started = Instant::now();
+        let droplets = config.erosion.droplet_count(region.len());
+        let bar = progress_bar(droplets, "droplets");
+        let maps = world
+            .erode(&mut grid, &|n| bar.inc(n))
+            .map_err(|e| Failure::input(anyhow!("{e}")))?;
+        bar.finish_and_clear();
+        let seconds = started.elapsed().as_secs_f64();
+        timings.push(StageTime {
+            stage: "erosion (hydraulic and thermal)".into(),
+            seconds,
+        });
+        eroded = Some((maps, seconds));
+    }
+
     let started = Instant::now();
     let written = write_world_files(&out, &config, &grid).map_err(Failure::other)?;
     let encoded = started.elapsed().as_secs_f64();
+    timings.push(StageTime {
+        stage: "encode files".into(),
+        seconds: encoded,
+    });
 
     let mut files = written.files;
+    let erosion = match &eroded {
+        Some((maps, seconds)) => {
+            let (erosion_max, deposition_max) =
+                write_erosion_files(&out, &grid, maps, &mut files).map_err(Failure::other)?;
+            Some(ErosionInfo {
+                droplets: maps.stats.droplets,
+                droplets_per_second: maps.stats.droplets as f64 / seconds.max(1e-9),
+                eroded_m3: maps.stats.eroded,
+                deposited_m3: maps.stats.deposited,
+                lost_m3: maps.stats.lost,
+                erosion_mask_max_m: erosion_max,
+                deposition_mask_max_m: deposition_max,
+            })
+        }
+        None => None,
+    };
     files.push(("world.json".into(), "this file".into()));
     let meta = WorldMetadata {
         generator: format!("landform {}", env!("CARGO_PKG_VERSION")),
@@ -63,17 +104,10 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         height_step: written.range.step(),
         biomes: written.biomes,
         files,
-        timings: vec![
-            StageTime {
-                stage: "generate (layout, weights, blend)".into(),
-                seconds: generated,
-            },
-            StageTime {
-                stage: "encode files".into(),
-                seconds: encoded,
-            },
-        ],
+        timings,
+        erosion,
     };
+    let total_seconds: f64 = meta.timings.iter().map(|t| t.seconds).sum();
     meta.write(&out.file("world.json"))
         .map_err(Failure::other)?;
     let target = out.commit().map_err(Failure::other)?;
@@ -86,7 +120,14 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         written.range.min,
         written.range.max,
         target.display(),
-        generated + encoded
+        total_seconds
     );
+    if let Some((maps, seconds)) = &eroded {
+        eprintln!(
+            "eroded with {} droplets in {seconds:.2} s ({:.0} droplets/s)",
+            maps.stats.droplets,
+            maps.stats.droplets as f64 / seconds.max(1e-9)
+        );
+    }
     Ok(())
 }

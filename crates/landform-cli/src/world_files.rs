@@ -31,6 +31,49 @@ pub fn config_digest(config: &WorldConfig) -> String {
         .collect()
 }
 
+/// Writes `erosion.png`, `deposition.png` (16-bit, 0 m to the returned maxima) and `flow.png`
+/// (16-bit droplet visits per cell, clamped at 65535); returns the masks' maxima in metres.
+///
+/// # Errors
+/// If a file cannot be written.
+pub fn write_erosion_files(
+    out: &OutputDir,
+    grid: &WorldGrid,
+    maps: &landform::ErosionMaps,
+    files: &mut Vec<(String, String)>,
+) -> Result<(f32, f32), IoError> {
+    let (w, h) = (grid.region.width, grid.region.height);
+    let mut maxima = [0.0f32; 2];
+    for (k, (name, plane, what)) in [
+        (
+            "erosion.png",
+            &maps.eroded,
+            "metres removed per cell, 16-bit; see erosion.erosion_mask_max_m",
+        ),
+        (
+            "deposition.png",
+            &maps.deposited,
+            "metres added per cell, 16-bit; see erosion.deposition_mask_max_m",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let max = plane.iter().fold(0.0f32, |a, &v| a.max(v));
+        let q = quantize_heights(plane, HeightRange { min: 0.0, max });
+        write_png16(&out.file(name), w, h, &q)?;
+        files.push((name.into(), what.into()));
+        maxima[k] = max;
+    }
+    let flow: Vec<u16> = maps.flow.iter().map(|&f| f.min(65535) as u16).collect();
+    write_png16(&out.file("flow.png"), w, h, &flow)?;
+    files.push((
+        "flow.png".into(),
+        "droplet visits per cell, 16-bit, clamped at 65535".into(),
+    ));
+    Ok((maxima[0], maxima[1]))
+}
+
 /// What [`write_world_files`] wrote.
 #[derive(Debug)]
 pub struct Written {

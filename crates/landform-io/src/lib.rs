@@ -16,7 +16,7 @@ mod splat;
 pub use error::IoError;
 pub use heightmap::{quantize_heights, write_png16, write_r16, HeightRange};
 pub use images::{write_gray8, write_rgb8, write_rgba8};
-pub use metadata::{BiomeInfo, StageTime, WorldMetadata};
+pub use metadata::{BiomeInfo, ErosionInfo, StageTime, WorldMetadata};
 pub use output::OutputDir;
 pub use preview::{biome_map, layout_ramp, relief, LAYOUT_RAMP_COLOURS};
 pub use splat::splat_weights;

@@ -26,6 +26,25 @@ pub struct StageTime {
     pub seconds: f64,
 }
 
+/// What erosion did, for `world.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ErosionInfo {
+    /// Droplets simulated.
+    pub droplets: u64,
+    /// Droplets per second of the hydraulic stage (all cores).
+    pub droplets_per_second: f64,
+    /// Cubic metres removed, added, and carried off the edge.
+    pub eroded_m3: f64,
+    /// Cubic metres added.
+    pub deposited_m3: f64,
+    /// Cubic metres carried off the map edge.
+    pub lost_m3: f64,
+    /// Metres that 65535 stands for in `erosion.png` (0 stands for 0).
+    pub erosion_mask_max_m: f32,
+    /// Metres that 65535 stands for in `deposition.png`.
+    pub deposition_mask_max_m: f32,
+}
+
 /// The contents of `world.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct WorldMetadata {
@@ -51,6 +70,9 @@ pub struct WorldMetadata {
     pub files: Vec<(String, String)>,
     /// Time per stage.
     pub timings: Vec<StageTime>,
+    /// Present when the world was eroded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub erosion: Option<ErosionInfo>,
 }
 
 impl WorldMetadata {

@@ -76,6 +76,10 @@ pub struct BiomeConfig {
     /// Optional remap curve for the noise, `[input, output]` keys. By default the identity.
     #[serde(default)]
     pub curve: Option<Vec<[f64; 2]>>,
+    /// Rock hardness for erosion, above 0: droplets erode `1 / hardness` times as much here
+    /// (volcanic rock is harder than desert sand). By default 1.
+    #[serde(default = "one")]
+    pub hardness: f64,
     /// How the rules combine. By default `multiply`.
     #[serde(default)]
     pub combine: Combine,

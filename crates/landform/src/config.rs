@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::biome::{BiomeConfig, BlendConfig, MAX_BIOMES};
 use crate::curve::Curve;
+use crate::erosion::{ErosionConfig, ErosionError};
 use crate::layout::{LayoutConfig, LayoutMap};
 use crate::noise::NoiseSettings;
 
@@ -30,6 +31,8 @@ pub struct WorldConfig {
     pub blend: BlendConfig,
     /// The layout maps.
     pub layout: LayoutConfig,
+    /// Hydraulic and thermal erosion (applied by `landform generate --erosion`).
+    pub erosion: ErosionConfig,
     /// The biomes (`[[biome]]`), at least one and at most [`MAX_BIOMES`].
     #[serde(rename = "biome")]
     pub biomes: Vec<BiomeConfig>,
@@ -44,6 +47,7 @@ impl Default for WorldConfig {
             elevation_height: 150.0,
             blend: BlendConfig::default(),
             layout: LayoutConfig::default(),
+            erosion: ErosionConfig::default(),
             biomes: Vec::new(),
         }
     }
@@ -143,6 +147,12 @@ impl WorldConfig {
         finite("elevation_base", self.elevation_base)?;
         finite("elevation_height", self.elevation_height)?;
         positive("blend.factor", self.blend.factor)?;
+        self.erosion.validate().map_err(|e| match e {
+            ErosionError::Invalid { field, message } => {
+                invalid(format!("erosion.{field}"), message)
+            }
+            other => invalid("erosion", other.to_string()),
+        })?;
         let n = self.biomes.len();
         if n == 0 {
             return Err(invalid("biome", "at least one [[biome]] is required"));
@@ -186,6 +196,7 @@ impl WorldConfig {
             noise(&format!("{field}.noise"), &b.noise)?;
             finite(&format!("{field}.height_multiplier"), b.height_multiplier)?;
             finite(&format!("{field}.baseline"), b.baseline)?;
+            positive(&format!("{field}.hardness"), b.hardness)?;
             if let Some(keys) = &b.curve {
                 curve(&format!("{field}.curve"), keys, None)?;
             }

@@ -12,6 +12,8 @@
 pub mod biome;
 pub mod config;
 pub mod curve;
+pub mod erosion;
+pub mod field;
 pub mod layout;
 pub mod noise;
 pub mod seed;
@@ -19,6 +21,8 @@ pub mod world;
 
 pub use biome::{BiomeConfig, BlendConfig, Combine, Rule};
 pub use config::{ConfigError, WorldConfig};
+pub use erosion::{ErosionConfig, ErosionMaps};
+pub use field::HeightField;
 pub use layout::{LayoutMap, LayoutValues};
 pub use noise::NoiseSettings;
 pub use world::{Region, Sample, World, WorldGrid};

@@ -328,6 +328,47 @@ impl World {
         self.point(x, z, &layout, &mut weights[..self.shapes.len()])
     }
 
+    /// Erodes a generated grid in place with the config's `[erosion]` settings: rainfall follows
+    /// the humidity map and each cell wears by its biomes' hardness (weight-blended). Returns the
+    /// erosion and deposition masks and the flow map. `progress` gets droplets finished.
+    ///
+    /// # Errors
+    /// If the erosion settings are out of range (a validated config's never are).
+    pub fn erode(
+        &self,
+        grid: &mut WorldGrid,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<crate::ErosionMaps, crate::erosion::ErosionError> {
+        let n = grid.heights.len();
+        let mut erodibility = vec![0.0f32; n];
+        for (plane, biome) in grid.weights.iter().zip(self.biomes()) {
+            let factor = (1.0 / biome.hardness) as f32;
+            for (e, &w) in erodibility.iter_mut().zip(plane) {
+                *e += w * factor;
+            }
+        }
+        let region = grid.region;
+        let mut field = crate::HeightField::new(
+            region.width,
+            region.height,
+            region.cell,
+            std::mem::take(&mut grid.heights),
+        );
+        let climate = crate::erosion::Climate {
+            humidity: Some(&grid.layout[LayoutMap::Humidity.index()]),
+            erodibility: Some(&erodibility),
+        };
+        let result = crate::erosion::erode(
+            &mut field,
+            &self.config.erosion,
+            derive_seed(self.config.seed, "erosion"),
+            &climate,
+            progress,
+        );
+        grid.heights = field.into_data();
+        result
+    }
+
     /// Fills `region` on the rayon thread pool. Every value equals [`Self::sample`] at
     /// `(region.x_at(c), region.z_at(r))` bit for bit, whatever the region or thread count.
     ///

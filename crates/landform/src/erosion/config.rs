@@ -1,0 +1,179 @@
+//! The `[erosion]` table: every parameter with its default, unit and valid range.
+
+use serde::{Deserialize, Serialize};
+
+/// Droplet hydraulic and thermal erosion settings (`[erosion]`).
+///
+/// Horizontal distances are in cells (a droplet moves one cell a step). Heights enter the
+/// droplet physics in units of `height_unit` metres: the published parameters were tuned on
+/// maps whose whole relief is about one unit, so a unit of a few hundred metres keeps their
+/// balance of speed, capacity and erosion on terrain in metres.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ErosionConfig {
+    /// Droplets per cell of the field, at least 0. Used when `droplets` is not set, so a world
+    /// gets the same rain per area at any resolution. By default 1.
+    pub droplets_per_cell: f64,
+    /// Total droplets, overriding `droplets_per_cell`. By default not set.
+    pub droplets: Option<u64>,
+    /// Metres of one height unit of the droplet physics, above 0. By default 200 m.
+    pub height_unit: f64,
+    /// How much a droplet keeps its direction (0 follows the slope only, below 1). By default 0.1.
+    pub inertia: f64,
+    /// Sediment a droplet can carry per unit of slope, speed and water, above 0. By default 4.
+    pub capacity: f64,
+    /// Least slope used in the capacity (Beyer's minimum slope), at least 0, so flat ground
+    /// still carries a little. By default 0.01.
+    pub min_slope: f64,
+    /// Fraction of free capacity eroded a step, in (0, 1]. By default 0.1.
+    pub erode_speed: f64,
+    /// Fraction of excess sediment deposited a step, in (0, 1]. By default 0.1.
+    pub deposit_speed: f64,
+    /// Fraction of water evaporating a step, in [0, 1). By default 0.01.
+    pub evaporation: f64,
+    /// Gravity in the speed update, above 0 (cells per step squared per unit of slope). By
+    /// default 4.
+    pub gravity: f64,
+    /// Steps before a droplet dies, 1 to 1024. By default 30.
+    pub max_lifetime: u32,
+    /// Water of a new droplet, above 0. By default 1.
+    pub initial_water: f64,
+    /// Speed of a new droplet in cells per step, at least 0. By default 1.
+    pub initial_speed: f64,
+    /// Radius of the erosion brush in cells, 1 to 8. By default 3.
+    pub radius: u32,
+    /// How strongly the humidity map scales rainfall, in [0, 1]: 0 rains evenly, 1 makes a
+    /// droplet's water proportional to humidity (mean 1). By default 0.5.
+    pub humidity_rainfall: f64,
+    /// Thermal erosion iterations, 0 to 10000. By default 20.
+    pub thermal_iterations: u32,
+    /// Talus angle in degrees, in (0, 90): slopes steeper than this shed material. By default 40.
+    pub talus_angle: f64,
+    /// Fraction of the excess over the talus angle moved per iteration, in (0, 0.5]. By default 0.25.
+    pub thermal_rate: f64,
+}
+
+impl Default for ErosionConfig {
+    fn default() -> Self {
+        Self {
+            droplets_per_cell: 1.0,
+            droplets: None,
+            height_unit: 200.0,
+            inertia: 0.1,
+            capacity: 4.0,
+            min_slope: 0.01,
+            erode_speed: 0.1,
+            deposit_speed: 0.1,
+            evaporation: 0.01,
+            gravity: 4.0,
+            max_lifetime: 30,
+            initial_water: 1.0,
+            initial_speed: 1.0,
+            radius: 3,
+            humidity_rainfall: 0.5,
+            thermal_iterations: 20,
+            talus_angle: 40.0,
+            thermal_rate: 0.25,
+        }
+    }
+}
+
+/// One field out of range: its name under `erosion.` and what is wrong.
+pub(crate) type FieldError = (&'static str, String);
+
+fn range(
+    name: &'static str,
+    v: f64,
+    lo: f64,
+    lo_inclusive: bool,
+    hi: f64,
+    hi_inclusive: bool,
+) -> Result<(), FieldError> {
+    let ok = v.is_finite()
+        && (if lo_inclusive { v >= lo } else { v > lo })
+        && (if hi_inclusive { v <= hi } else { v < hi });
+    if ok {
+        Ok(())
+    } else {
+        let (l, h) = (
+            if lo_inclusive { "[" } else { "(" },
+            if hi_inclusive { "]" } else { ")" },
+        );
+        let hi = if hi.is_infinite() {
+            "inf".to_string()
+        } else {
+            hi.to_string()
+        };
+        Err((name, format!("must lie in {l}{lo}, {hi}{h}, got {v}")))
+    }
+}
+
+impl ErosionConfig {
+    /// Checks every parameter's range.
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub(crate) fn check(&self) -> Result<(), FieldError> {
+        let inf = f64::INFINITY;
+        range(
+            "droplets_per_cell",
+            self.droplets_per_cell,
+            0.0,
+            true,
+            1e4,
+            true,
+        )?;
+        range("height_unit", self.height_unit, 0.0, false, 1e6, true)?;
+        range("inertia", self.inertia, 0.0, true, 1.0, false)?;
+        range("capacity", self.capacity, 0.0, false, inf, false)?;
+        range("min_slope", self.min_slope, 0.0, true, inf, false)?;
+        range("erode_speed", self.erode_speed, 0.0, false, 1.0, true)?;
+        range("deposit_speed", self.deposit_speed, 0.0, false, 1.0, true)?;
+        range("evaporation", self.evaporation, 0.0, true, 1.0, false)?;
+        range("gravity", self.gravity, 0.0, false, inf, false)?;
+        range(
+            "max_lifetime",
+            f64::from(self.max_lifetime),
+            1.0,
+            true,
+            1024.0,
+            true,
+        )?;
+        range("initial_water", self.initial_water, 0.0, false, inf, false)?;
+        range("initial_speed", self.initial_speed, 0.0, true, inf, false)?;
+        range("radius", f64::from(self.radius), 1.0, true, 8.0, true)?;
+        range(
+            "humidity_rainfall",
+            self.humidity_rainfall,
+            0.0,
+            true,
+            1.0,
+            true,
+        )?;
+        range(
+            "thermal_iterations",
+            f64::from(self.thermal_iterations),
+            0.0,
+            true,
+            1e4,
+            true,
+        )?;
+        range("talus_angle", self.talus_angle, 0.0, false, 90.0, false)?;
+        range("thermal_rate", self.thermal_rate, 0.0, false, 0.5, true)?;
+        Ok(())
+    }
+
+    /// Droplets for a field of `cells` cells.
+    #[must_use]
+    pub fn droplet_count(&self, cells: usize) -> u64 {
+        self.droplets
+            .unwrap_or_else(|| (self.droplets_per_cell * cells as f64).round() as u64)
+    }
+
+    /// Cells a droplet can reach from where it starts: one a step, the brush radius, and the
+    /// bilinear corners.
+    #[must_use]
+    pub fn reach(&self) -> usize {
+        self.max_lifetime as usize + self.radius as usize + 2
+    }
+}

@@ -1,0 +1,327 @@
+//! One droplet at a time on a patch of the height field (Beyer 2015, with the two published
+//! traps fixed: downhill speeds a droplet up, and the square root's argument is clamped).
+
+use super::config::ErosionConfig;
+use crate::seed::SplitMix64;
+
+/// The erosion brush: cells within `radius` of a node, weighted by `radius - distance` and
+/// normalised to sum to 1. Stored as one contiguous span per row so that eroding is a few short
+/// slice loops the compiler vectorises. Shared by every node away from the patch edge; nodes
+/// near the edge clip it and renormalise.
+#[derive(Debug, Clone)]
+pub(crate) struct Brush {
+    radius: i32,
+    /// Per row `dz`: the first `dx` and the weights from there on.
+    rows: Vec<(i32, i32, Vec<f32>)>,
+    /// The f32 sum of all weights (1 to rounding): what an interior node gives per unit eroded.
+    total: f32,
+}
+
+impl Brush {
+    pub(crate) fn new(radius: u32) -> Self {
+        let r = radius as i32;
+        let mut rows: Vec<(i32, i32, Vec<f64>)> = Vec::new();
+        let mut sum = 0.0f64;
+        for dz in -r..=r {
+            let mut first = None;
+            let mut weights = Vec::new();
+            for dx in -r..=r {
+                let d = f64::from(dx * dx + dz * dz).sqrt();
+                if d < f64::from(r) {
+                    first.get_or_insert(dx);
+                    weights.push(f64::from(r) - d);
+                    sum += f64::from(r) - d;
+                }
+            }
+            if let Some(dx0) = first {
+                rows.push((dz, dx0, weights));
+            }
+        }
+        let rows = rows
+            .into_iter()
+            .map(|(dz, dx0, w)| (dz, dx0, w.iter().map(|v| (v / sum) as f32).collect()))
+            .collect::<Vec<(i32, i32, Vec<f32>)>>();
+        let total = rows.iter().flat_map(|r| r.2.iter()).sum();
+        Self {
+            radius: r,
+            rows,
+            total,
+        }
+    }
+}
+
+/// Droplet parameters in f32, converted once from the config.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Params {
+    inertia: f32,
+    capacity: f32,
+    min_slope: f32,
+    erode_speed: f32,
+    deposit_speed: f32,
+    evaporation: f32,
+    gravity: f32,
+    max_lifetime: u32,
+    initial_speed: f32,
+    /// Metres of one height unit of the droplet physics, and its inverse.
+    unit: f32,
+    inv_unit: f32,
+}
+
+impl Params {
+    pub(crate) fn new(c: &ErosionConfig) -> Self {
+        Self {
+            inertia: c.inertia as f32,
+            capacity: c.capacity as f32,
+            min_slope: c.min_slope as f32,
+            erode_speed: c.erode_speed as f32,
+            deposit_speed: c.deposit_speed as f32,
+            evaporation: c.evaporation as f32,
+            gravity: c.gravity as f32,
+            max_lifetime: c.max_lifetime,
+            initial_speed: c.initial_speed as f32,
+            unit: c.height_unit as f32,
+            inv_unit: (1.0 / c.height_unit) as f32,
+        }
+    }
+}
+
+/// A window of the field that droplets of one tile may touch, with its own masks.
+#[derive(Debug)]
+pub(crate) struct Patch {
+    /// Column and row of the window's first cell in the whole field.
+    pub origin: (usize, usize),
+    pub width: usize,
+    pub height: usize,
+    pub heights: Vec<f32>,
+    pub hardness: Vec<f32>,
+    pub flow: Vec<u32>,
+    /// Metres of sediment carried off the field's edge.
+    pub lost: f64,
+}
+
+impl Patch {
+    #[inline]
+    fn index(&self, c: usize, r: usize) -> usize {
+        r * self.width + c
+    }
+
+    /// Bilinear height and gradient (metres per cell) at node `(c, r)` plus offset `(u, v)`.
+    #[inline(always)]
+    fn height_gradient(&self, c: usize, r: usize, u: f32, v: f32) -> (f32, f32, f32) {
+        let i = self.index(c, r);
+        let (nw, ne) = (self.heights[i], self.heights[i + 1]);
+        let (sw, se) = (
+            self.heights[i + self.width],
+            self.heights[i + self.width + 1],
+        );
+        let gx = (ne - nw) * (1.0 - v) + (se - sw) * v;
+        let gz = (sw - nw) * (1.0 - u) + (se - ne) * u;
+        let h = nw * (1.0 - u) * (1.0 - v) + ne * u * (1.0 - v) + sw * (1.0 - u) * v + se * u * v;
+        (h, gx, gz)
+    }
+
+    /// Adds `amount` metres at the four corners of node `(c, r)`, weighted bilinearly.
+    #[inline(always)]
+    fn deposit(&mut self, c: usize, r: usize, u: f32, v: f32, amount: f32) {
+        let i = self.index(c, r);
+        let w = self.width;
+        for (k, weight) in [
+            (i, (1.0 - u) * (1.0 - v)),
+            (i + 1, u * (1.0 - v)),
+            (i + w, (1.0 - u) * v),
+            (i + w + 1, u * v),
+        ] {
+            self.heights[k] += amount * weight;
+        }
+    }
+
+    /// Removes up to `amount` metres through the brush around node `(c, r)`; returns what was
+    /// removed (the droplet's new sediment).
+    #[inline(always)]
+    fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32) -> f32 {
+        let (ci, ri) = (c as i32, r as i32);
+        let inside = ci >= brush.radius
+            && ri >= brush.radius
+            && ci + brush.radius < self.width as i32
+            && ri + brush.radius < self.height as i32;
+        if inside {
+            for (dz, dx0, weights) in &brush.rows {
+                let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
+                let heights = &mut self.heights[start..start + weights.len()];
+                // No running sum in the loop, so it vectorises; the total is known.
+                for (h, &w) in heights.iter_mut().zip(weights) {
+                    *h -= amount * w;
+                }
+            }
+            amount * brush.total
+        } else {
+            let on = |x: i32, z: i32| {
+                x >= 0 && z >= 0 && x < self.width as i32 && z < self.height as i32
+            };
+            let mut kept = 0.0f32;
+            for (dz, dx0, weights) in &brush.rows {
+                for (k, &w) in weights.iter().enumerate() {
+                    if on(ci + dx0 + k as i32, ri + dz) {
+                        kept += w;
+                    }
+                }
+            }
+            let mut taken = 0.0;
+            for (dz, dx0, weights) in &brush.rows {
+                for (k, &w) in weights.iter().enumerate() {
+                    let (x, z) = (ci + dx0 + k as i32, ri + dz);
+                    if on(x, z) {
+                        let take = amount * (w / kept);
+                        self.heights[z as usize * self.width + x as usize] -= take;
+                        taken += take;
+                    }
+                }
+            }
+            taken
+        }
+    }
+}
+
+/// Where the whole field ends, in the patch's coordinates: droplets past it leave the map.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Bounds {
+    pub max_x: f32,
+    pub max_z: f32,
+}
+
+/// One droplet in flight.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Droplet {
+    x: f32,
+    z: f32,
+    dx: f32,
+    dz: f32,
+    speed: f32,
+    water: f32,
+    sediment: f32,
+    steps: u32,
+}
+
+impl Droplet {
+    /// A droplet at `(x, z)` (patch coordinates, inside the field) with `water`.
+    pub(crate) fn new(p: &Params, (x, z): (f32, f32), water: f32) -> Self {
+        Self {
+            x,
+            z,
+            dx: 0.0,
+            dz: 0.0,
+            speed: p.initial_speed,
+            water,
+            sediment: 0.0,
+            steps: 0,
+        }
+    }
+
+    /// Advances one step; returns false once the droplet is gone (off the field, or out of
+    /// life, when what it carries settles where it stopped).
+    #[inline(always)]
+    pub(crate) fn step(
+        &mut self,
+        patch: &mut Patch,
+        p: &Params,
+        brush: &Brush,
+        bounds: Bounds,
+        rng: &mut SplitMix64,
+    ) -> bool {
+        if self.steps == p.max_lifetime {
+            let (c, r) = (self.x as usize, self.z as usize);
+            patch.deposit(c, r, self.x - c as f32, self.z - r as f32, self.sediment);
+            return false;
+        }
+        self.steps += 1;
+        let (c, r) = (self.x as usize, self.z as usize);
+        let (u, v) = (self.x - c as f32, self.z - r as f32);
+        let (h, gx, gz) = patch.height_gradient(c, r, u, v);
+        let mut dx = self.dx * p.inertia - gx * (1.0 - p.inertia);
+        let mut dz = self.dz * p.inertia - gz * (1.0 - p.inertia);
+        let len = (dx * dx + dz * dz).sqrt();
+        if len > 1e-20 {
+            dx /= len;
+            dz /= len;
+        } else {
+            // Flat ground and no momentum: Beyer picks a random direction.
+            let angle = rng.next_f64() * std::f64::consts::TAU;
+            dx = angle.cos() as f32;
+            dz = angle.sin() as f32;
+        }
+        (self.dx, self.dz) = (dx, dz);
+        let i = patch.index(c, r);
+        patch.flow[i] += 1;
+        self.x += dx;
+        self.z += dz;
+        let (x, z) = (self.x, self.z);
+        if !(x >= 0.0 && z >= 0.0 && x < bounds.max_x && z < bounds.max_z) {
+            patch.lost += f64::from(self.sediment);
+            return false;
+        }
+        // x and z are not negative here, so truncation is the floor.
+        let (nc, nr) = (x as usize, z as usize);
+        let (new_h, _, _) = patch.height_gradient(nc, nr, x - nc as f32, z - nr as f32);
+        let dh = new_h - h;
+        // The drop of this step in height units: the published algorithm's slope term.
+        let slope = -dh * p.inv_unit;
+        let capacity = slope.max(p.min_slope) * self.speed * self.water * p.capacity * p.unit;
+        if self.sediment > capacity || dh > 0.0 {
+            let amount = if dh > 0.0 {
+                dh.min(self.sediment)
+            } else {
+                (self.sediment - capacity) * p.deposit_speed
+            };
+            self.sediment -= amount;
+            patch.deposit(c, r, u, v, amount);
+        } else {
+            let amount = ((capacity - self.sediment) * p.erode_speed * patch.hardness[i]).min(-dh);
+            self.sediment += patch.erode(brush, c, r, amount);
+        }
+        // Downhill (slope > 0) speeds the droplet up; the clamp keeps the root real uphill.
+        self.speed = (self.speed * self.speed + slope * p.gravity)
+            .max(0.0)
+            .sqrt();
+        self.water *= 1.0 - p.evaporation;
+        true
+    }
+}
+
+/// Droplets a tile keeps in flight at once. They step in turn, so the processor overlaps their
+/// independent dependency chains; the order is fixed, so the result does not depend on threads.
+pub(crate) const IN_FLIGHT: usize = 8;
+
+/// Runs `droplets` (start and water, in order) on `patch`, [`IN_FLIGHT`] at a time: each slot
+/// steps its droplet, and a slot whose droplet is gone takes the next one.
+pub(crate) fn run_droplets(
+    patch: &mut Patch,
+    p: &Params,
+    brush: &Brush,
+    bounds: Bounds,
+    droplets: &mut dyn Iterator<Item = ((f32, f32), f32)>,
+    rng: &mut SplitMix64,
+) {
+    let mut slots: [Option<Droplet>; IN_FLIGHT] = [None; IN_FLIGHT];
+    let mut next = || {
+        droplets
+            .next()
+            .map(|(start, water)| Droplet::new(p, start, water))
+    };
+    for slot in &mut slots {
+        *slot = next();
+    }
+    loop {
+        let mut any = false;
+        for slot in &mut slots {
+            if let Some(d) = slot {
+                any = true;
+                if !d.step(patch, p, brush, bounds, rng) {
+                    *slot = next();
+                }
+            }
+        }
+        if !any {
+            break;
+        }
+    }
+}

@@ -1,0 +1,311 @@
+//! Erosion: droplet hydraulic erosion (Beyer 2015) and thermal erosion, deterministic and
+//! parallel.
+//!
+//! This module owns changing a height field by simulated water and gravity; it does not know
+//! about biomes or layout maps except through the optional [`Climate`] planes.
+//!
+//! # Determinism
+//!
+//! Droplets are grouped by the tile of the field they start in. Tiles are `tile_size` cells
+//! square, with `tile_size` a power of two above twice a droplet's reach
+//! ([`ErosionConfig::reach`]), so that tiles of the same colour in a 2x2 colouring are farther
+//! apart than any two droplets can reach: they touch disjoint windows of the field and run in
+//! parallel. Each tile's droplets run in a fixed order on a copy of its window, which is written
+//! back when the colour is done. The droplets are split into `ROUNDS` rounds, each round running
+//! the four colours in turn. The result depends only on the config, the seed and the field, never
+//! on the thread count.
+
+mod config;
+mod droplet;
+mod thermal;
+
+pub use config::ErosionConfig;
+
+use rayon::prelude::*;
+
+use crate::field::HeightField;
+use crate::seed::{derive_seed, mix64, SplitMix64};
+use droplet::{run_droplets, Bounds, Brush, Params, Patch};
+
+/// Each tile's droplets are run in this many rounds of the four tile colours, so that no colour
+/// runs all its rain before the others.
+const ROUNDS: u64 = 4;
+
+/// Optional per-cell inputs that make erosion differ by region.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Climate<'a> {
+    /// Humidity in [0, 1] per cell, scaling rainfall by `humidity_rainfall`.
+    pub humidity: Option<&'a [f32]>,
+    /// How easily each cell wears, a multiplier on what a droplet erodes: 1 is normal, 0.5 rock
+    /// twice as hard. [`crate::World::erode`] makes it from the biomes' `hardness`.
+    pub erodibility: Option<&'a [f32]>,
+}
+
+/// Totals of one erosion run, in cubic metres.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ErosionStats {
+    /// Droplets simulated.
+    pub droplets: u64,
+    /// Volume by which cells that ended lower were lowered (hydraulic and thermal).
+    pub eroded: f64,
+    /// Volume by which cells that ended higher were raised.
+    pub deposited: f64,
+    /// Volume of sediment carried off the field's edge.
+    pub lost: f64,
+}
+
+/// What erosion did, cell by cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErosionMaps {
+    /// Metres each cell ended lower than it started (0 where it ended higher).
+    pub eroded: Vec<f32>,
+    /// Metres each cell ended higher than it started (0 where it ended lower).
+    pub deposited: Vec<f32>,
+    /// Droplet visits per cell (steps that started in it).
+    pub flow: Vec<u32>,
+    /// Totals.
+    pub stats: ErosionStats,
+}
+
+/// Why erosion could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ErosionError {
+    /// A parameter is out of range.
+    #[error("erosion.{field}: {message}")]
+    Invalid {
+        /// The parameter.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// A climate plane does not match the field.
+    #[error("climate plane `{0}` has the wrong length")]
+    ClimateSize(&'static str),
+}
+
+impl ErosionConfig {
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    /// [`ErosionError::Invalid`] naming the first parameter out of range.
+    pub fn validate(&self) -> Result<(), ErosionError> {
+        self.check()
+            .map_err(|(field, message)| ErosionError::Invalid { field, message })
+    }
+
+    /// Side of the erosion tiles in cells (see the module documentation).
+    #[must_use]
+    pub fn tile_size(&self) -> usize {
+        (2 * self.reach() + 1).next_power_of_two().max(64)
+    }
+}
+
+struct Tile {
+    /// Column and row of the tile's first cell.
+    origin: (usize, usize),
+    size: (usize, usize),
+    /// Index in the tile grid: the droplets' seed.
+    index: u64,
+    droplets: u64,
+}
+
+/// Erodes `field` with `config`'s droplets and thermal iterations. `seed` places the droplets
+/// (derive it from the world seed, e.g. `derive_seed(world_seed, "erosion")`). `progress` is
+/// called with droplets finished, from worker threads.
+///
+/// # Errors
+/// If a parameter is out of range or a climate plane does not match the field.
+pub fn erode(
+    field: &mut HeightField,
+    config: &ErosionConfig,
+    seed: u64,
+    climate: &Climate<'_>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<ErosionMaps, ErosionError> {
+    config.validate()?;
+    let (w, h) = (field.width(), field.height());
+    let n = w * h;
+    for (name, plane) in [
+        ("humidity", climate.humidity),
+        ("erodibility", climate.erodibility),
+    ] {
+        if plane.is_some_and(|p| p.len() != n) {
+            return Err(ErosionError::ClimateSize(name));
+        }
+    }
+    let mut maps = ErosionMaps {
+        eroded: vec![0.0; n],
+        deposited: vec![0.0; n],
+        flow: vec![0; n],
+        stats: ErosionStats::default(),
+    };
+    let before = field.data().to_vec();
+    if w >= 2 && h >= 2 {
+        hydraulic(field, config, seed, climate, &mut maps, progress);
+    }
+    if config.thermal_iterations > 0 {
+        let cell = field.cell();
+        thermal::thermal_erosion(
+            field.data_mut(),
+            w,
+            h,
+            cell,
+            config.talus_angle,
+            config.thermal_rate,
+            config.thermal_iterations,
+        );
+    }
+    // Net masks: what each cell lost or gained over the whole run.
+    for (((e, d), &b), &a) in maps
+        .eroded
+        .iter_mut()
+        .zip(maps.deposited.iter_mut())
+        .zip(&before)
+        .zip(field.data())
+    {
+        *e = (b - a).max(0.0);
+        *d = (a - b).max(0.0);
+    }
+    let area = field.cell() * field.cell();
+    maps.stats.eroded = maps.eroded.iter().map(|&v| f64::from(v)).sum::<f64>() * area;
+    maps.stats.deposited = maps.deposited.iter().map(|&v| f64::from(v)).sum::<f64>() * area;
+    maps.stats.lost *= area;
+    Ok(maps)
+}
+
+fn hydraulic(
+    field: &mut HeightField,
+    config: &ErosionConfig,
+    seed: u64,
+    climate: &Climate<'_>,
+    maps: &mut ErosionMaps,
+    progress: &(dyn Fn(u64) + Sync),
+) {
+    let (w, h) = (field.width(), field.height());
+    let total = config.droplet_count(w * h);
+    maps.stats.droplets = total;
+    let size = config.tile_size();
+    let reach = config.reach();
+    let (tiles_x, tiles_z) = (w.div_ceil(size), h.div_ceil(size));
+    // Droplets start in [0, w - 1) x [0, h - 1), spread over tiles by area; the remainder goes
+    // to the first tiles in order.
+    let area = ((w - 1) * (h - 1)) as u128;
+    let mut tiles: Vec<Tile> = Vec::with_capacity(tiles_x * tiles_z);
+    for tz in 0..tiles_z {
+        for tx in 0..tiles_x {
+            let origin = (tx * size, tz * size);
+            let sx = size.min(w - 1 - origin.0.min(w - 1));
+            let sz = size.min(h - 1 - origin.1.min(h - 1));
+            tiles.push(Tile {
+                origin,
+                size: (sx, sz),
+                index: (tz * tiles_x + tx) as u64,
+                droplets: (u128::from(total) * (sx * sz) as u128 / area) as u64,
+            });
+        }
+    }
+    let assigned: u64 = tiles.iter().map(|t| t.droplets).sum();
+    for t in tiles.iter_mut().take((total - assigned) as usize) {
+        t.droplets += 1;
+    }
+    let params = Params::new(config);
+    let brush = Brush::new(config.radius);
+    let droplet_seed = mix64(seed ^ derive_seed(0, "erosion/droplets"));
+    let water0 = config.initial_water as f32;
+    let rain = config.humidity_rainfall as f32;
+    let ones;
+    let erodibility = match climate.erodibility {
+        Some(e) => e,
+        None => {
+            ones = vec![1.0f32; w * h];
+            &ones
+        }
+    };
+    let mut lost = 0.0f64;
+    for round in 0..ROUNDS {
+        for colour in 0..4 {
+            let group: Vec<&Tile> = tiles
+                .iter()
+                .filter(|t| {
+                    let (tx, tz) = (t.origin.0 / size, t.origin.1 / size);
+                    (tx % 2) + 2 * (tz % 2) == colour
+                })
+                .collect();
+            let heights = field.data();
+            let patches: Vec<Patch> = group
+                .par_iter()
+                .map(|tile| {
+                    // This round's share of the tile's droplets, continuing its sequence.
+                    let first = tile.droplets * round / ROUNDS;
+                    let last = tile.droplets * (round + 1) / ROUNDS;
+                    let c0 = tile.origin.0.saturating_sub(reach);
+                    let r0 = tile.origin.1.saturating_sub(reach);
+                    let c1 = (tile.origin.0 + tile.size.0 + reach + 1).min(w);
+                    let r1 = (tile.origin.1 + tile.size.1 + reach + 1).min(h);
+                    let (pw, ph) = (c1 - c0, r1 - r0);
+                    let copy = |src: &[f32]| {
+                        let mut v = Vec::with_capacity(pw * ph);
+                        for r in r0..r1 {
+                            v.extend_from_slice(&src[r * w + c0..r * w + c1]);
+                        }
+                        v
+                    };
+                    let mut patch = Patch {
+                        origin: (c0, r0),
+                        width: pw,
+                        height: ph,
+                        heights: copy(heights),
+                        hardness: copy(erodibility),
+                        flow: vec![0; pw * ph],
+                        lost: 0.0,
+                    };
+                    let bounds = Bounds {
+                        max_x: (w - 1 - c0) as f32,
+                        max_z: (h - 1 - r0) as f32,
+                    };
+                    let mut rng =
+                        SplitMix64::new(mix64(droplet_seed ^ mix64(tile.index) ^ (round << 32)));
+                    // Skip the draws of earlier rounds so each droplet keeps its place.
+                    let mut placed = SplitMix64::new(mix64(droplet_seed ^ mix64(tile.index) ^ 1));
+                    for _ in 0..first {
+                        placed.next_u64();
+                        placed.next_u64();
+                    }
+                    let humidity = climate.humidity;
+                    let mut droplets = (first..last).map(|_| {
+                        let gx = tile.origin.0 as f64 + placed.next_f64() * tile.size.0 as f64;
+                        let gz = tile.origin.1 as f64 + placed.next_f64() * tile.size.1 as f64;
+                        let start = ((gx - c0 as f64) as f32, (gz - r0 as f64) as f32);
+                        let water = match humidity {
+                            Some(hum) => {
+                                let hv = hum[gz as usize * w + gx as usize];
+                                water0 * ((1.0 - rain) + rain * 2.0 * hv).max(0.0)
+                            }
+                            None => water0,
+                        };
+                        (start, water)
+                    });
+                    run_droplets(&mut patch, &params, &brush, bounds, &mut droplets, &mut rng);
+                    progress(last - first);
+                    patch
+                })
+                .collect();
+            // Windows of one colour are disjoint: write each back whole.
+            let data = field.data_mut();
+            for patch in patches {
+                let (c0, r0) = patch.origin;
+                for r in 0..patch.height {
+                    let g = (r0 + r) * w + c0;
+                    let l = r * patch.width;
+                    data[g..g + patch.width].copy_from_slice(&patch.heights[l..l + patch.width]);
+                    for k in 0..patch.width {
+                        maps.flow[g + k] += patch.flow[l + k];
+                    }
+                }
+                lost += patch.lost;
+            }
+        }
+    }
+    maps.stats.lost = lost;
+}
