@@ -6,7 +6,11 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use landform::noise::Kernel;
 use landform::{World, WorldConfig};
-use landform_cli::bench::{default_world_grid, landform_grid, libnoise_grid, noise_rs_grid};
+use landform_cli::bench::{
+    baseline_erosion, default_world_grid, erosion_field, landform_erosion, landform_grid,
+    libnoise_grid, noise_rs_grid,
+};
+use landform_cli::erosion_baseline::LagueErosion;
 use std::hint::black_box;
 
 const SIZE: usize = 1024;
@@ -40,5 +44,21 @@ fn default_world(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fbm_grid, default_world);
+fn erosion(c: &mut Criterion) {
+    let (config, field) = erosion_field(SIZE);
+    let droplets = (SIZE * SIZE) as u64;
+    let baseline = LagueErosion::new(SIZE, Default::default());
+    let mut group = c.benchmark_group("erosion_1m_droplets_1024x1024");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(droplets));
+    group.bench_function("erosion_cs_port_one_thread", |b| {
+        b.iter(|| black_box(baseline_erosion(&baseline, &field, &config, droplets)));
+    });
+    group.bench_function("landform_all_cores", |b| {
+        b.iter(|| black_box(landform_erosion(&field, &config, droplets)));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, fbm_grid, default_world, erosion);
 criterion_main!(benches);

@@ -92,6 +92,56 @@ pub fn default_world_grid(world: &World, size: usize) -> f32 {
     grid.heights[grid.heights.len() / 2]
 }
 
+/// The default world's heights at `size x size`, for the erosion benchmark.
+///
+/// # Panics
+/// Never for the embedded default preset.
+#[must_use]
+pub fn erosion_field(size: usize) -> (WorldConfig, landform::HeightField) {
+    let config = WorldConfig::preset("default").expect("embedded preset");
+    let world = World::new(&config).expect("valid preset");
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: config.cell,
+        width: size,
+        height: size,
+    };
+    let grid = world.generate(&region).expect("valid region");
+    let field = landform::HeightField::new(size, size, config.cell, grid.heights);
+    (config, field)
+}
+
+/// Landform's hydraulic erosion (no thermal) of `droplets` droplets on `field`, all cores.
+///
+/// # Panics
+/// Never for valid settings.
+pub fn landform_erosion(field: &landform::HeightField, config: &WorldConfig, droplets: u64) -> f32 {
+    let mut f = field.clone();
+    let settings = landform::ErosionConfig {
+        droplets: Some(droplets),
+        thermal_iterations: 0,
+        ..config.erosion.clone()
+    };
+    landform::erosion::erode(&mut f, &settings, 1, &Default::default(), &|_| {})
+        .expect("valid settings");
+    f.data()[f.data().len() / 2]
+}
+
+/// The baseline port on the same field (heights in the algorithm's units, as Landform scales
+/// them), one thread.
+#[must_use]
+pub fn baseline_erosion(
+    baseline: &crate::erosion_baseline::LagueErosion,
+    field: &landform::HeightField,
+    config: &WorldConfig,
+    droplets: u64,
+) -> f32 {
+    let unit = config.erosion.height_unit as f32;
+    let mut map: Vec<f32> = field.data().iter().map(|h| h / unit).collect();
+    baseline.erode(&mut map, droplets as usize, 1);
+    map[map.len() / 2]
+}
+
 fn median_seconds(repeat: usize, mut f: impl FnMut()) -> f64 {
     f(); // warm caches and lazily initialised state
     let mut t: Vec<f64> = (0..repeat.max(1))
@@ -152,6 +202,31 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         "\n(b) default world, {n}x{n} samples, {threads} threads: {:.1} ms, {ns:.1} ns per point, {:.1} ns per point per core",
         t * 1e3,
         ns * threads as f64
+    );
+
+    let droplets = (n * n) as u64;
+    let (config, field) = erosion_field(n);
+    let baseline = crate::erosion_baseline::LagueErosion::new(n, Default::default());
+    let repeat = args.repeat.min(3);
+    let t_base = median_seconds(repeat, || {
+        std::hint::black_box(baseline_erosion(&baseline, &field, &config, droplets));
+    });
+    let t_ours = median_seconds(repeat, || {
+        std::hint::black_box(landform_erosion(&field, &config, droplets));
+    });
+    println!("\n(c) hydraulic erosion, {droplets} droplets on {n}x{n}; median of {repeat}");
+    println!("{:<44} {:>12} {:>8}", "contender", "droplets/s", "ratio");
+    let base_rate = droplets as f64 / t_base;
+    println!(
+        "{:<44} {:>12.0} {:>7.2}x",
+        "port of Erosion.cs (per-node brush, 1 thread)", base_rate, 1.0
+    );
+    let ours = droplets as f64 / t_ours;
+    println!(
+        "{:<44} {:>12.0} {:>7.2}x",
+        format!("landform ({threads} threads)"),
+        ours,
+        ours / base_rate
     );
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod erosion_baseline;
 pub mod generate;
 pub mod world_files;
 

@@ -259,3 +259,29 @@ fn preset_list_and_show() {
     let o = landform(&["preset", "show", "nope"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn generate_with_erosion_writes_masks_and_changes_the_heights() {
+    let dir = tempfile::tempdir().unwrap();
+    let (plain, eroded) = (dir.path().join("plain"), dir.path().join("eroded"));
+    let args = ["generate", "--size", "96x80", "--cell", "8", "--origin", "0,2900"];
+    let o = landform(&[&args[..], &["--out", plain.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = landform(&[&args[..], &["--erosion", "--out", eroded.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in ["erosion.png", "deposition.png", "flow.png"] {
+        let (w, h, values) = read_png16(&eroded.join(name));
+        assert_eq!((w, h), (96, 80));
+        assert!(values.iter().any(|&v| v > 0), "{name} is empty");
+        assert!(!plain.join(name).exists());
+    }
+    assert_ne!(
+        std::fs::read(plain.join("heightmap.r16")).unwrap(),
+        std::fs::read(eroded.join("heightmap.r16")).unwrap()
+    );
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(eroded.join("world.json")).unwrap()).unwrap();
+    assert_eq!(meta["erosion"]["droplets"], 96 * 80);
+    assert!(meta["erosion"]["eroded_m3"].as_f64().unwrap() > 0.0);
+    assert!(meta["erosion"]["droplets_per_second"].as_f64().unwrap() > 0.0);
+}

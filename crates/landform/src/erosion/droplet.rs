@@ -116,8 +116,10 @@ impl Patch {
         );
         let gx = (ne - nw) * (1.0 - v) + (se - sw) * v;
         let gz = (sw - nw) * (1.0 - u) + (se - ne) * u;
-        let h = nw * (1.0 - u) * (1.0 - v) + ne * u * (1.0 - v) + sw * (1.0 - u) * v + se * u * v;
-        (h, gx, gz)
+        // Nested lerps: exact on level ground, so a flat map stays flat to the bit.
+        let north = nw + (ne - nw) * u;
+        let south = sw + (se - sw) * u;
+        (north + (south - north) * v, gx, gz)
     }
 
     /// Adds `amount` metres at the four corners of node `(c, r)`, weighted bilinearly.
@@ -322,6 +324,64 @@ pub(crate) fn run_droplets(
         }
         if !any {
             break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A patch of `n x n` cells, 1 m apart, falling `drop` metres per cell towards +z.
+    fn tilted(n: usize, drop: f32) -> Patch {
+        let heights = (0..n * n).map(|i| 100.0 - drop * (i / n) as f32).collect();
+        Patch {
+            origin: (0, 0),
+            width: n,
+            height: n,
+            heights,
+            hardness: vec![1.0; n * n],
+            flow: vec![0; n * n],
+            lost: 0.0,
+        }
+    }
+
+    #[test]
+    fn droplet_on_a_tilted_plane_runs_downhill_and_picks_up_sediment() {
+        let config = ErosionConfig::default();
+        let p = Params::new(&config);
+        let brush = Brush::new(config.radius);
+        let mut patch = tilted(64, 0.5);
+        let bounds = Bounds {
+            max_x: 63.0,
+            max_z: 63.0,
+        };
+        let mut rng = SplitMix64::new(1);
+        let mut d = Droplet::new(&p, (32.3, 10.2), 1.0);
+        let mut last_z = d.z;
+        for step in 0..10 {
+            assert!(
+                d.step(&mut patch, &p, &brush, bounds, &mut rng),
+                "alive at step {step}"
+            );
+            assert!(d.z > last_z + 0.99, "step {step}: z {} after {last_z}", d.z);
+            // The brush digs around the node, so the droplet may lean towards its column.
+            assert!(
+                (d.x - 32.3).abs() < 0.5,
+                "step {step}: drifted sideways to x {}",
+                d.x
+            );
+            assert!(d.sediment > 0.0, "step {step}: carries sediment");
+            last_z = d.z;
+        }
+        assert!(d.speed > p.initial_speed, "downhill speeds the droplet up");
+    }
+
+    #[test]
+    fn brush_weights_sum_to_one() {
+        for r in 1..=8 {
+            let b = Brush::new(r);
+            assert!((b.total - 1.0).abs() < 1e-5, "radius {r}: {}", b.total);
         }
     }
 }

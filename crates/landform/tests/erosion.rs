@@ -1,0 +1,289 @@
+//! Erosion's contract: deterministic on any thread count, mass-conserving, finite for every
+//! valid parameter, and physically sensible on constructed fields.
+
+use landform::erosion::{erode, Climate, ErosionConfig};
+use landform::noise::{Fbm, NoiseSettings};
+use landform::seed::fnv1a64;
+use landform::{ConfigError, HeightField, Region, World, WorldConfig};
+use proptest::prelude::*;
+
+fn noisy_field(w: usize, h: usize, cell: f64, relief: f32) -> HeightField {
+    let fbm = Fbm::new(
+        &NoiseSettings {
+            scale: 60.0,
+            octaves: 5,
+            ..Default::default()
+        },
+        9,
+    );
+    let data = (0..w * h)
+        .map(|i| relief * fbm.sample((i % w) as f64 * cell, (i / w) as f64 * cell))
+        .collect();
+    HeightField::new(w, h, cell, data)
+}
+
+fn bits(v: &[f32]) -> u64 {
+    fnv1a64(
+        &v.iter()
+            .flat_map(|x| x.to_bits().to_le_bytes())
+            .collect::<Vec<_>>(),
+    )
+}
+
+fn run(field: &HeightField, config: &ErosionConfig, threads: usize) -> (HeightField, u64) {
+    let mut f = field.clone();
+    let maps = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| erode(&mut f, config, 42, &Climate::default(), &|_| {}).unwrap());
+    let flow: Vec<f32> = maps.flow.iter().map(|&v| v as f32).collect();
+    let h = fnv1a64(
+        &[
+            bits(f.data()),
+            bits(&maps.eroded),
+            bits(&maps.deposited),
+            bits(&flow),
+        ]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect::<Vec<_>>(),
+    );
+    (f, h)
+}
+
+#[test]
+fn one_and_two_threads_give_the_same_bytes() {
+    // 300 x 260 cells: several tiles of each colour, partial tiles at the edges.
+    let field = noisy_field(300, 260, 4.0, 200.0);
+    let config = ErosionConfig {
+        droplets_per_cell: 0.5,
+        ..Default::default()
+    };
+    let (a, ha) = run(&field, &config, 1);
+    let (b, hb) = run(&field, &config, 2);
+    let (_, hc) = run(&field, &config, 3);
+    assert_eq!(ha, hb);
+    assert_eq!(ha, hc);
+    assert!(a.data() != field.data(), "erosion changed the field");
+    assert!(a == b, "1 and 2 threads differ");
+}
+
+#[test]
+fn volume_is_conserved_up_to_what_leaves_the_edge() {
+    let field = noisy_field(200, 180, 2.0, 120.0);
+    let mut eroded = field.clone();
+    let config = ErosionConfig {
+        droplets_per_cell: 1.0,
+        ..Default::default()
+    };
+    let maps = erode(&mut eroded, &config, 7, &Climate::default(), &|_| {}).unwrap();
+    let removed = field.volume() - eroded.volume();
+    let s = maps.stats;
+    assert!(s.lost > 0.0, "some sediment reaches the edge");
+    let scale = s.eroded.max(1.0);
+    assert!(
+        (removed - s.lost).abs() <= 1e-4 * scale,
+        "volume removed {removed} m3, carried off the edge {} m3 (eroded {} m3)",
+        s.lost,
+        s.eroded
+    );
+    assert!(((s.eroded - s.deposited) - removed).abs() <= 1e-6 * scale);
+}
+
+#[test]
+fn a_flat_map_is_left_unchanged() {
+    let field = HeightField::new(150, 130, 4.0, vec![37.5; 150 * 130]);
+    let mut f = field.clone();
+    let maps = erode(
+        &mut f,
+        &ErosionConfig::default(),
+        3,
+        &Climate::default(),
+        &|_| {},
+    )
+    .unwrap();
+    assert!(f.data() == field.data(), "a flat map changed");
+    assert!(maps.eroded.iter().chain(&maps.deposited).all(|&v| v == 0.0));
+}
+
+#[test]
+fn thermal_erosion_of_a_cone_converges_to_the_talus_angle() {
+    let (n, cell) = (41usize, 1.0);
+    let data = (0..n * n)
+        .map(|i| {
+            let (x, z) = ((i % n) as f32 - 20.0, (i / n) as f32 - 20.0);
+            (30.0 - 1.5 * (x * x + z * z).sqrt()).max(0.0)
+        })
+        .collect();
+    let mut field = HeightField::new(n, n, cell, data);
+    let before = field.volume();
+    let config = ErosionConfig {
+        droplets: Some(0),
+        thermal_iterations: 3000,
+        talus_angle: 30.0,
+        thermal_rate: 0.25,
+        ..Default::default()
+    };
+    erode(&mut field, &config, 0, &Climate::default(), &|_| {}).unwrap();
+    let talus = 30f64.to_radians().tan();
+    let mut steepest = 0.0f64;
+    for r in 0..n {
+        for c in 0..n - 1 {
+            steepest = steepest.max(f64::from((field.get(c, r) - field.get(c + 1, r)).abs()));
+            if r + 1 < n {
+                steepest = steepest.max(f64::from((field.get(c, r) - field.get(c, r + 1)).abs()));
+            }
+        }
+    }
+    assert!(
+        steepest <= talus * cell * 1.02,
+        "steepest step {steepest} m, talus {talus} m"
+    );
+    assert!(
+        steepest >= talus * cell * 0.9,
+        "the cone keeps a talus slope, not flattened"
+    );
+    assert!(
+        (field.volume() - before).abs() < 1e-3 * before,
+        "thermal erosion conserves volume"
+    );
+}
+
+#[test]
+fn eroded_default_world_golden_hash() {
+    let mut config = WorldConfig::preset("default").unwrap();
+    config.erosion.thermal_iterations = 5;
+    let world = World::new(&config).unwrap();
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: 8.0,
+        width: 160,
+        height: 144,
+    };
+    let mut grid = world.generate(&region).unwrap();
+    let maps = world.erode(&mut grid, &|_| {}).unwrap();
+    let got = fnv1a64(
+        &[
+            bits(&grid.heights),
+            bits(&maps.eroded),
+            bits(&maps.deposited),
+        ]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect::<Vec<_>>(),
+    );
+    let expected = 0x48ae_7bd9_347f_b184_u64;
+    assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
+}
+
+#[test]
+fn bad_erosion_parameters_name_their_field() {
+    let text = WorldConfig::preset_text("default").unwrap();
+    for (from, to, field) in [
+        (
+            "max_lifetime = 30",
+            "max_lifetime = 0",
+            "erosion.max_lifetime",
+        ),
+        ("radius = 3", "radius = 9", "erosion.radius"),
+        (
+            "talus_angle = 40.0",
+            "talus_angle = 90.0",
+            "erosion.talus_angle",
+        ),
+        (
+            "humidity_rainfall = 0.5",
+            "humidity_rainfall = 1.5",
+            "erosion.humidity_rainfall",
+        ),
+        (
+            "droplets_per_cell = 1.0",
+            "droplets_per_cell = nan",
+            "erosion.droplets_per_cell",
+        ),
+        (
+            "droplets_per_cell = 1.0",
+            "droplets_per_cell = 1.0\ninertia = 1.0",
+            "erosion.inertia",
+        ),
+        (
+            "droplets_per_cell = 1.0",
+            "droplets_per_cell = 1.0\nevaporation = -0.1",
+            "erosion.evaporation",
+        ),
+        (
+            "droplets_per_cell = 1.0",
+            "droplets_per_cell = 1.0\ngravity = 0.0",
+            "erosion.gravity",
+        ),
+        ("hardness = 2.0", "hardness = 0.0", "biome[2].hardness"),
+    ] {
+        assert_eq!(text.matches(from).count(), 1, "{from}");
+        match WorldConfig::from_toml_str(&text.replacen(from, to, 1)) {
+            Err(ConfigError::Invalid { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("{to}: expected an error on {field}, got {other:?}"),
+        }
+    }
+}
+
+fn any_config() -> impl Strategy<Value = ErosionConfig> {
+    (
+        (
+            0.0..1.0f64,
+            0.01..20.0f64,
+            0.0..0.5f64,
+            0.01..1.0f64,
+            0.01..1.0f64,
+        ),
+        (
+            0.0..0.99f64,
+            0.01..50.0f64,
+            1u32..80,
+            0.01..10.0f64,
+            0.0..10.0f64,
+        ),
+        (
+            1u32..=8,
+            0.0..=1.0f64,
+            0u32..5,
+            1.0..89.0f64,
+            0.01..0.5f64,
+            1.0..1000.0f64,
+        ),
+    )
+        .prop_map(|(a, b, c)| ErosionConfig {
+            droplets_per_cell: 0.3,
+            droplets: None,
+            inertia: a.0,
+            capacity: a.1,
+            min_slope: a.2,
+            erode_speed: a.3,
+            deposit_speed: a.4,
+            evaporation: b.0,
+            gravity: b.1,
+            max_lifetime: b.2,
+            initial_water: b.3,
+            initial_speed: b.4,
+            radius: c.0,
+            humidity_rainfall: c.1,
+            thermal_iterations: c.2,
+            talus_angle: c.3,
+            thermal_rate: c.4,
+            height_unit: c.5,
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #[test]
+    fn every_valid_parameter_set_keeps_heights_finite(config in any_config(), relief in 1.0f32..2000.0) {
+        config.validate().unwrap();
+        let mut field = noisy_field(70, 66, 3.0, relief);
+        let humidity = vec![0.7f32; 70 * 66];
+        let climate = Climate { humidity: Some(&humidity), erodibility: None };
+        let maps = erode(&mut field, &config, 5, &climate, &|_| {}).unwrap();
+        prop_assert!(field.data().iter().all(|h| h.is_finite()));
+        prop_assert!(maps.eroded.iter().chain(&maps.deposited).all(|v| v.is_finite()));
+    }
+}
