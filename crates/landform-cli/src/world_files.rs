@@ -31,7 +31,7 @@ pub fn config_digest(config: &WorldConfig) -> String {
         .collect()
 }
 
-/// Writes `erosion.png`, `deposition.png` (16-bit, 0 m to the returned maxima) and `flow.png`
+/// Writes `erosion_mask.png`, `deposition_mask.png` (16-bit, 0 m to the returned maxima) and `flow_map.png`
 /// (16-bit droplet visits per cell, clamped at 65535); returns the masks' maxima in metres.
 ///
 /// # Errors
@@ -46,12 +46,12 @@ pub fn write_erosion_files(
     let mut maxima = [0.0f32; 2];
     for (k, (name, plane, what)) in [
         (
-            "erosion.png",
+            "erosion_mask.png",
             &maps.eroded,
             "metres removed per cell, 16-bit; see erosion.erosion_mask_max_m",
         ),
         (
-            "deposition.png",
+            "deposition_mask.png",
             &maps.deposited,
             "metres added per cell, 16-bit; see erosion.deposition_mask_max_m",
         ),
@@ -66,9 +66,9 @@ pub fn write_erosion_files(
         maxima[k] = max;
     }
     let flow: Vec<u16> = maps.flow.iter().map(|&f| f.min(65535) as u16).collect();
-    write_png16(&out.file("flow.png"), w, h, &flow)?;
+    write_png16(&out.file("flow_map.png"), w, h, &flow)?;
     files.push((
-        "flow.png".into(),
+        "flow_map.png".into(),
         "droplet visits per cell, 16-bit, clamped at 65535".into(),
     ));
     Ok((maxima[0], maxima[1]))

@@ -264,12 +264,14 @@ fn preset_list_and_show() {
 fn generate_with_erosion_writes_masks_and_changes_the_heights() {
     let dir = tempfile::tempdir().unwrap();
     let (plain, eroded) = (dir.path().join("plain"), dir.path().join("eroded"));
-    let args = ["generate", "--size", "96x80", "--cell", "8", "--origin", "0,2900"];
+    let args = [
+        "generate", "--size", "96x80", "--cell", "8", "--origin", "0,2900",
+    ];
     let o = landform(&[&args[..], &["--out", plain.to_str().unwrap()]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     let o = landform(&[&args[..], &["--erosion", "--out", eroded.to_str().unwrap()]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
-    for name in ["erosion.png", "deposition.png", "flow.png"] {
+    for name in ["erosion_mask.png", "deposition_mask.png", "flow_map.png"] {
         let (w, h, values) = read_png16(&eroded.join(name));
         assert_eq!((w, h), (96, 80));
         assert!(values.iter().any(|&v| v > 0), "{name} is empty");

@@ -39,9 +39,9 @@ pub struct ErosionInfo {
     pub deposited_m3: f64,
     /// Cubic metres carried off the map edge.
     pub lost_m3: f64,
-    /// Metres that 65535 stands for in `erosion.png` (0 stands for 0).
+    /// Metres that 65535 stands for in `erosion_mask.png` (0 stands for 0).
     pub erosion_mask_max_m: f32,
-    /// Metres that 65535 stands for in `deposition.png`.
+    /// Metres that 65535 stands for in `deposition_mask.png`.
     pub deposition_mask_max_m: f32,
 }
 
