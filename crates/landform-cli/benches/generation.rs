@@ -7,8 +7,8 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use landform::noise::Kernel;
 use landform::{World, WorldConfig};
 use landform_cli::bench::{
-    baseline_erosion, default_world_grid, erosion_field, landform_erosion, landform_grid,
-    libnoise_grid, noise_rs_grid,
+    baseline_erosion, build_mesh, default_world_grid, erosion_field, landform_erosion,
+    landform_grid, libnoise_grid, mesh_grid, noise_rs_grid,
 };
 use landform_cli::erosion_baseline::LagueErosion;
 use std::hint::black_box;
@@ -60,5 +60,23 @@ fn erosion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fbm_grid, default_world, erosion);
+fn mesh(c: &mut Criterion) {
+    let (grid, colours) = mesh_grid(SIZE + 1);
+    let mut group = c.benchmark_group("mesh_1025x1025");
+    group.sample_size(10);
+    group.bench_function("build_all_cores", |b| {
+        b.iter(|| black_box(build_mesh(&grid, &colours)))
+    });
+    let mesh = build_mesh(&grid, &colours);
+    let path = std::env::temp_dir().join("landform-criterion.glb");
+    landform_io::write_glb(&path, &mesh, "bench").unwrap();
+    group.throughput(Throughput::Bytes(std::fs::metadata(&path).unwrap().len()));
+    group.bench_function("write_glb", |b| {
+        b.iter(|| landform_io::write_glb(&path, &mesh, "bench").unwrap());
+    });
+    group.finish();
+    let _ = std::fs::remove_file(&path);
+}
+
+criterion_group!(benches, fbm_grid, default_world, erosion, mesh);
 criterion_main!(benches);

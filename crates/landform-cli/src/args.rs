@@ -22,6 +22,8 @@ pub struct Cli {
 pub enum Command {
     /// Generate a world region and write its heightmaps, maps and previews to a folder.
     Generate(GenerateArgs),
+    /// Export a region as a mesh (GLB, OBJ), 16-bit heightmaps and splat maps.
+    Export(ExportArgs),
     /// List or print the embedded presets.
     #[command(subcommand)]
     Preset(PresetCommand),
@@ -79,6 +81,38 @@ pub struct GenerateArgs {
     /// Erode the world (the config's `[erosion]` settings) and write its masks and flow map.
     #[arg(long)]
     pub erosion: bool,
+}
+
+/// `landform export`
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The world and region.
+    #[command(flatten)]
+    pub world: WorldArgs,
+    /// What to write; repeat or separate with commas.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+    pub format: Vec<crate::export::Format>,
+    /// Vertex colours of the mesh.
+    #[arg(long, value_enum, default_value = "biome-blend")]
+    pub color_mode: crate::export::ColorArg,
+    /// Level of detail: every 2^N-th sample becomes a vertex (cells must divide by 2^N).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=10))]
+    pub lod: u32,
+    /// Clockwise front faces (Unity) instead of counter-clockwise (glTF, Godot, Blender).
+    #[arg(long = "clockwise")]
+    pub winding_cw: bool,
+    /// Flat shading: a normal per face.
+    #[arg(long)]
+    pub flat: bool,
+    /// Hang skirts below the mesh edges so neighbouring tiles of other LODs leave no crack.
+    #[arg(long)]
+    pub skirts: bool,
+    /// Erode the region first (the config's `[erosion]` settings).
+    #[arg(long = "erosion")]
+    pub world_erosion: bool,
+    /// Output folder; written beside itself and moved into place when complete.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 /// `landform bench`
@@ -154,6 +188,14 @@ impl WorldArgs {
     /// # Errors
     /// Bad input (exit code 2).
     pub fn region(&self, config: &WorldConfig) -> Result<Region, Failure> {
+        self.region_with(config, bytes_per_sample(config.biomes.len()))
+    }
+
+    /// [`Self::region`] for a command that needs `per_sample` bytes a sample.
+    ///
+    /// # Errors
+    /// Bad input (exit code 2).
+    pub fn region_with(&self, config: &WorldConfig, per_sample: usize) -> Result<Region, Failure> {
         let (width, height) = self.size;
         let cell = self.cell.unwrap_or(config.cell);
         let region = Region {
@@ -167,7 +209,7 @@ impl WorldArgs {
             .map_err(|e| Failure::input(anyhow!("--{e}")))?;
         let estimate = (width as u64)
             .saturating_mul(height as u64)
-            .saturating_mul(bytes_per_sample(config.biomes.len()) as u64);
+            .saturating_mul(per_sample as u64);
         if estimate > MEMORY_LIMIT && !self.force {
             return Err(Failure::input(anyhow!(
                 "--size {width}x{height} needs about {:.1} GiB of memory, over the {} GiB limit; \

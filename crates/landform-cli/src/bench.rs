@@ -142,6 +142,37 @@ pub fn baseline_erosion(
     map[map.len() / 2]
 }
 
+/// The default world's apron grid for a `size x size` mesh, and its biome colours.
+///
+/// # Panics
+/// Never for the embedded default preset.
+#[must_use]
+pub fn mesh_grid(size: usize) -> (landform::WorldGrid, Vec<[u8; 3]>) {
+    let config = WorldConfig::preset("default").expect("embedded preset");
+    let world = World::new(&config).expect("valid preset");
+    let region = Region {
+        origin: [0.0, 0.0],
+        cell: config.cell,
+        width: size,
+        height: size,
+    };
+    let grid = world
+        .generate(&landform::mesh::apron_region(&region))
+        .expect("valid region");
+    let colours = config.biomes.iter().map(|b| b.color).collect();
+    (grid, colours)
+}
+
+/// Builds the smooth, biome-coloured mesh of `grid` on the rayon pool.
+///
+/// # Panics
+/// Never for a grid from [`mesh_grid`].
+#[must_use]
+pub fn build_mesh(grid: &landform::WorldGrid, colours: &[[u8; 3]]) -> landform::mesh::Mesh {
+    landform::mesh::build_mesh(grid, colours, &landform::mesh::MeshOptions::default())
+        .expect("valid grid")
+}
+
 fn median_seconds(repeat: usize, mut f: impl FnMut()) -> f64 {
     f(); // warm caches and lazily initialised state
     let mut t: Vec<f64> = (0..repeat.max(1))
@@ -227,6 +258,26 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         format!("landform ({threads} threads)"),
         ours,
         ours / base_rate
+    );
+
+    let m = n + 1;
+    let (grid, colours) = mesh_grid(m);
+    let t_mesh = median_seconds(args.repeat, || {
+        std::hint::black_box(build_mesh(&grid, &colours));
+    });
+    let mesh = build_mesh(&grid, &colours);
+    let path = std::env::temp_dir().join(format!("landform-bench-{}.glb", std::process::id()));
+    let t_glb = median_seconds(args.repeat, || {
+        landform_io::write_glb(&path, &mesh, "bench").expect("temporary file");
+    });
+    let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    let _ = std::fs::remove_file(&path);
+    println!(
+        "\n(d) mesh of {m}x{m} samples ({threads} threads): {:.1} ms; GLB of {:.1} MB written in {:.1} ms, {:.0} MB/s",
+        t_mesh * 1e3,
+        bytes as f64 / 1e6,
+        t_glb * 1e3,
+        bytes as f64 / 1e6 / t_glb
     );
     Ok(())
 }

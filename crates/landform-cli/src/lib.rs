@@ -4,6 +4,7 @@
 pub mod args;
 pub mod bench;
 pub mod erosion_baseline;
+pub mod export;
 pub mod generate;
 pub mod world_files;
 

@@ -6,11 +6,12 @@ use std::process::ExitCode;
 use clap::Parser;
 use landform::WorldConfig;
 use landform_cli::args::{Cli, Command, PresetCommand};
-use landform_cli::{bench, generate, Failure};
+use landform_cli::{bench, export, generate, Failure};
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),
+        Command::Export(args) => export::run(&args),
         Command::Preset(PresetCommand::List) => {
             let mut out = std::io::stdout().lock();
             for (name, text) in landform::config::PRESETS {

@@ -287,3 +287,67 @@ fn generate_with_erosion_writes_masks_and_changes_the_heights() {
     assert!(meta["erosion"]["eroded_m3"].as_f64().unwrap() > 0.0);
     assert!(meta["erosion"]["droplets_per_second"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn export_writes_every_format_with_metadata() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ex");
+    let o = landform(&[
+        "export",
+        "--size",
+        "33",
+        "--cell",
+        "8",
+        "--lod",
+        "1",
+        "--skirts",
+        "--color-mode",
+        "height-bands",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in [
+        "terrain.glb",
+        "terrain.obj",
+        "terrain.mtl",
+        "heightmap.png",
+        "heightmap.r16",
+        "splat.png",
+        "terrain.json",
+    ] {
+        assert!(out.join(name).is_file(), "{name} missing");
+    }
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("terrain.json")).unwrap()).unwrap();
+    assert_eq!(meta["mesh"]["vertices"].as_u64().unwrap(), 17 * 17 + 4 * 17);
+    assert_eq!(meta["mesh"]["color_mode"], "height-bands");
+    assert!(meta["height_range"]["max"].as_f64() > meta["height_range"]["min"].as_f64());
+    let (w, h, _) = read_png16(&out.join("heightmap.png"));
+    assert_eq!((w, h), (33, 33));
+
+    let only = dir.path().join("only");
+    let o = landform(&[
+        "export",
+        "--size",
+        "9",
+        "--format",
+        "glb,r16",
+        "--out",
+        only.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(only.join("terrain.glb").is_file() && only.join("heightmap.r16").is_file());
+    assert!(!only.join("terrain.obj").exists() && !only.join("splat.png").exists());
+
+    let bad = dir.path().join("bad");
+    let b = bad.to_str().unwrap();
+    assert_refused(
+        &["export", "--size", "32", "--lod", "2", "--out", b],
+        "--size 33",
+        &bad,
+    );
+    assert_refused(&["export", "--size", "100000", "--out", b], "GiB", &bad);
+    assert_refused(&["export", "--format", "fbx", "--out", b], "fbx", &bad);
+    assert_refused(&["export", "--lod", "11", "--out", b], "--lod", &bad);
+}

@@ -6,17 +6,21 @@
 //! ([`OutputDir`]) and appear only once complete.
 
 mod error;
+mod glb;
 mod heightmap;
 mod images;
 mod metadata;
+mod obj;
 mod output;
 mod preview;
 mod splat;
 
 pub use error::IoError;
+pub use glb::{glb_size, gltf_json, write_glb};
 pub use heightmap::{quantize_heights, write_png16, write_r16, HeightRange};
 pub use images::{write_gray8, write_rgb8, write_rgba8};
 pub use metadata::{BiomeInfo, ErosionInfo, StageTime, WorldMetadata};
+pub use obj::write_obj;
 pub use output::OutputDir;
 pub use preview::{biome_map, layout_ramp, relief, LAYOUT_RAMP_COLOURS};
 pub use splat::splat_weights;

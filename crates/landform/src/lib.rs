@@ -15,6 +15,7 @@ pub mod curve;
 pub mod erosion;
 pub mod field;
 pub mod layout;
+pub mod mesh;
 pub mod noise;
 pub mod seed;
 pub mod world;

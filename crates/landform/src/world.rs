@@ -130,6 +130,35 @@ impl WorldGrid {
             .unwrap_or((0.0, 0.0))
     }
 
+    /// The sub-grid of `width x height` samples starting at column `c0`, row `r0`.
+    ///
+    /// # Panics
+    /// If the window does not lie inside the grid (a programming error).
+    #[must_use]
+    pub fn crop(&self, c0: usize, r0: usize, width: usize, height: usize) -> WorldGrid {
+        let w = self.region.width;
+        assert!(
+            c0 + width <= w && r0 + height <= self.region.height,
+            "crop inside the grid"
+        );
+        let cut = |plane: &[f32]| -> Vec<f32> {
+            (r0..r0 + height)
+                .flat_map(|r| plane[r * w + c0..r * w + c0 + width].iter().copied())
+                .collect()
+        };
+        WorldGrid {
+            region: Region {
+                origin: [self.region.x_at(c0), self.region.z_at(r0)],
+                cell: self.region.cell,
+                width,
+                height,
+            },
+            heights: cut(&self.heights),
+            weights: self.weights.iter().map(|p| cut(p)).collect(),
+            layout: self.layout.each_ref().map(|p| cut(p)),
+        }
+    }
+
     /// The index of the biome with the largest weight at each sample (the first on ties).
     #[must_use]
     pub fn dominant_biomes(&self) -> Vec<u8> {
@@ -326,6 +355,21 @@ impl World {
         let layout = self.layout.sample(x, z);
         let mut weights = [0.0; MAX_BIOMES];
         self.point(x, z, &layout, &mut weights[..self.shapes.len()])
+    }
+
+    /// The mesh of `region` (generated with its one-sample apron for edge normals).
+    ///
+    /// # Errors
+    /// If the region is invalid or does not suit the options (see [`crate::mesh::build_mesh`]).
+    pub fn mesh(
+        &self,
+        region: &Region,
+        options: &crate::mesh::MeshOptions,
+    ) -> Result<crate::mesh::Mesh, crate::mesh::MeshError> {
+        region.validate()?;
+        let grid = self.generate(&crate::mesh::apron_region(region))?;
+        let colours: Vec<[u8; 3]> = self.biomes().iter().map(|b| b.color).collect();
+        crate::mesh::build_mesh(&grid, &colours, options)
     }
 
     /// Erodes a generated grid in place with the config's `[erosion]` settings: rainfall follows

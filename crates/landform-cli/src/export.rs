@@ -1,0 +1,259 @@
+//! `landform export`: meshes (GLB, OBJ), heightmaps (16-bit PNG, RAW r16) and splat maps of one
+//! region, with a metadata file that says what the values mean.
+
+use std::time::Instant;
+
+use anyhow::anyhow;
+use clap::ValueEnum;
+use landform::mesh::{apron_region, build_mesh, ColorMode, MeshOptions, Shading, Winding};
+use landform::World;
+use landform_io::{
+    quantize_heights, splat_weights, write_glb, write_obj, write_png16, write_r16, write_rgba8,
+    HeightRange, OutputDir,
+};
+use serde_json::json;
+
+use crate::args::ExportArgs;
+use crate::generate::progress_bar;
+use crate::world_files::{config_digest, file_stem};
+use crate::Failure;
+
+/// What `--format` asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Binary glTF mesh (`terrain.glb`).
+    Glb,
+    /// Wavefront OBJ and MTL (`terrain.obj`, `terrain.mtl`).
+    Obj,
+    /// 16-bit grey PNG heightmap (`heightmap.png`).
+    Png16,
+    /// RAW u16 little-endian heightmap (`heightmap.r16`).
+    R16,
+    /// RGBA splat maps, four biomes an image (`splat.png`, `splat_1.png`, ...).
+    Splat,
+    /// All of the above.
+    All,
+}
+
+/// The colour modes as command-line values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// Water, sand, grass, rock, snow by height.
+    HeightBands,
+    /// The dominant biome's colour.
+    DominantBiome,
+    /// Biome colours blended by weight.
+    BiomeBlend,
+    /// Blend zones highlighted.
+    BlendZones,
+    /// Biome colour above 75 % weight, grey elsewhere.
+    Dominant75,
+    /// Biome purity in grey.
+    Purity,
+    /// Slope in grey.
+    Slope,
+}
+
+impl From<ColorArg> for ColorMode {
+    fn from(c: ColorArg) -> Self {
+        match c {
+            ColorArg::HeightBands => Self::HeightBands,
+            ColorArg::DominantBiome => Self::DominantBiome,
+            ColorArg::BiomeBlend => Self::BiomeBlend,
+            ColorArg::BlendZones => Self::BlendZones,
+            ColorArg::Dominant75 => Self::Dominant75,
+            ColorArg::Purity => Self::Purity,
+            ColorArg::Slope => Self::Slope,
+        }
+    }
+}
+
+/// Runs `landform export`.
+///
+/// # Errors
+/// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
+pub fn run(args: &ExportArgs) -> Result<(), Failure> {
+    let config = args.world.config()?;
+    let region = args
+        .world
+        .region_with(&config, export_bytes_per_sample(args, config.biomes.len()))?;
+    let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
+    let options = MeshOptions {
+        lod: args.lod,
+        winding: if args.winding_cw {
+            Winding::Cw
+        } else {
+            Winding::Ccw
+        },
+        shading: if args.flat {
+            Shading::Flat
+        } else {
+            Shading::Smooth
+        },
+        color_mode: args.color_mode.into(),
+        skirts: args.skirts,
+        ..MeshOptions::default()
+    };
+    let stride = 1usize << args.lod.min(20);
+    let wants = |f: Format| args.format.contains(&f) || args.format.contains(&Format::All);
+    let meshing = wants(Format::Glb) || wants(Format::Obj);
+    if meshing && ((region.width - 1) % stride != 0 || (region.height - 1) % stride != 0) {
+        return Err(Failure::input(anyhow!(
+            "--lod {}: the region's cells ({}x{}) must be a multiple of {stride}; try --size {}",
+            args.lod,
+            region.width - 1,
+            region.height - 1,
+            (region.width - 1).div_ceil(stride) * stride + 1
+        )));
+    }
+    let out = OutputDir::create(&args.out).map_err(Failure::other)?;
+    let started = Instant::now();
+
+    // Generate with a one-sample apron: the mesh's edge normals need it, and erosion then
+    // shapes the apron too.
+    let apron = apron_region(&region);
+    let bar = progress_bar(apron.height as u64, "rows");
+    let mut grid = world
+        .generate_with_progress(&apron, &|n| bar.inc(n as u64))
+        .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    bar.finish_and_clear();
+    if args.world_erosion {
+        let bar = progress_bar(config.erosion.droplet_count(apron.len()), "droplets");
+        world
+            .erode(&mut grid, &|n| bar.inc(n))
+            .map_err(|e| Failure::input(anyhow!("{e}")))?;
+        bar.finish_and_clear();
+    }
+    // The layout planes are not exported: free them before the mesh takes its memory.
+    grid.layout = Default::default();
+    let inner_plane = |plane: &[f32]| -> Vec<f32> {
+        let aw = apron.width;
+        (1..=region.height)
+            .flat_map(|r| plane[r * aw + 1..r * aw + 1 + region.width].iter().copied())
+            .collect()
+    };
+    let heights = inner_plane(&grid.heights);
+    let (min, max) = heights
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let range = HeightRange { min, max };
+    let mut mesh_info = serde_json::Value::Null;
+    let mut files: Vec<(String, String)> = Vec::new();
+    if meshing {
+        let colours: Vec<[u8; 3]> = config.biomes.iter().map(|b| b.color).collect();
+        let mesh =
+            build_mesh(&grid, &colours, &options).map_err(|e| Failure::input(anyhow!("{e}")))?;
+        if wants(Format::Glb) {
+            write_glb(&out.file("terrain.glb"), &mesh, "terrain").map_err(Failure::other)?;
+            files.push(("terrain.glb".into(), "glTF 2.0 binary mesh".into()));
+        }
+        if wants(Format::Obj) {
+            write_obj(out.file("").as_path(), "terrain", &mesh).map_err(Failure::other)?;
+            files.push((
+                "terrain.obj".into(),
+                "Wavefront OBJ mesh with vertex colours".into(),
+            ));
+            files.push(("terrain.mtl".into(), "its material".into()));
+        }
+        mesh_info = json!({
+            "vertices": mesh.vertices().len(),
+            "triangles": mesh.indices().len() / 3,
+            "lod": args.lod,
+            "winding": if args.winding_cw { "cw" } else { "ccw" },
+            "shading": if args.flat { "flat" } else { "smooth" },
+            "color_mode": options.color_mode.name(),
+            "skirt_depth_m": mesh.skirt_depth(),
+            "origin": mesh.origin(),
+        });
+    }
+    let weights: Vec<Vec<f32>> = grid.weights.iter().map(|p| inner_plane(p)).collect();
+    drop(grid);
+    let (w, h) = (region.width, region.height);
+
+    if wants(Format::Png16) || wants(Format::R16) {
+        let q = quantize_heights(&heights, range);
+        if wants(Format::Png16) {
+            write_png16(&out.file("heightmap.png"), w, h, &q).map_err(Failure::other)?;
+            files.push((
+                "heightmap.png".into(),
+                "16-bit grey heights over height_range".into(),
+            ));
+        }
+        if wants(Format::R16) {
+            write_r16(&out.file("heightmap.r16"), &q).map_err(Failure::other)?;
+            files.push((
+                "heightmap.r16".into(),
+                "RAW u16 little-endian heights over height_range, row-major".into(),
+            ));
+        }
+    }
+    let mut splat_channels = Vec::new();
+    if wants(Format::Splat) {
+        let splat = splat_weights(&weights, heights.len());
+        for (k, group) in splat.chunks(4).enumerate() {
+            let name = if k == 0 {
+                "splat.png".to_string()
+            } else {
+                format!("splat_{k}.png")
+            };
+            let mut rgba = vec![0u8; w * h * 4];
+            for (ch, plane) in group.iter().enumerate() {
+                for (i, &v) in plane.iter().enumerate() {
+                    rgba[i * 4 + ch] = v;
+                }
+                splat_channels.push(format!("{name}:{}", ["R", "G", "B", "A"][ch]));
+            }
+            write_rgba8(&out.file(&name), w, h, rgba).map_err(Failure::other)?;
+            files.push((
+                name,
+                "biome weights as RGBA; a pixel's channels sum to 255".into(),
+            ));
+        }
+    }
+    let meta = json!({
+        "generator": format!("landform {}", env!("CARGO_PKG_VERSION")),
+        "seed": config.seed,
+        "config_digest": config_digest(&config),
+        "size": [w, h],
+        "cell": region.cell,
+        "origin": region.origin,
+        "eroded": args.world_erosion,
+        "height_range": { "min": range.min, "max": range.max },
+        "height_step": range.step(),
+        "biomes": config.biomes.iter().enumerate().map(|(b, biome)| json!({
+            "name": biome.name,
+            "file_stem": file_stem(&biome.name),
+            "color": biome.color,
+            "splat_channel": splat_channels.get(b),
+        })).collect::<Vec<_>>(),
+        "mesh": mesh_info,
+        "files": files,
+        "seconds": started.elapsed().as_secs_f64(),
+    });
+    let text = serde_json::to_string_pretty(&meta).expect("metadata serialises") + "\n";
+    std::fs::write(out.file("terrain.json"), text)
+        .map_err(|e| Failure::other(anyhow!("terrain.json: {e}")))?;
+    let target = out.commit().map_err(Failure::other)?;
+    eprintln!(
+        "exported {}x{} samples to {} in {:.2} s",
+        w,
+        h,
+        target.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Memory an export needs per sample at its peak, while the mesh is built: the grid's heights
+/// and weights (f32) and the mesh (36-byte vertices and six u32 indices a quad; six vertices a
+/// triangle when flat). The heightmaps and splat maps come after the mesh is freed and need
+/// less.
+#[must_use]
+pub fn export_bytes_per_sample(args: &ExportArgs, biomes: usize) -> usize {
+    let grid = 4 + 4 * biomes;
+    let mesh = if args.flat { 6 * 36 + 24 } else { 36 + 24 };
+    // Layout planes exist until the mesh starts: count them with the grid.
+    grid + 16 + mesh
+}

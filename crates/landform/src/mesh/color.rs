@@ -1,0 +1,186 @@
+//! Vertex colour modes: the documents' ways of showing a terrain (height bands; dominant,
+//! blended and pure biomes; blend zones) and slope.
+
+use serde::{Deserialize, Serialize};
+
+/// How vertices are coloured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ColorMode {
+    /// Water, sand, grass, rock and snow by height (the second document's Fig. 4).
+    HeightBands,
+    /// The colour of the biome with the largest weight (first document, Fig. 21).
+    DominantBiome,
+    /// Biome colours blended by weight (Fig. 22).
+    #[default]
+    BiomeBlend,
+    /// Blend zones highlighted (Fig. 23): pure ground in its dimmed biome colour, ground where
+    /// biomes mix in magenta, brighter the more they mix.
+    BlendZones,
+    /// A biome's colour where its weight is above 75 %, grey elsewhere (Fig. 24).
+    Dominant75,
+    /// Biome purity in grey: white where one biome holds all the weight, black where all share
+    /// it equally.
+    Purity,
+    /// Slope in grey: black on flat ground to white on vertical faces.
+    Slope,
+}
+
+impl ColorMode {
+    /// Every mode, in the order of the viewer's keys 1 to 7.
+    pub const ALL: [Self; 7] = [
+        Self::HeightBands,
+        Self::DominantBiome,
+        Self::BiomeBlend,
+        Self::BlendZones,
+        Self::Dominant75,
+        Self::Purity,
+        Self::Slope,
+    ];
+
+    /// The mode's name in configs and on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::HeightBands => "height-bands",
+            Self::DominantBiome => "dominant-biome",
+            Self::BiomeBlend => "biome-blend",
+            Self::BlendZones => "blend-zones",
+            Self::Dominant75 => "dominant-75",
+            Self::Purity => "purity",
+            Self::Slope => "slope",
+        }
+    }
+
+    /// The mode called `name`.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// Heights in metres where the bands of [`ColorMode::HeightBands`] change: below `water` is
+/// water, then sand, grass, rock, and snow above `rock`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HeightBands {
+    /// Top of the water band, metres. By default 6 m.
+    pub water: f32,
+    /// Top of the sand band, metres. By default 14 m.
+    pub sand: f32,
+    /// Top of the grass band, metres. By default 120 m.
+    pub grass: f32,
+    /// Top of the rock band, metres. By default 300 m.
+    pub rock: f32,
+}
+
+impl Default for HeightBands {
+    fn default() -> Self {
+        Self {
+            water: 6.0,
+            sand: 14.0,
+            grass: 120.0,
+            rock: 300.0,
+        }
+    }
+}
+
+/// The band colours: water, sand, grass, rock, snow.
+pub const BAND_COLOURS: [[u8; 3]; 5] = [
+    [38, 92, 170],
+    [214, 196, 140],
+    [86, 150, 60],
+    [120, 112, 104],
+    [245, 247, 250],
+];
+
+/// The grey of [`ColorMode::Dominant75`] where no biome passes 75 %.
+pub const UNDECIDED_GREY: [u8; 3] = [128, 128, 128];
+
+/// The highlight of [`ColorMode::BlendZones`].
+pub const BLEND_HIGHLIGHT: [u8; 3] = [255, 40, 190];
+
+/// What a vertex's colour depends on.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct VertexFacts<'a> {
+    pub height: f32,
+    /// Unit normal's y component: cos of the slope angle.
+    pub normal_y: f32,
+    pub weights: &'a [f32],
+}
+
+fn mix(a: [u8; 3], b: [u8; 3], t: f32) -> [u8; 3] {
+    std::array::from_fn(|k| {
+        (f32::from(a[k]) + (f32::from(b[k]) - f32::from(a[k])) * t).round() as u8
+    })
+}
+
+fn grey(v: f32) -> [u8; 3] {
+    let g = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    [g, g, g]
+}
+
+impl ColorMode {
+    /// The colour of one vertex.
+    pub(crate) fn colour(
+        self,
+        f: VertexFacts<'_>,
+        biomes: &[[u8; 3]],
+        bands: &HeightBands,
+    ) -> [u8; 3] {
+        let (best, best_w) =
+            f.weights
+                .iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, f32::MIN),
+                    |acc, (i, w)| if w > acc.1 { (i, w) } else { acc },
+                );
+        match self {
+            Self::HeightBands => {
+                let band = [bands.water, bands.sand, bands.grass, bands.rock]
+                    .iter()
+                    .filter(|&&top| f.height >= top)
+                    .count();
+                BAND_COLOURS[band]
+            }
+            Self::DominantBiome => biomes[best],
+            Self::BiomeBlend => {
+                let mut rgb = [0.0f32; 3];
+                for (w, c) in f.weights.iter().zip(biomes) {
+                    for k in 0..3 {
+                        rgb[k] += w * f32::from(c[k]);
+                    }
+                }
+                rgb.map(|v| v.round().clamp(0.0, 255.0) as u8)
+            }
+            Self::BlendZones => {
+                let dim = mix(biomes[best], [0, 0, 0], 0.55);
+                // 0 where one biome is pure, 1 where the two strongest are equal.
+                let mixing = ((1.0 - best_w) * 2.0).clamp(0.0, 1.0);
+                if mixing > 0.0 {
+                    mix(dim, BLEND_HIGHLIGHT, 0.35 + 0.65 * mixing)
+                } else {
+                    dim
+                }
+            }
+            Self::Dominant75 => {
+                if best_w > 0.75 {
+                    biomes[best]
+                } else {
+                    UNDECIDED_GREY
+                }
+            }
+            Self::Purity => {
+                let n = f.weights.len().max(1) as f32;
+                if n <= 1.0 {
+                    grey(1.0)
+                } else {
+                    grey((best_w - 1.0 / n) / (1.0 - 1.0 / n))
+                }
+            }
+            Self::Slope => grey(f.normal_y.clamp(-1.0, 1.0).acos() / std::f32::consts::FRAC_PI_2),
+        }
+    }
+}

@@ -1,0 +1,400 @@
+//! Terrain meshes from height fields: positions in metres, smooth normals from a one-sample
+//! apron (so neighbouring regions agree along their shared edge), UVs, vertex colours in the
+//! documents' modes, LOD by sample stride with skirts against cracks, either winding, and a
+//! flat-shaded variant.
+//!
+//! This module owns triangles; files are `landform-io`'s business.
+
+mod color;
+
+pub use color::{ColorMode, HeightBands, BAND_COLOURS, BLEND_HIGHLIGHT, UNDECIDED_GREY};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::world::{Region, WorldGrid};
+use color::VertexFacts;
+
+/// Which side of a triangle is its front.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Winding {
+    /// Counter-clockwise seen from the front, as glTF, Godot and Blender expect.
+    #[default]
+    Ccw,
+    /// Clockwise seen from the front, as Unity expects (the first document's engine).
+    Cw,
+}
+
+/// Smooth (shared vertices, interpolated normals) or flat (a normal per face, the second
+/// document's look).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Shading {
+    /// Shared vertices with normals from central differences.
+    #[default]
+    Smooth,
+    /// Three vertices a triangle, each with the face's normal and colour.
+    Flat,
+}
+
+/// How to build a mesh.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeshOptions {
+    /// Level of detail: every `2^lod`-th sample becomes a vertex. By default 0 (every sample).
+    pub lod: u32,
+    /// Front-face winding. By default counter-clockwise.
+    pub winding: Winding,
+    /// Smooth or flat shading. By default smooth.
+    pub shading: Shading,
+    /// Vertex colours. By default weight-blended biome colours.
+    pub color_mode: ColorMode,
+    /// Heights of the bands of [`ColorMode::HeightBands`].
+    pub bands: HeightBands,
+    /// Hang a skirt below every edge, deep enough to hide the gap to a neighbour of any level
+    /// of detail up to [`MAX_SKIRT_LOD`]. By default off.
+    pub skirts: bool,
+}
+
+/// The coarsest neighbour level of detail that skirts are sized for.
+pub const MAX_SKIRT_LOD: u32 = 6;
+
+/// One vertex as engines take it: position (metres, relative to [`Mesh::origin`]), unit
+/// normal, UV in [0, 1], sRGB colour with alpha 255. 36 bytes, `#[repr(C)]`, no padding.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C)]
+pub struct Vertex {
+    /// Position in metres from the mesh origin.
+    pub position: [f32; 3],
+    /// Unit normal.
+    pub normal: [f32; 3],
+    /// Texture coordinate, (0, 0) at the region's first sample, (1, 1) at its last.
+    pub uv: [f32; 2],
+    /// sRGB colour and alpha.
+    pub color: [u8; 4],
+}
+
+/// A triangle mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    origin: [f64; 3],
+    vertices: Vec<Vertex>,
+    indices: Vec<u32>,
+    skirt_depth: f32,
+}
+
+/// Why a mesh cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// The region's cells are not a multiple of the LOD stride.
+    #[error("lod {lod}: the region's {cells_x}x{cells_z} cells must be a multiple of {stride} on each side")]
+    LodStride {
+        /// The level of detail asked for.
+        lod: u32,
+        /// Its stride in samples.
+        stride: usize,
+        /// Cells across.
+        cells_x: usize,
+        /// Cells down.
+        cells_z: usize,
+    },
+    /// The grid is too small: it needs its one-sample apron and at least 2x2 samples inside.
+    #[error("a mesh needs at least 2x2 samples inside a one-sample apron, got a {0}x{1} grid")]
+    TooSmall(usize, usize),
+    /// The region is invalid.
+    #[error(transparent)]
+    Region(#[from] crate::ConfigError),
+    /// Over 2^32 vertices.
+    #[error("{0} vertices do not fit 32-bit indices")]
+    TooManyVertices(u64),
+}
+
+impl Mesh {
+    /// World position that vertex positions are relative to, metres `[x, y, z]`.
+    #[must_use]
+    pub fn origin(&self) -> [f64; 3] {
+        self.origin
+    }
+
+    /// The vertices.
+    #[must_use]
+    pub fn vertices(&self) -> &[Vertex] {
+        &self.vertices
+    }
+
+    /// Triangle list indices into [`Self::vertices`].
+    #[must_use]
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+
+    /// Depth of the skirts in metres (0 without skirts).
+    #[must_use]
+    pub fn skirt_depth(&self) -> f32 {
+        self.skirt_depth
+    }
+
+    /// Smallest and largest relative position on each axis.
+    #[must_use]
+    pub fn bounds(&self) -> ([f32; 3], [f32; 3]) {
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        for v in &self.vertices {
+            for k in 0..3 {
+                lo[k] = lo[k].min(v.position[k]);
+                hi[k] = hi[k].max(v.position[k]);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// The region with a one-sample apron on every side: what [`build_mesh`] needs for normals.
+#[must_use]
+pub fn apron_region(region: &Region) -> Region {
+    Region {
+        origin: [
+            region.origin[0] - region.cell,
+            region.origin[1] - region.cell,
+        ],
+        cell: region.cell,
+        width: region.width + 2,
+        height: region.height + 2,
+    }
+}
+
+/// Builds the mesh of the inside of `grid`, a grid generated over [`apron_region`] of the
+/// wanted region. `colours` are the biome colours in config order.
+///
+/// # Errors
+/// If the grid is too small, or its cells are not a multiple of the LOD stride.
+pub fn build_mesh(
+    grid: &WorldGrid,
+    colours: &[[u8; 3]],
+    options: &MeshOptions,
+) -> Result<Mesh, MeshError> {
+    let (aw, ah) = (grid.region.width, grid.region.height);
+    if aw < 4 || ah < 4 {
+        return Err(MeshError::TooSmall(aw, ah));
+    }
+    let (w, h) = (aw - 2, ah - 2);
+    let stride = 1usize << options.lod.min(20);
+    if (w - 1) % stride != 0 || (h - 1) % stride != 0 {
+        return Err(MeshError::LodStride {
+            lod: options.lod,
+            stride,
+            cells_x: w - 1,
+            cells_z: h - 1,
+        });
+    }
+    let (cols, rows) = ((w - 1) / stride + 1, (h - 1) / stride + 1);
+    let cell = grid.region.cell;
+    let inner = |c: usize, r: usize| grid.heights[(r + 1) * aw + c + 1];
+    let mut vertices = vec![Vertex::default(); cols * rows];
+    vertices
+        .par_chunks_mut(cols)
+        .enumerate()
+        .for_each(|(j, row)| {
+            let mut weights = vec![0.0f32; grid.weights.len()];
+            for (i, v) in row.iter_mut().enumerate() {
+                let (c, r) = (i * stride, j * stride);
+                let (ac, ar) = (c + 1, r + 1);
+                let dx = (grid.heights[ar * aw + ac + 1] - grid.heights[ar * aw + ac - 1])
+                    / (2.0 * cell as f32);
+                let dz = (grid.heights[(ar + 1) * aw + ac] - grid.heights[(ar - 1) * aw + ac])
+                    / (2.0 * cell as f32);
+                let len = (dx * dx + 1.0 + dz * dz).sqrt();
+                let normal = [-dx / len, 1.0 / len, -dz / len];
+                for (wv, plane) in weights.iter_mut().zip(&grid.weights) {
+                    *wv = plane[ar * aw + ac];
+                }
+                let height = inner(c, r);
+                let rgb = options.color_mode.colour(
+                    VertexFacts {
+                        height,
+                        normal_y: normal[1],
+                        weights: &weights,
+                    },
+                    colours,
+                    &options.bands,
+                );
+                *v = Vertex {
+                    position: [(c as f64 * cell) as f32, height, (r as f64 * cell) as f32],
+                    normal,
+                    uv: [c as f32 / (w - 1) as f32, r as f32 / (h - 1) as f32],
+                    color: [rgb[0], rgb[1], rgb[2], 255],
+                };
+            }
+        });
+    let count = vertices.len() as u64
+        * if options.shading == Shading::Flat {
+            6
+        } else {
+            1
+        }
+        + 8 * (cols + rows) as u64;
+    if count > u64::from(u32::MAX) {
+        return Err(MeshError::TooManyVertices(count));
+    }
+    let mut indices = vec![0u32; (cols - 1) * (rows - 1) * 6];
+    indices
+        .par_chunks_mut((cols - 1) * 6)
+        .enumerate()
+        .for_each(|(j, out)| {
+            for i in 0..cols - 1 {
+                let i0 = (j * cols + i) as u32;
+                let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
+                // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
+                let quad = match options.winding {
+                    Winding::Ccw => [i0, i2, i1, i1, i2, i3],
+                    Winding::Cw => [i0, i1, i2, i1, i3, i2],
+                };
+                out[i * 6..i * 6 + 6].copy_from_slice(&quad);
+            }
+        });
+    let mut mesh = Mesh {
+        origin: [
+            grid.region.origin[0] + cell,
+            0.0,
+            grid.region.origin[1] + cell,
+        ],
+        vertices,
+        indices,
+        skirt_depth: 0.0,
+    };
+    if options.skirts {
+        let depth = skirt_depth(grid, w, h);
+        add_skirts(&mut mesh, cols, rows, depth, options.winding);
+    }
+    if options.shading == Shading::Flat {
+        mesh = flatten(mesh, options.winding);
+    }
+    Ok(mesh)
+}
+
+/// The deepest gap any neighbour of level of detail up to [`MAX_SKIRT_LOD`] can leave along an
+/// edge: the largest distance between the full-resolution edge samples and the polyline through
+/// every `2^l`-th of them, plus 10 cm.
+fn skirt_depth(grid: &WorldGrid, w: usize, h: usize) -> f32 {
+    let aw = grid.region.width;
+    let at = |c: usize, r: usize| grid.heights[(r + 1) * aw + c + 1];
+    let edges: [Vec<f32>; 4] = [
+        (0..w).map(|c| at(c, 0)).collect(),
+        (0..w).map(|c| at(c, h - 1)).collect(),
+        (0..h).map(|r| at(0, r)).collect(),
+        (0..h).map(|r| at(w - 1, r)).collect(),
+    ];
+    let mut deepest = 0.0f32;
+    for edge in &edges {
+        for l in 1..=MAX_SKIRT_LOD {
+            let s = 1usize << l;
+            if s >= edge.len() {
+                break;
+            }
+            for (k, &v) in edge.iter().enumerate() {
+                let a = (k / s) * s;
+                let b = (a + s).min(edge.len() - 1);
+                let t = if b > a {
+                    (k - a) as f32 / (b - a) as f32
+                } else {
+                    0.0
+                };
+                let line = edge[a] + (edge[b] - edge[a]) * t;
+                deepest = deepest.max((v - line).abs());
+            }
+        }
+    }
+    deepest + 0.1
+}
+
+/// Per-face vertices: each triangle gets its own three, with the face normal and the mean of
+/// its corners' colours.
+fn flatten(mesh: Mesh, winding: Winding) -> Mesh {
+    let sign = match winding {
+        Winding::Ccw => 1.0,
+        Winding::Cw => -1.0,
+    };
+    let mut vertices = Vec::with_capacity(mesh.indices.len());
+    for tri in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| mesh.vertices[tri[k] as usize]);
+        let u = sub(b.position, a.position);
+        let v = sub(c.position, a.position);
+        let n = normalize(cross(u, v).map(|x| x * sign));
+        let color: [u8; 4] = std::array::from_fn(|k| {
+            ((u16::from(a.color[k]) + u16::from(b.color[k]) + u16::from(c.color[k]) + 1) / 3) as u8
+        });
+        for p in [a, b, c] {
+            vertices.push(Vertex {
+                normal: n,
+                color,
+                ..p
+            });
+        }
+    }
+    let indices = (0..vertices.len() as u32).collect();
+    Mesh {
+        vertices,
+        indices,
+        ..mesh
+    }
+}
+
+/// Hangs a skirt `depth` metres deep below each edge of a smooth grid of `cols x rows`
+/// vertices, its faces turned outward.
+fn add_skirts(mesh: &mut Mesh, cols: usize, rows: usize, depth: f32, winding: Winding) {
+    let at = |i: usize, j: usize| j * cols + i;
+    let edges: [(Vec<usize>, [f32; 2]); 4] = [
+        ((0..cols).map(|i| at(i, 0)).collect(), [0.0, -1.0]),
+        ((0..cols).map(|i| at(i, rows - 1)).collect(), [0.0, 1.0]),
+        ((0..rows).map(|j| at(0, j)).collect(), [-1.0, 0.0]),
+        ((0..rows).map(|j| at(cols - 1, j)).collect(), [1.0, 0.0]),
+    ];
+    for (edge, outward) in edges {
+        let mut bottom = Vec::with_capacity(edge.len());
+        for &top in &edge {
+            let mut v = mesh.vertices[top];
+            v.position[1] -= depth;
+            bottom.push(mesh.vertices.len() as u32);
+            mesh.vertices.push(v);
+        }
+        for k in 0..edge.len() - 1 {
+            let (a, b) = (edge[k] as u32, edge[k + 1] as u32);
+            let (c, d) = (bottom[k], bottom[k + 1]);
+            let pa = mesh.vertices[a as usize].position;
+            let pb = mesh.vertices[b as usize].position;
+            let pc = mesh.vertices[c as usize].position;
+            // (a, b, c) turns counter-clockwise seen from where its normal points.
+            let n = cross(sub(pb, pa), sub(pc, pa));
+            let abc_faces_out = n[0] * outward[0] + n[2] * outward[1] > 0.0;
+            let tris = if abc_faces_out == (winding == Winding::Ccw) {
+                [a, b, c, b, d, c]
+            } else {
+                [a, c, b, b, c, d]
+            };
+            mesh.indices.extend_from_slice(&tris);
+        }
+    }
+    mesh.skirt_depth = depth;
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn normalize(v: [f32; 3]) -> [f32; 3] {
+    let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if len > 0.0 {
+        v.map(|x| x / len)
+    } else {
+        [0.0, 1.0, 0.0]
+    }
+}
