@@ -86,6 +86,9 @@ pub struct BiomeConfig {
     /// Where the biome belongs. No rules: everywhere, with raw weight 1.
     #[serde(default, rename = "rule")]
     pub rules: Vec<Rule>,
+    /// Plants and rocks scattered over the biome (`[[biome.species]]`).
+    #[serde(default)]
+    pub species: Vec<crate::scatter::SpeciesConfig>,
 }
 
 fn grey() -> [u8; 3] {

@@ -23,6 +23,8 @@ pub struct WorldConfig {
     pub seed: u64,
     /// Metres between samples when a region's cell size is not given. Above 0. By default 4 m.
     pub cell: f64,
+    /// Cells a chunk side for endless worlds: a power of two from 8 to 1024. By default 128.
+    pub chunk_size: u32,
     /// Metres of the elevation term at elevation 0. By default 0 m.
     pub elevation_base: f64,
     /// Metres the elevation term rises from elevation 0 to elevation 1. By default 150 m.
@@ -43,6 +45,7 @@ impl Default for WorldConfig {
         Self {
             seed: 2026,
             cell: 4.0,
+            chunk_size: 128,
             elevation_base: 0.0,
             elevation_height: 150.0,
             blend: BlendConfig::default(),
@@ -144,6 +147,15 @@ impl WorldConfig {
     /// The first field found out of range, by its dotted path.
     pub fn validate(&self) -> Result<(), ConfigError> {
         positive("cell", self.cell)?;
+        if !(self.chunk_size.is_power_of_two() && (8..=1024).contains(&self.chunk_size)) {
+            return Err(invalid(
+                "chunk_size",
+                format!(
+                    "must be a power of two from 8 to 1024, got {}",
+                    self.chunk_size
+                ),
+            ));
+        }
         finite("elevation_base", self.elevation_base)?;
         finite("elevation_height", self.elevation_height)?;
         positive("blend.factor", self.blend.factor)?;
@@ -199,6 +211,48 @@ impl WorldConfig {
             positive(&format!("{field}.hardness"), b.hardness)?;
             if let Some(keys) = &b.curve {
                 curve(&format!("{field}.curve"), keys, None)?;
+            }
+            for (k, sp) in b.species.iter().enumerate() {
+                let sf = format!("{field}.species[{k}]");
+                if sp.name.trim().is_empty() {
+                    return Err(invalid(format!("{sf}.name"), "must not be empty"));
+                }
+                if b.species[..k].iter().any(|o| o.name == sp.name) {
+                    return Err(invalid(
+                        format!("{sf}.name"),
+                        format!("duplicate species `{}`", sp.name),
+                    ));
+                }
+                finite(&format!("{sf}.density"), sp.density)?;
+                if sp.density < 0.0 {
+                    return Err(invalid(
+                        format!("{sf}.density"),
+                        format!("must be at least 0, got {}", sp.density),
+                    ));
+                }
+                positive(&format!("{sf}.min_spacing"), sp.min_spacing)?;
+                positive(&format!("{sf}.max_slope"), sp.max_slope)?;
+                if sp.max_slope > 90.0 {
+                    return Err(invalid(
+                        format!("{sf}.max_slope"),
+                        format!("must be at most 90 degrees, got {}", sp.max_slope),
+                    ));
+                }
+                for (name, [lo, hi], pos) in
+                    [("altitude", sp.altitude, false), ("scale", sp.scale, true)]
+                {
+                    finite(&format!("{sf}.{name}"), lo)?;
+                    finite(&format!("{sf}.{name}"), hi)?;
+                    if lo > hi || (pos && lo <= 0.0) {
+                        return Err(invalid(
+                            format!("{sf}.{name}"),
+                            format!(
+                                "needs {}min <= max, got [{lo}, {hi}]",
+                                if pos { "0 < " } else { "" }
+                            ),
+                        ));
+                    }
+                }
             }
             for (k, r) in b.rules.iter().enumerate() {
                 let rf = format!("{field}.rule[{k}]");

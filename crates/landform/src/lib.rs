@@ -10,6 +10,7 @@
 //! is row-major: row `r` lies at `z = origin_z + r * cell`, column `c` at `x = origin_x + c * cell`.
 
 pub mod biome;
+pub mod chunk;
 pub mod config;
 pub mod curve;
 pub mod erosion;
@@ -17,10 +18,12 @@ pub mod field;
 pub mod layout;
 pub mod mesh;
 pub mod noise;
+pub mod scatter;
 pub mod seed;
 pub mod world;
 
 pub use biome::{BiomeConfig, BlendConfig, Combine, Rule};
+pub use chunk::{Chunk, ChunkCoord};
 pub use config::{ConfigError, WorldConfig};
 pub use erosion::{ErosionConfig, ErosionMaps};
 pub use field::HeightField;

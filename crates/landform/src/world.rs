@@ -432,11 +432,52 @@ impl World {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<WorldGrid, ConfigError> {
         region.validate()?;
-        let (w, n) = (region.width, region.len());
+        let xs: Vec<f64> = (0..region.width).map(|c| region.x_at(c)).collect();
+        let zs: Vec<f64> = (0..region.height).map(|r| region.z_at(r)).collect();
+        Ok(self.generate_axes(*region, &xs, &zs, progress))
+    }
+
+    /// Fills the grid of world lattice samples `(first[0] + c, first[1] + r)`, each at
+    /// `((first[0] + c) * cell, (first[1] + r) * cell)` metres: the form chunks and tiles use, so
+    /// that a sample two of them share is computed from the very same coordinates.
+    ///
+    /// # Errors
+    /// If the region it covers is invalid (see [`Region::validate`]).
+    pub fn generate_lattice(
+        &self,
+        first: [i64; 2],
+        cell: f64,
+        width: usize,
+        height: usize,
+    ) -> Result<WorldGrid, ConfigError> {
+        let region = Region {
+            origin: [first[0] as f64 * cell, first[1] as f64 * cell],
+            cell,
+            width,
+            height,
+        };
+        region.validate()?;
+        let xs: Vec<f64> = (0..width as i64)
+            .map(|c| (first[0] + c) as f64 * cell)
+            .collect();
+        let zs: Vec<f64> = (0..height as i64)
+            .map(|r| (first[1] + r) as f64 * cell)
+            .collect();
+        Ok(self.generate_axes(region, &xs, &zs, &|_| {}))
+    }
+
+    /// The grid at every `(xs[c], zs[r])`; `region` is recorded as its description.
+    fn generate_axes(
+        &self,
+        region: Region,
+        xs: &[f64],
+        zs: &[f64],
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> WorldGrid {
+        let (w, n) = (xs.len(), xs.len() * zs.len());
         let n_biomes = self.shapes.len();
-        let xs: Vec<f64> = (0..w).map(|c| region.x_at(c)).collect();
         let mut grid = WorldGrid {
-            region: *region,
+            region,
             heights: vec![0.0; n],
             weights: vec![vec![0.0; n]; n_biomes],
             layout: std::array::from_fn(|_| vec![0.0; n]),
@@ -448,9 +489,9 @@ impl World {
         let rows: Vec<RowTarget<'_>> = grid
             .heights
             .chunks_mut(w)
-            .enumerate()
-            .map(|(r, heights)| RowTarget {
-                z: region.z_at(r),
+            .zip(zs)
+            .map(|(heights, &z)| RowTarget {
+                z,
                 heights,
                 weights: weight_rows
                     .iter_mut()
@@ -461,10 +502,10 @@ impl World {
             .collect();
         rows.into_par_iter()
             .for_each_init(RowScratch::default, |scratch, mut row| {
-                self.fill_row(&xs, &mut row, scratch);
+                self.fill_row(xs, &mut row, scratch);
                 progress(1);
             });
-        Ok(grid)
+        grid
     }
 
     fn fill_row(&self, xs: &[f64], row: &mut RowTarget<'_>, scratch: &mut RowScratch) {

@@ -84,8 +84,8 @@ fn wrong_type_is_an_error() {
 #[test]
 fn rule_on_unknown_map_is_an_error() {
     let text = edited(
-        "{ map = \"temperature\", min = 0.0, max = 0.45, softness = 0.15 },\n]\n\n# Desert",
-        "{ map = \"rainfall\", min = 0.0, max = 0.45, softness = 0.15 },\n]\n\n# Desert",
+        "{ map = \"temperature\", min = 0.0, max = 0.45, softness = 0.15 },\n]\nspecies = [\n  { name = \"pine\"",
+        "{ map = \"rainfall\", min = 0.0, max = 0.45, softness = 0.15 },\n]\nspecies = [\n  { name = \"pine\"",
     );
     let (message, line, _) = parse_error(&text);
     assert!(message.contains("rainfall"), "{message}");

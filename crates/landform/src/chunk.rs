@@ -1,0 +1,133 @@
+//! Chunks of an endless world: square pieces on the world's sample lattice that can be made on
+//! their own, in any order, on any thread, and join their neighbours exactly.
+//!
+//! A chunk of `n` cells (the config's `chunk_size`, a power of two) has `n + 1` samples a side;
+//! chunk `(x, z)` starts at lattice sample `(x * n, z * n)`, so neighbours share their edge
+//! samples, computed from the very same coordinates ([`crate::World::generate_lattice`]).
+//! Meshes take their normals from a one-sample apron, so they agree along shared edges too, and
+//! hang skirts against cracks between levels of detail.
+
+use crate::mesh::{build_mesh, Mesh, MeshError, MeshOptions};
+use crate::world::{World, WorldGrid};
+
+/// Which chunk: `x` runs east, `z` south.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ChunkCoord {
+    /// Chunk column (east).
+    pub x: i32,
+    /// Chunk row (south).
+    pub z: i32,
+}
+
+impl ChunkCoord {
+    /// The chunk `(x, z)`.
+    #[must_use]
+    pub const fn new(x: i32, z: i32) -> Self {
+        Self { x, z }
+    }
+
+    /// The chunk holding world point `(x, z)` for chunks of `size` cells of `cell` metres.
+    #[must_use]
+    pub fn containing(x: f64, z: f64, size: usize, cell: f64) -> Self {
+        let span = size as f64 * cell;
+        Self {
+            x: (x / span).floor() as i32,
+            z: (z / span).floor() as i32,
+        }
+    }
+
+    /// The lattice sample of the chunk's first corner.
+    #[must_use]
+    pub fn first_sample(self, size: usize) -> [i64; 2] {
+        [
+            i64::from(self.x) * size as i64,
+            i64::from(self.z) * size as i64,
+        ]
+    }
+}
+
+/// One chunk: its samples and its mesh.
+#[derive(Debug, Clone)]
+pub struct Chunk {
+    /// Which chunk.
+    pub coord: ChunkCoord,
+    /// Level of detail of the mesh.
+    pub lod: u32,
+    /// Heights, weights and layout of its `(n + 1) x (n + 1)` samples.
+    pub grid: WorldGrid,
+    /// Its mesh, with skirts.
+    pub mesh: Mesh,
+}
+
+impl World {
+    /// Cells a chunk side (the config's `chunk_size`).
+    #[must_use]
+    pub fn chunk_size(&self) -> usize {
+        self.config().chunk_size as usize
+    }
+
+    /// The samples of chunk `coord` with a one-sample apron: `(n + 3) x (n + 3)`.
+    ///
+    /// # Errors
+    /// If the chunk lies beyond the coordinate range the noise supports.
+    pub fn chunk_apron_grid(&self, coord: ChunkCoord) -> Result<WorldGrid, MeshError> {
+        let n = self.chunk_size();
+        let [x0, z0] = coord.first_sample(n);
+        Ok(self.generate_lattice([x0 - 1, z0 - 1], self.config().cell, n + 3, n + 3)?)
+    }
+
+    /// Chunk `coord` with a mesh at level of detail `lod` (every `2^lod`-th sample), coloured
+    /// by `options.color_mode`. Skirts are always on.
+    ///
+    /// # Errors
+    /// If the chunk lies beyond the supported coordinates or `2^lod` exceeds the chunk size.
+    pub fn chunk(&self, coord: ChunkCoord, options: &MeshOptions) -> Result<Chunk, MeshError> {
+        let apron = self.chunk_apron_grid(coord)?;
+        self.chunk_from_apron(coord, apron, options)
+    }
+
+    /// The square `[x0, x1) x [z0, z1)` metres that chunk `coord` owns: instances and tiles
+    /// belong to exactly one chunk.
+    #[must_use]
+    pub fn chunk_bounds(&self, coord: ChunkCoord) -> ([f64; 2], [f64; 2]) {
+        let n = self.chunk_size() as i64;
+        let cell = self.config().cell;
+        let [x0, z0] = coord.first_sample(n as usize);
+        (
+            [x0 as f64 * cell, (x0 + n) as f64 * cell],
+            [z0 as f64 * cell, (z0 + n) as f64 * cell],
+        )
+    }
+
+    /// The vegetation instances of chunk `coord` on the un-eroded world.
+    #[must_use]
+    pub fn chunk_instances(&self, coord: ChunkCoord) -> Vec<crate::scatter::Instance> {
+        let (x, z) = self.chunk_bounds(coord);
+        self.scatter(x, z)
+    }
+
+    /// Chunk `coord` from its apron grid (possibly eroded), see [`World::chunk`].
+    ///
+    /// # Errors
+    /// If `2^lod` exceeds the chunk size.
+    pub fn chunk_from_apron(
+        &self,
+        coord: ChunkCoord,
+        apron: WorldGrid,
+        options: &MeshOptions,
+    ) -> Result<Chunk, MeshError> {
+        let n = self.chunk_size();
+        let colours: Vec<[u8; 3]> = self.biomes().iter().map(|b| b.color).collect();
+        let options = MeshOptions {
+            skirts: true,
+            ..options.clone()
+        };
+        let mesh = build_mesh(&apron, &colours, &options)?;
+        Ok(Chunk {
+            coord,
+            lod: options.lod,
+            grid: apron.crop(1, 1, n + 1, n + 1),
+            mesh,
+        })
+    }
+}

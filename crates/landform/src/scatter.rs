@@ -1,0 +1,241 @@
+//! Vegetation and rock scatter: per-biome species placed as blue noise that is seamless across
+//! chunks and independent of the order chunks are made in.
+//!
+//! Every species has a world-anchored grid of candidate cells, one cell per `min_spacing`
+//! metres. Each cell holds at most one candidate, at a position, priority and acceptance draw
+//! hashed from the world seed, the species and the cell's integer coordinates; a candidate
+//! survives the density draw (density times cell area, times its biome's weight there), the
+//! slope limit and the altitude range; then it is kept only if no surviving candidate within
+//! `min_spacing` has a higher priority. Kept points are therefore never closer than the
+//! spacing, and whether a point is kept depends only on the world near it: any chunk, made in
+//! any order, finds the same instances, and an instance belongs to the one chunk whose
+//! half-open square holds it.
+
+use serde::{Deserialize, Serialize};
+
+use crate::seed::{derive_seed, mix64};
+use crate::world::World;
+
+/// One species of plant or rock (`[[biome.species]]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeciesConfig {
+    /// Name, unique within its biome.
+    pub name: String,
+    /// Instances per hectare where its biome has full weight, at least 0. At most one instance
+    /// fits each `min_spacing`-sized cell, which caps the density. By default 10.
+    #[serde(default = "default_density")]
+    pub density: f64,
+    /// Least distance between two instances of the species, metres, above 0. By default 4 m.
+    #[serde(default = "default_spacing")]
+    pub min_spacing: f64,
+    /// Steepest ground it grows on, degrees in (0, 90]. By default 35.
+    #[serde(default = "default_slope")]
+    pub max_slope: f64,
+    /// Lowest and highest ground, metres. By default any.
+    #[serde(default = "default_altitude")]
+    pub altitude: [f64; 2],
+    /// Smallest and largest scale factor, above 0. By default `[0.8, 1.2]`.
+    #[serde(default = "default_scale")]
+    pub scale: [f64; 2],
+    /// Model file (OBJ) for the explorer, relative to the config. By default none.
+    #[serde(default)]
+    pub model: Option<String>,
+}
+
+fn default_density() -> f64 {
+    10.0
+}
+fn default_spacing() -> f64 {
+    4.0
+}
+fn default_slope() -> f64 {
+    35.0
+}
+fn default_altitude() -> [f64; 2] {
+    [-1e9, 1e9]
+}
+fn default_scale() -> [f64; 2] {
+    [0.8, 1.2]
+}
+
+/// One placed instance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Instance {
+    /// Index into [`World::species`].
+    pub species: u16,
+    /// Position on the terrain surface, metres.
+    pub position: [f64; 3],
+    /// Rotation about +Y, radians in [0, 2π).
+    pub yaw: f32,
+    /// Uniform scale.
+    pub scale: f32,
+}
+
+/// A species with the biome it belongs to, prepared for placement.
+#[derive(Debug, Clone)]
+pub struct Species {
+    /// Biome index in config order.
+    pub biome: usize,
+    /// `"<biome>/<species>"`.
+    pub name: String,
+    /// The config.
+    pub config: SpeciesConfig,
+    seed: u64,
+}
+
+/// A candidate of one species in cell `(i, j)` of its grid.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    i: i64,
+    j: i64,
+    x: f64,
+    z: f64,
+    priority: u64,
+    yaw: f32,
+    scale: f32,
+}
+
+impl Species {
+    pub(crate) fn prepare(world_seed: u64, biomes: &[crate::BiomeConfig]) -> Vec<Species> {
+        let mut out = Vec::new();
+        for (b, biome) in biomes.iter().enumerate() {
+            for s in &biome.species {
+                let name = format!("{}/{}", biome.name, s.name);
+                out.push(Species {
+                    biome: b,
+                    seed: derive_seed(world_seed, &format!("scatter/{name}")),
+                    name,
+                    config: s.clone(),
+                });
+            }
+        }
+        out
+    }
+
+    fn hash(&self, i: i64, j: i64, salt: u64) -> u64 {
+        mix64(self.seed ^ mix64(i as u64 ^ mix64(j as u64 ^ salt)))
+    }
+
+    fn unit(&self, i: i64, j: i64, salt: u64) -> f64 {
+        (self.hash(i, j, salt) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The candidate of cell `(i, j)` before any test.
+    fn candidate(&self, i: i64, j: i64) -> Candidate {
+        let s = self.config.min_spacing;
+        let [lo, hi] = self.config.scale;
+        Candidate {
+            i,
+            j,
+            x: (i as f64 + self.unit(i, j, 1)) * s,
+            z: (j as f64 + self.unit(i, j, 2)) * s,
+            priority: self.hash(i, j, 3),
+            yaw: (self.unit(i, j, 4) * std::f64::consts::TAU) as f32,
+            scale: (lo + (hi - lo) * self.unit(i, j, 5)) as f32,
+        }
+    }
+}
+
+/// The ground a candidate would stand on: height in metres and slope in degrees.
+pub trait Ground {
+    /// Height and biome weight of `biome` at `(x, z)`.
+    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32);
+    /// Slope in degrees at `(x, z)`.
+    fn slope_degrees(&self, x: f64, z: f64) -> f64;
+}
+
+impl Ground for World {
+    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
+        let s = self.sample(x, z);
+        (f64::from(s.height), s.weights[biome])
+    }
+
+    fn slope_degrees(&self, x: f64, z: f64) -> f64 {
+        let d = 0.5;
+        let dx = f64::from(self.height_at(x + d, z) - self.height_at(x - d, z)) / (2.0 * d);
+        let dz = f64::from(self.height_at(x, z + d) - self.height_at(x, z - d)) / (2.0 * d);
+        (dx * dx + dz * dz).sqrt().atan().to_degrees()
+    }
+}
+
+/// The instances of every species whose position lies in `[x0, x1) x [z0, z1)` (metres), on
+/// `ground`, sorted by species, then cell row, then cell column.
+pub fn scatter(
+    species: &[Species],
+    ground: &(dyn Ground + Sync),
+    [x0, x1]: [f64; 2],
+    [z0, z1]: [f64; 2],
+) -> Vec<Instance> {
+    let mut out = Vec::new();
+    for (k, sp) in species.iter().enumerate() {
+        let c = &sp.config;
+        let s = c.min_spacing;
+        // Cells whose candidates could conflict with one inside the area: one cell around.
+        let (i0, i1) = ((x0 / s).floor() as i64 - 1, (x1 / s).floor() as i64 + 1);
+        let (j0, j1) = ((z0 / s).floor() as i64 - 1, (z1 / s).floor() as i64 + 1);
+        let accept = (c.density / 10_000.0 * s * s).min(1.0);
+        let cols = (i1 - i0 + 1) as usize;
+        let mut alive: Vec<Option<(Candidate, f64)>> =
+            Vec::with_capacity(cols * (j1 - j0 + 1) as usize);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let cand = sp.candidate(i, j);
+                let draw = sp.unit(i, j, 6);
+                let survivor = if draw < accept {
+                    let (h, w) = ground.height_and_weight(cand.x, cand.z, sp.biome);
+                    let fits = draw < accept * f64::from(w)
+                        && (c.altitude[0]..=c.altitude[1]).contains(&h)
+                        && ground.slope_degrees(cand.x, cand.z) <= c.max_slope;
+                    fits.then_some((cand, h))
+                } else {
+                    None
+                };
+                alive.push(survivor);
+            }
+        }
+        let at = |i: i64, j: i64| alive[((j - j0) as usize) * cols + (i - i0) as usize];
+        for j in j0 + 1..j1 {
+            for i in i0 + 1..i1 {
+                let Some((cand, h)) = at(i, j) else { continue };
+                if !(cand.x >= x0 && cand.x < x1 && cand.z >= z0 && cand.z < z1) {
+                    continue;
+                }
+                let beaten = (-1..=1)
+                    .flat_map(|dj| (-1..=1).map(move |di| (di, dj)))
+                    .any(|(di, dj)| {
+                        if di == 0 && dj == 0 {
+                            return false;
+                        }
+                        at(i + di, j + dj).is_some_and(|(o, _)| {
+                            let d2 = (o.x - cand.x).powi(2) + (o.z - cand.z).powi(2);
+                            d2 < s * s && (o.priority, o.i, o.j) > (cand.priority, cand.i, cand.j)
+                        })
+                    });
+                if !beaten {
+                    out.push(Instance {
+                        species: k as u16,
+                        position: [cand.x, h, cand.z],
+                        yaw: cand.yaw,
+                        scale: cand.scale,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+impl World {
+    /// Every species of every biome, in config order.
+    #[must_use]
+    pub fn species(&self) -> Vec<Species> {
+        Species::prepare(self.config().seed, self.biomes())
+    }
+
+    /// The instances standing in `[x0, x1) x [z0, z1)` metres on the un-eroded world.
+    #[must_use]
+    pub fn scatter(&self, x: [f64; 2], z: [f64; 2]) -> Vec<Instance> {
+        scatter(&self.species(), self, x, z)
+    }
+}
