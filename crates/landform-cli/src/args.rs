@@ -24,6 +24,8 @@ pub enum Command {
     Generate(GenerateArgs),
     /// Export a region as a mesh (GLB, OBJ), 16-bit heightmaps and splat maps.
     Export(ExportArgs),
+    /// Write a rectangle of tiles (heightmaps, splat maps, vegetation) with a manifest.
+    Tiles(TilesArgs),
     /// List or print the embedded presets.
     #[command(subcommand)]
     Preset(PresetCommand),
@@ -110,6 +112,27 @@ pub struct ExportArgs {
     /// Erode the region first (the config's `[erosion]` settings).
     #[arg(long = "erosion")]
     pub world_erosion: bool,
+    /// Output folder; written beside itself and moved into place when complete.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `landform tiles`
+#[derive(Debug, Args)]
+pub struct TilesArgs {
+    /// The world (`--size`, `--origin` and `--cell` do not apply: tiles sit on the world's own
+    /// lattice at the config's cell size).
+    #[command(flatten)]
+    pub world: WorldArgs,
+    /// Tile coordinates `X0..X1,Z0..Z1`, ends exclusive.
+    #[arg(long, value_name = "X0..X1,Z0..Z1", value_parser = crate::tiles::parse_range, allow_hyphen_values = true)]
+    pub range: (std::ops::Range<i64>, std::ops::Range<i64>),
+    /// Cells a tile side (samples: one more). By default the config's `chunk_size`.
+    #[arg(long, value_name = "N")]
+    pub tile_size: Option<usize>,
+    /// Erode the world (seamless erosion tiles; the config's `[erosion]` settings).
+    #[arg(long)]
+    pub erosion: bool,
     /// Output folder; written beside itself and moved into place when complete.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod erosion_baseline;
 pub mod export;
 pub mod generate;
+pub mod tiles;
 pub mod world_files;
 
 /// An error that carries the process exit code: 2 for bad input, 1 for anything else.

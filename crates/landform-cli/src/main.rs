@@ -6,12 +6,13 @@ use std::process::ExitCode;
 use clap::Parser;
 use landform::WorldConfig;
 use landform_cli::args::{Cli, Command, PresetCommand};
-use landform_cli::{bench, export, generate, Failure};
+use landform_cli::{bench, export, generate, tiles, Failure};
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Tiles(args) => tiles::run(&args),
         Command::Preset(PresetCommand::List) => {
             let mut out = std::io::stdout().lock();
             for (name, text) in landform::config::PRESETS {

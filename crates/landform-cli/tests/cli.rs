@@ -351,3 +351,100 @@ fn export_writes_every_format_with_metadata() {
     assert_refused(&["export", "--format", "fbx", "--out", b], "fbx", &bad);
     assert_refused(&["export", "--lod", "11", "--out", b], "--lod", &bad);
 }
+
+#[test]
+fn tiles_reassemble_into_one_world_and_share_one_height_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tiles");
+    let o = landform(&[
+        "tiles",
+        "--range",
+        "-1..1,2..4",
+        "--tile-size",
+        "16",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["tile_samples"], 17);
+    let range = landform_io::HeightRange {
+        min: manifest["height_range"]["min"].as_f64().unwrap() as f32,
+        max: manifest["height_range"]["max"].as_f64().unwrap() as f32,
+    };
+    let config = landform::WorldConfig::preset("default").unwrap();
+    let world = landform::World::new(&config).unwrap();
+    let cell = config.cell;
+    // Tiles x -1..1 and z 2..4 of 16 cells: lattice samples -16..=16 and 32..=64.
+    let region = landform::Region {
+        origin: [-16.0 * cell, 32.0 * cell],
+        cell,
+        width: 33,
+        height: 33,
+    };
+    let whole = landform_io::quantize_heights(&world.generate(&region).unwrap().heights, range);
+    let mut lines_from_tiles = Vec::new();
+    for tz in 2..4i64 {
+        for tx in -1..1i64 {
+            let tile = out.join(format!("tile_{tx}_{tz}"));
+            let raw = std::fs::read(tile.join("heightmap.r16")).unwrap();
+            let q: Vec<u16> = raw
+                .chunks_exact(2)
+                .map(|b| u16::from_le_bytes([b[0], b[1]]))
+                .collect();
+            assert_eq!(q.len(), 17 * 17);
+            let (c0, r0) = (((tx + 1) * 16) as usize, ((tz - 2) * 16) as usize);
+            for r in 0..17 {
+                for c in 0..17 {
+                    assert_eq!(
+                        q[r * 17 + c],
+                        whole[(r0 + r) * 33 + c0 + c],
+                        "tile {tx},{tz} sample {c},{r}"
+                    );
+                }
+            }
+            let csv = std::fs::read_to_string(tile.join("instances.csv")).unwrap();
+            lines_from_tiles.extend(csv.lines().skip(1).map(String::from));
+        }
+    }
+    // The same instances as scattering the whole area at once.
+    let species = world.species();
+    let mut expected: Vec<String> = world
+        .scatter([-16.0 * cell, 16.0 * cell], [32.0 * cell, 64.0 * cell])
+        .iter()
+        .map(|i| {
+            format!(
+                "{},{:.3},{:.3},{:.3},{:.5},{:.4}",
+                species[i.species as usize].name,
+                i.position[0],
+                i.position[1],
+                i.position[2],
+                i.yaw,
+                i.scale
+            )
+        })
+        .collect();
+    expected.sort();
+    lines_from_tiles.sort();
+    assert!(!expected.is_empty());
+    assert_eq!(lines_from_tiles, expected);
+
+    let bad = dir.path().join("bad");
+    assert_refused(
+        &[
+            "tiles",
+            "--range",
+            "3..3,0..1",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        "empty",
+        &bad,
+    );
+    assert_refused(
+        &["tiles", "--range", "0..1", "--out", bad.to_str().unwrap()],
+        "X0..X1,Z0..Z1",
+        &bad,
+    );
+}

@@ -10,6 +10,18 @@
 use crate::mesh::{build_mesh, Mesh, MeshError, MeshOptions};
 use crate::world::{World, WorldGrid};
 
+/// Why a chunk could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ChunkError {
+    /// The mesh (or the chunk's region) failed.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// Erosion failed.
+    #[error(transparent)]
+    Erosion(#[from] crate::erosion::ErosionError),
+}
+
 /// Which chunk: `x` runs east, `z` south.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ChunkCoord {
@@ -104,6 +116,23 @@ impl World {
     pub fn chunk_instances(&self, coord: ChunkCoord) -> Vec<crate::scatter::Instance> {
         let (x, z) = self.chunk_bounds(coord);
         self.scatter(x, z)
+    }
+
+    /// Chunk `coord` of the eroded world: its samples (and apron) get the cross-faded erosion of
+    /// `tiles`, so eroded chunks join exactly too.
+    ///
+    /// # Errors
+    /// As [`World::chunk`], or if erosion fails.
+    pub fn eroded_chunk(
+        &self,
+        coord: ChunkCoord,
+        options: &MeshOptions,
+        tiles: &crate::erosion_tiles::ErosionTiles<'_>,
+    ) -> Result<Chunk, ChunkError> {
+        let mut apron = self.chunk_apron_grid(coord)?;
+        let [x0, z0] = coord.first_sample(self.chunk_size());
+        tiles.erode_grid(&mut apron, [x0 - 1, z0 - 1])?;
+        Ok(self.chunk_from_apron(coord, apron, options)?)
     }
 
     /// Chunk `coord` from its apron grid (possibly eroded), see [`World::chunk`].

@@ -135,6 +135,33 @@ impl WorldConfig {
         PRESETS.iter().find(|(n, _)| *n == name).map(|p| p.1)
     }
 
+    /// Metres no height of this world can go below or above: the elevation term's range plus
+    /// the lowest and highest any biome can add (its baseline plus its multiplier times its
+    /// curve's range over [0, 1]). Erosion only moves material downhill, so it stays within
+    /// these too. Tiled exports share this range so every tile's 16-bit values mean the same.
+    #[must_use]
+    pub fn height_bounds(&self) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for b in &self.biomes {
+            let curve = b
+                .curve
+                .as_ref()
+                .map(|k| Curve::new(k).expect("validated curve"));
+            for k in 0..=1024 {
+                let t = f64::from(k) / 1024.0;
+                let v = curve.as_ref().map_or(t, |c| f64::from(c.eval(t as f32)));
+                let h = b.baseline + b.height_multiplier * v;
+                lo = lo.min(h);
+                hi = hi.max(h);
+            }
+        }
+        let (e0, e1) = (
+            self.elevation_base,
+            self.elevation_base + self.elevation_height,
+        );
+        (lo + e0.min(e1), hi + e0.max(e1))
+    }
+
     /// This config as TOML.
     #[must_use]
     pub fn to_toml(&self) -> String {

@@ -14,6 +14,7 @@ pub mod chunk;
 pub mod config;
 pub mod curve;
 pub mod erosion;
+pub mod erosion_tiles;
 pub mod field;
 pub mod layout;
 pub mod mesh;

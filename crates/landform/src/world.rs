@@ -383,14 +383,7 @@ impl World {
         grid: &mut WorldGrid,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<crate::ErosionMaps, crate::erosion::ErosionError> {
-        let n = grid.heights.len();
-        let mut erodibility = vec![0.0f32; n];
-        for (plane, biome) in grid.weights.iter().zip(self.biomes()) {
-            let factor = (1.0 / biome.hardness) as f32;
-            for (e, &w) in erodibility.iter_mut().zip(plane) {
-                *e += w * factor;
-            }
-        }
+        let erodibility = self.erodibility(grid);
         let region = grid.region;
         let mut field = crate::HeightField::new(
             region.width,

@@ -205,3 +205,116 @@ fn scatter_spacing_holds_across_chunk_borders() {
         assert_eq!(h, i.position[1]);
     }
 }
+
+mod eroded {
+    use super::*;
+    use landform::erosion_tiles::ErosionTiles;
+
+    fn small_world() -> World {
+        let mut config = WorldConfig::preset("default").unwrap();
+        config.chunk_size = 32;
+        config.erosion.thermal_iterations = 3;
+        World::new(&config).unwrap()
+    }
+
+    fn eroded_block(w: &World, order: &[(i32, i32)], threads: usize) -> Vec<(ChunkCoord, u64)> {
+        let tiles = ErosionTiles::new(w, 64, 16);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut out: Vec<(ChunkCoord, u64)> = pool.install(|| {
+            order
+                .iter()
+                .map(|&(x, z)| {
+                    let c = w
+                        .eroded_chunk(ChunkCoord::new(x, z), &MeshOptions::default(), &tiles)
+                        .unwrap();
+                    (c.coord, fnv1a64(&chunk_bytes(&c)))
+                })
+                .collect()
+        });
+        out.sort();
+        out
+    }
+
+    #[test]
+    fn eroded_chunks_are_the_same_in_any_order_and_thread_count() {
+        let w = small_world();
+        let forward: Vec<(i32, i32)> = (0..3).flat_map(|z| (0..3).map(move |x| (x, z))).collect();
+        let mut backward = forward.clone();
+        backward.reverse();
+        assert_eq!(
+            eroded_block(&w, &forward, 2),
+            eroded_block(&w, &backward, 1)
+        );
+    }
+
+    #[test]
+    fn eroded_neighbours_share_their_edges_and_differ_from_the_uneroded_world() {
+        let w = small_world();
+        let tiles = ErosionTiles::new(&w, 64, 16);
+        let opts = MeshOptions::default();
+        let n = w.chunk_size();
+        let s = n + 1;
+        // Chunks 1 and 2 straddle the edge between erosion tiles 0 and 1 (64 cells).
+        let a = w
+            .eroded_chunk(ChunkCoord::new(1, 0), &opts, &tiles)
+            .unwrap();
+        let b = w
+            .eroded_chunk(ChunkCoord::new(2, 0), &opts, &tiles)
+            .unwrap();
+        let plain = w.chunk(ChunkCoord::new(1, 0), &opts).unwrap();
+        for k in 0..s {
+            assert_eq!(
+                a.grid.heights[k * s + n].to_bits(),
+                b.grid.heights[k * s].to_bits()
+            );
+            assert_eq!(
+                a.mesh.vertices()[k * s + n].normal,
+                b.mesh.vertices()[k * s].normal
+            );
+        }
+        assert_ne!(
+            a.grid.heights, plain.grid.heights,
+            "erosion changed the chunk"
+        );
+    }
+
+    /// Outside the cross-fade, an eroded chunk is its erosion tile's window eroded as one
+    /// larger field (385 or so samples a side); within rounding of adding the erosion back.
+    #[test]
+    fn an_eroded_chunk_matches_its_tile_eroded_as_a_larger_field_outside_the_fade() {
+        let w = small_world();
+        let tiles = ErosionTiles::new(&w, 64, 16);
+        let n = w.chunk_size() as i64;
+        let coord = ChunkCoord::new(2, 1);
+        let chunk = w
+            .eroded_chunk(coord, &MeshOptions::default(), &tiles)
+            .unwrap();
+        let [x0, z0] = coord.first_sample(n as usize);
+        let (tx, tz) = tiles.tile_of(x0, z0);
+        let (first, _, eroded) = tiles.tile_window((tx, tz)).unwrap();
+        let win = tiles.window() as i64;
+        let (tile, half) = (tiles.tile_size() as i64, tiles.fade() as i64 / 2);
+        let (mut compared, mut worst) = (0, 0.0f32);
+        for r in 0..=n {
+            for c in 0..=n {
+                let (i, j) = (x0 + c, z0 + r);
+                let inside = |v: i64, t: i64| v >= t * tile + half && v <= (t + 1) * tile - half;
+                if !(inside(i, tx) && inside(j, tz)) {
+                    continue;
+                }
+                let got = chunk.grid.heights[(r * (n + 1) + c) as usize];
+                let want = eroded[((j - first[1]) * win + (i - first[0])) as usize];
+                worst = worst.max((got - want).abs());
+                compared += 1;
+            }
+        }
+        assert!(compared > 200, "compared {compared} samples");
+        assert!(
+            worst <= 1e-4,
+            "worst difference {worst} m over {compared} samples"
+        );
+    }
+}

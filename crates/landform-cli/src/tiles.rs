@@ -1,0 +1,241 @@
+//! `landform tiles`: a rectangle of tiles, each a pure function of the config and its
+//! coordinate, with a manifest so an engine's tiled-terrain import lines them up.
+
+use std::ops::Range;
+use std::path::Path;
+
+use anyhow::anyhow;
+use landform::erosion_tiles::ErosionTiles;
+use landform::scatter::{scatter, Ground, Instance, Species};
+use landform::{World, WorldConfig, WorldGrid};
+use landform_io::{
+    quantize_heights, splat_weights, write_png16, write_r16, write_rgba8, HeightRange, OutputDir,
+};
+use rayon::prelude::*;
+use serde_json::json;
+
+use crate::args::TilesArgs;
+use crate::generate::progress_bar;
+use crate::world_files::{config_digest, file_stem};
+use crate::Failure;
+
+/// Erosion tiles are this many cells whatever `--tile-size` is, so eroded heights do not depend
+/// on how the output is cut.
+pub const EROSION_TILE: usize = 256;
+
+/// Parses `X0..X1,Z0..Z1` (end exclusive).
+///
+/// # Errors
+/// A message naming what is wrong.
+pub fn parse_range(s: &str) -> Result<(Range<i64>, Range<i64>), String> {
+    let (x, z) = s
+        .split_once(',')
+        .ok_or_else(|| format!("`{s}` is not `X0..X1,Z0..Z1`"))?;
+    let one = |t: &str| -> Result<Range<i64>, String> {
+        let (a, b) = t
+            .split_once("..")
+            .ok_or_else(|| format!("`{t}` is not `A..B`"))?;
+        let p = |v: &str| {
+            v.trim()
+                .parse::<i64>()
+                .map_err(|_| format!("`{v}` is not a whole number"))
+        };
+        let (a, b) = (p(a)?, p(b)?);
+        if a >= b {
+            return Err(format!("`{t}` is empty (the end is exclusive)"));
+        }
+        Ok(a..b)
+    };
+    Ok((one(x)?, one(z)?))
+}
+
+/// The ground of one eroded tile: heights from its grid (bilinear), weights from the world.
+struct TileGround<'a> {
+    world: &'a World,
+    grid: &'a WorldGrid,
+}
+
+impl TileGround<'_> {
+    fn height(&self, x: f64, z: f64) -> f64 {
+        let g = &self.grid.region;
+        let (u, v) = ((x - g.origin[0]) / g.cell, (z - g.origin[1]) / g.cell);
+        let (c, r) = (
+            u.floor().clamp(0.0, (g.width - 2) as f64),
+            v.floor().clamp(0.0, (g.height - 2) as f64),
+        );
+        let (fu, fv) = ((u - c).clamp(0.0, 1.0), (v - r).clamp(0.0, 1.0));
+        let (c, r) = (c as usize, r as usize);
+        let at = |c: usize, r: usize| f64::from(self.grid.height(c, r));
+        let top = at(c, r) + (at(c + 1, r) - at(c, r)) * fu;
+        let bottom = at(c, r + 1) + (at(c + 1, r + 1) - at(c, r + 1)) * fu;
+        top + (bottom - top) * fv
+    }
+}
+
+impl Ground for TileGround<'_> {
+    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
+        (self.height(x, z), self.world.sample(x, z).weights[biome])
+    }
+
+    fn slope_degrees(&self, x: f64, z: f64) -> f64 {
+        let d = self.grid.region.cell;
+        let dx = (self.height(x + d, z) - self.height(x - d, z)) / (2.0 * d);
+        let dz = (self.height(x, z + d) - self.height(x, z - d)) / (2.0 * d);
+        (dx * dx + dz * dz).sqrt().atan().to_degrees()
+    }
+}
+
+fn write_instances(
+    path: &Path,
+    species: &[Species],
+    instances: &[Instance],
+) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(out, "species,x,y,z,yaw,scale")?;
+    for i in instances {
+        writeln!(
+            out,
+            "{},{:.3},{:.3},{:.3},{:.5},{:.4}",
+            species[i.species as usize].name,
+            i.position[0],
+            i.position[1],
+            i.position[2],
+            i.yaw,
+            i.scale
+        )?;
+    }
+    out.flush()
+}
+
+/// Runs `landform tiles`.
+///
+/// # Errors
+/// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
+pub fn run(args: &TilesArgs) -> Result<(), Failure> {
+    let config: WorldConfig = args.world.config()?;
+    let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
+    let (xs, zs) = args.range.clone();
+    let n = args.tile_size.unwrap_or(config.chunk_size as usize);
+    if !(2..=8192).contains(&n) {
+        return Err(Failure::input(anyhow!(
+            "--tile-size must be 2 to 8192 cells, got {n}"
+        )));
+    }
+    let count = (xs.end - xs.start) as u64 * (zs.end - zs.start) as u64;
+    let per_tile =
+        ((n + 1) * (n + 1) * (crate::args::bytes_per_sample(config.biomes.len()) + 8)) as u64;
+    let threads = rayon::current_num_threads() as u64;
+    if per_tile * threads > crate::args::MEMORY_LIMIT && !args.world.force {
+        return Err(Failure::input(anyhow!(
+            "--tile-size {n}: {threads} tiles at once need about {:.1} GiB, over the 2 GiB limit; pass --force or use smaller tiles",
+            (per_tile * threads) as f64 / f64::from(1u32 << 30)
+        )));
+    }
+    let cell = config.cell;
+    let (lo, hi) = config.height_bounds();
+    let range = HeightRange {
+        min: lo as f32,
+        max: hi as f32,
+    };
+    let species = world.species();
+    let tiles = args
+        .erosion
+        .then(|| ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8));
+    let out = OutputDir::create(&args.out).map_err(Failure::other)?;
+    let coords: Vec<(i64, i64)> = zs
+        .clone()
+        .flat_map(|z| xs.clone().map(move |x| (x, z)))
+        .collect();
+    let bar = progress_bar(count, "tiles");
+    coords
+        .par_iter()
+        .try_for_each(|&(tx, tz)| -> Result<(), Failure> {
+            let first = [tx * n as i64, tz * n as i64];
+            let mut grid = world
+                .generate_lattice(first, cell, n + 1, n + 1)
+                .map_err(|e| Failure::input(anyhow!("tile {tx},{tz}: {e}")))?;
+            if let Some(t) = &tiles {
+                t.erode_grid(&mut grid, first)
+                    .map_err(|e| Failure::input(anyhow!("{e}")))?;
+            }
+            let dir = out.file(&format!("tile_{tx}_{tz}"));
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
+            let q = quantize_heights(&grid.heights, range);
+            write_png16(&dir.join("heightmap.png"), n + 1, n + 1, &q).map_err(Failure::other)?;
+            write_r16(&dir.join("heightmap.r16"), &q).map_err(Failure::other)?;
+            let splat = splat_weights(&grid.weights, grid.heights.len());
+            for (k, group) in splat.chunks(4).enumerate() {
+                let name = if k == 0 {
+                    "splat.png".to_string()
+                } else {
+                    format!("splat_{k}.png")
+                };
+                let mut rgba = vec![0u8; (n + 1) * (n + 1) * 4];
+                for (ch, plane) in group.iter().enumerate() {
+                    for (i, &v) in plane.iter().enumerate() {
+                        rgba[i * 4 + ch] = v;
+                    }
+                }
+                write_rgba8(&dir.join(name), n + 1, n + 1, rgba).map_err(Failure::other)?;
+            }
+            // Instances the tile owns: its half-open square of the world.
+            let x = [first[0] as f64 * cell, (first[0] + n as i64) as f64 * cell];
+            let z = [first[1] as f64 * cell, (first[1] + n as i64) as f64 * cell];
+            let instances = if tiles.is_some() {
+                scatter(
+                    &species,
+                    &TileGround {
+                        world: &world,
+                        grid: &grid,
+                    },
+                    x,
+                    z,
+                )
+            } else {
+                scatter(&species, &world, x, z)
+            };
+            write_instances(&dir.join("instances.csv"), &species, &instances)
+                .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
+            bar.inc(1);
+            Ok(())
+        })?;
+    bar.finish_and_clear();
+    let manifest = json!({
+        "generator": format!("landform {}", env!("CARGO_PKG_VERSION")),
+        "seed": config.seed,
+        "config_digest": config_digest(&config),
+        "tiles_x": [xs.start, xs.end],
+        "tiles_z": [zs.start, zs.end],
+        "tile_cells": n,
+        "tile_samples": n + 1,
+        "metres_per_pixel": cell,
+        "tile_metres": n as f64 * cell,
+        "tile_origin": "tile (x, z) starts at world metres (x * tile_metres, z * tile_metres); neighbours share their edge samples",
+        "height_range": { "min": range.min, "max": range.max },
+        "height_step": range.step(),
+        "eroded": args.erosion,
+        "erosion_tile_cells": args.erosion.then_some(EROSION_TILE),
+        "files": {
+            "heightmap": "tile_{x}_{z}/heightmap.png (16-bit) and heightmap.r16 (u16 LE), over height_range",
+            "splat": "tile_{x}_{z}/splat.png: biome weights as RGBA, channels sum to 255",
+            "instances": "tile_{x}_{z}/instances.csv: species,x,y,z,yaw,scale in world metres and radians",
+        },
+        "biomes": config.biomes.iter().enumerate().map(|(b, biome)| json!({
+            "name": biome.name,
+            "file_stem": file_stem(&biome.name),
+            "color": biome.color,
+            "splat_channel": format!("{}:{}", if b < 4 { "splat.png".to_string() } else { format!("splat_{}.png", b / 4) }, ["R", "G", "B", "A"][b % 4]),
+        })).collect::<Vec<_>>(),
+        "species": species.iter().map(|s| json!({"name": s.name, "model": s.config.model})).collect::<Vec<_>>(),
+    });
+    std::fs::write(
+        out.file("manifest.json"),
+        serde_json::to_string_pretty(&manifest).expect("json") + "\n",
+    )
+    .map_err(|e| Failure::other(anyhow!("manifest.json: {e}")))?;
+    let target = out.commit().map_err(Failure::other)?;
+    eprintln!("wrote {count} tiles of {n} cells to {}", target.display());
+    Ok(())
+}

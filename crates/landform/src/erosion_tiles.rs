@@ -1,0 +1,216 @@
+//! Erosion without seams for endless worlds.
+//!
+//! Droplets travel, so a chunk eroded on its own disagrees with its neighbour along their edge.
+//! Instead the world's lattice is cut into fixed erosion tiles of `tile` cells. Tile `(tx, tz)`
+//! erodes the window of its core plus an apron of `apron` cells on every side, from the
+//! un-eroded world, with droplets seeded by the world seed and the tile's coordinates: a pure
+//! function of the tile, whoever asks for it and whenever. A point's eroded height is its
+//! un-eroded height plus the tiles' erosion there, cross-faded: each tile's weight is 1 inside
+//! its core, easing to 0 over `fade` cells centred on the core's edge, so that the weights of
+//! the (at most four) tiles at a point sum to 1. The fade band lies where both tiles are
+//! trustworthy: at least `apron - fade / 2` cells from either window's edge, more than a
+//! droplet's reach, so no droplet was cut short there. Every point's eroded height therefore
+//! depends only on the config, the seed and its position.
+
+use std::collections::{HashMap, VecDeque};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use crate::erosion::{erode, Climate, ErosionError};
+use crate::field::HeightField;
+use crate::layout::LayoutMap;
+use crate::seed::{derive_seed, mix64};
+use crate::world::{World, WorldGrid};
+
+type TileKey = (i64, i64);
+type TileDelta = Arc<Vec<f32>>;
+
+/// Eroded tiles of one world, made on demand and kept in a bounded cache.
+#[derive(Debug)]
+pub struct ErosionTiles<'w> {
+    world: &'w World,
+    tile: i64,
+    apron: i64,
+    fade: i64,
+    capacity: usize,
+    cache: Mutex<Cache>,
+}
+
+#[derive(Debug, Default)]
+struct Cache {
+    tiles: HashMap<TileKey, Arc<OnceLock<Result<TileDelta, ErosionError>>>>,
+    order: VecDeque<TileKey>,
+}
+
+impl<'w> ErosionTiles<'w> {
+    /// Erosion tiles of `tile` cells for `world` (its `[erosion]` settings), keeping up to
+    /// `capacity` tiles. The apron is the droplet reach rounded up to a multiple of 16, plus
+    /// half the fade; the fade is 32 cells.
+    #[must_use]
+    pub fn new(world: &'w World, tile: usize, capacity: usize) -> Self {
+        let fade = 32i64;
+        let reach = world.config().erosion.reach() as i64;
+        let apron = (reach + fade / 2 + 15) / 16 * 16;
+        Self {
+            world,
+            tile: tile.max(fade as usize * 2) as i64,
+            apron,
+            fade,
+            capacity: capacity.max(4),
+            cache: Mutex::new(Cache::default()),
+        }
+    }
+
+    /// Samples a side of one tile's window.
+    #[must_use]
+    pub fn window(&self) -> usize {
+        (self.tile + 2 * self.apron + 1) as usize
+    }
+
+    /// Bytes the cache holds when full: `capacity` windows of f32 deltas.
+    #[must_use]
+    pub fn cache_bytes(&self) -> usize {
+        self.capacity * self.window() * self.window() * 4
+    }
+
+    /// Tile side in cells.
+    #[must_use]
+    pub fn tile_size(&self) -> usize {
+        self.tile as usize
+    }
+
+    /// The erosion (eroded minus un-eroded height) over tile `key`'s window.
+    fn delta(&self, key: TileKey) -> Result<TileDelta, ErosionError> {
+        let slot = {
+            let mut cache = self.cache.lock().expect("cache lock");
+            if let Some(slot) = cache.tiles.get(&key) {
+                slot.clone()
+            } else {
+                while cache.order.len() >= self.capacity {
+                    if let Some(old) = cache.order.pop_front() {
+                        cache.tiles.remove(&old);
+                    }
+                }
+                let slot = Arc::new(OnceLock::new());
+                cache.tiles.insert(key, slot.clone());
+                cache.order.push_back(key);
+                slot
+            }
+        };
+        slot.get_or_init(|| self.erode_tile(key)).clone()
+    }
+
+    fn erode_tile(&self, key: TileKey) -> Result<TileDelta, ErosionError> {
+        let (_, base, eroded) = self.tile_window(key)?;
+        Ok(Arc::new(
+            eroded.iter().zip(&base).map(|(e, b)| e - b).collect(),
+        ))
+    }
+
+    /// Tile `key`'s window eroded on its own, as a field larger than any chunk: its first
+    /// lattice sample, its un-eroded and its eroded heights (`window()` squared, row-major).
+    ///
+    /// # Errors
+    /// If the erosion settings are out of range.
+    pub fn tile_window(
+        &self,
+        (tx, tz): TileKey,
+    ) -> Result<([i64; 2], Vec<f32>, Vec<f32>), ErosionError> {
+        let n = self.window();
+        let first = [tx * self.tile - self.apron, tz * self.tile - self.apron];
+        let config = self.world.config();
+        let mut grid = self
+            .world
+            .generate_lattice(first, config.cell, n, n)
+            .map_err(|e| ErosionError::Invalid {
+                field: "tile",
+                message: e.to_string(),
+            })?;
+        let base = grid.heights.clone();
+        let erodibility = self.world.erodibility(&grid);
+        let mut field = HeightField::new(n, n, config.cell, std::mem::take(&mut grid.heights));
+        let seed =
+            mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
+        let climate = Climate {
+            humidity: Some(&grid.layout[LayoutMap::Humidity.index()]),
+            erodibility: Some(&erodibility),
+        };
+        erode(&mut field, &config.erosion, seed, &climate, &|_| {})?;
+        Ok((first, base, field.into_data()))
+    }
+
+    /// The tile whose core holds lattice sample `(i, j)`.
+    #[must_use]
+    pub fn tile_of(&self, i: i64, j: i64) -> (i64, i64) {
+        (i.div_euclid(self.tile), j.div_euclid(self.tile))
+    }
+
+    /// Cells of the cross-fade band (centred on each tile edge).
+    #[must_use]
+    pub fn fade(&self) -> usize {
+        self.fade as usize
+    }
+
+    /// A tile's weight along one axis at lattice index `i`: 1 in its core, a smoothstep over
+    /// `fade` cells centred on each edge of the core.
+    fn axis_weight(&self, t: i64, i: i64) -> f32 {
+        let half = self.fade / 2;
+        let ramp = |x: i64| {
+            let u = ((x + half) as f32 / self.fade as f32).clamp(0.0, 1.0);
+            u * u * (3.0 - 2.0 * u)
+        };
+        let (lo, hi) = (t * self.tile, (t + 1) * self.tile);
+        ramp(i - lo) * (1.0 - ramp(i - hi))
+    }
+
+    /// Erodes `grid`, a grid on the world lattice starting at sample `first`, in place: each
+    /// sample gets the cross-faded erosion of the tiles over it.
+    ///
+    /// # Errors
+    /// If the erosion settings are out of range (a validated config's never are).
+    pub fn erode_grid(&self, grid: &mut WorldGrid, first: [i64; 2]) -> Result<(), ErosionError> {
+        let (w, h) = (grid.region.width as i64, grid.region.height as i64);
+        let half = self.fade / 2;
+        let span =
+            |a: i64, b: i64| (a - half).div_euclid(self.tile)..=(b + half).div_euclid(self.tile);
+        let n = self.window() as i64;
+        for tz in span(first[1], first[1] + h - 1) {
+            for tx in span(first[0], first[0] + w - 1) {
+                let delta = self.delta((tx, tz))?;
+                let origin = [tx * self.tile - self.apron, tz * self.tile - self.apron];
+                for r in 0..h {
+                    let j = first[1] + r;
+                    let wz = self.axis_weight(tz, j);
+                    if wz == 0.0 {
+                        continue;
+                    }
+                    for c in 0..w {
+                        let i = first[0] + c;
+                        let wgt = wz * self.axis_weight(tx, i);
+                        if wgt > 0.0 {
+                            let (li, lj) = (i - origin[0], j - origin[1]);
+                            debug_assert!((0..n).contains(&li) && (0..n).contains(&lj));
+                            grid.heights[(r * w + c) as usize] +=
+                                wgt * delta[(lj * n + li) as usize];
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl World {
+    /// How easily each sample of `grid` wears: its biomes' `1 / hardness`, weight-blended.
+    #[must_use]
+    pub fn erodibility(&self, grid: &WorldGrid) -> Vec<f32> {
+        let mut out = vec![0.0f32; grid.heights.len()];
+        for (plane, biome) in grid.weights.iter().zip(self.biomes()) {
+            let factor = (1.0 / biome.hardness) as f32;
+            for (e, &w) in out.iter_mut().zip(plane) {
+                *e += w * factor;
+            }
+        }
+        out
+    }
+}
