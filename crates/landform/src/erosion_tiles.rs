@@ -22,6 +22,17 @@ use crate::seed::{derive_seed, mix64};
 use crate::world::{World, WorldGrid};
 
 type TileKey = (i64, i64);
+
+/// One erosion tile's window, eroded on its own.
+#[derive(Debug, Clone)]
+pub struct TileWindow {
+    /// The window's first lattice sample.
+    pub first: [i64; 2],
+    /// Un-eroded heights, `window()` squared, row-major.
+    pub base: Vec<f32>,
+    /// Eroded heights.
+    pub eroded: Vec<f32>,
+}
 type TileDelta = Arc<Vec<f32>>;
 
 /// Eroded tiles of one world, made on demand and kept in a bounded cache.
@@ -135,7 +146,11 @@ impl<'w> ErosionTiles<'w> {
             erodibility: Some(&erodibility),
         };
         erode(&mut field, &config.erosion, seed, &climate, &|_| {})?;
-        Ok((first, base, field.into_data()))
+        Ok(TileWindow {
+            first,
+            base,
+            eroded: field.into_data(),
+        })
     }
 
     /// The tile whose core holds lattice sample `(i, j)`.

@@ -294,7 +294,8 @@ mod eroded {
             .unwrap();
         let [x0, z0] = coord.first_sample(n as usize);
         let (tx, tz) = tiles.tile_of(x0, z0);
-        let (first, _, eroded) = tiles.tile_window((tx, tz)).unwrap();
+        let window = tiles.tile_window((tx, tz)).unwrap();
+        let (first, eroded) = (window.first, window.eroded);
         let win = tiles.window() as i64;
         let (tile, half) = (tiles.tile_size() as i64, tiles.fade() as i64 / 2);
         let (mut compared, mut worst) = (0, 0.0f32);
