@@ -111,21 +111,17 @@ impl<'w> ErosionTiles<'w> {
     }
 
     fn erode_tile(&self, key: TileKey) -> Result<TileDelta, ErosionError> {
-        let (_, base, eroded) = self.tile_window(key)?;
+        let t = self.tile_window(key)?;
         Ok(Arc::new(
-            eroded.iter().zip(&base).map(|(e, b)| e - b).collect(),
+            t.eroded.iter().zip(&t.base).map(|(e, b)| e - b).collect(),
         ))
     }
 
-    /// Tile `key`'s window eroded on its own, as a field larger than any chunk: its first
-    /// lattice sample, its un-eroded and its eroded heights (`window()` squared, row-major).
+    /// Tile `key`'s window eroded on its own, as a field larger than any chunk.
     ///
     /// # Errors
     /// If the erosion settings are out of range.
-    pub fn tile_window(
-        &self,
-        (tx, tz): TileKey,
-    ) -> Result<([i64; 2], Vec<f32>, Vec<f32>), ErosionError> {
+    pub fn tile_window(&self, (tx, tz): TileKey) -> Result<TileWindow, ErosionError> {
         let n = self.window();
         let first = [tx * self.tile - self.apron, tz * self.tile - self.apron];
         let config = self.world.config();
