@@ -173,6 +173,63 @@ pub fn build_mesh(grid: &landform::WorldGrid, colours: &[[u8; 3]]) -> landform::
         .expect("valid grid")
 }
 
+/// (e) chunks: one 128-cell chunk with its mesh on one thread, and eroded chunks of a 16x16
+/// area (seamless erosion tiles) against eroding that area as one field.
+fn chunks(repeat: usize) {
+    use landform::erosion_tiles::ErosionTiles;
+    use landform::mesh::MeshOptions;
+    use landform::ChunkCoord;
+    use rayon::prelude::*;
+    let config = WorldConfig::preset("default").expect("embedded preset");
+    let world = World::new(&config).expect("valid preset");
+    let options = MeshOptions::default();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    let mut k = 0;
+    let t_chunk = median_seconds(repeat.max(5) * 4, || {
+        k += 1;
+        one.install(|| {
+            std::hint::black_box(world.chunk(ChunkCoord::new(k, 3), &options).expect("chunk"))
+        });
+    });
+    println!(
+        "\n(e) one {0}-cell chunk ({1}x{1} samples) with its mesh, no erosion, one thread: {2:.2} ms",
+        world.chunk_size(),
+        world.chunk_size() + 1,
+        t_chunk * 1e3
+    );
+    let side = 16;
+    let threads = rayon::current_num_threads();
+    let tiles = ErosionTiles::new(&world, crate::tiles::EROSION_TILE, 128);
+    let coords: Vec<ChunkCoord> = (0..side)
+        .flat_map(|z| (0..side).map(move |x| ChunkCoord::new(x, z)))
+        .collect();
+    let start = Instant::now();
+    coords.par_iter().for_each(|&c| {
+        std::hint::black_box(world.eroded_chunk(c, &options, &tiles).expect("chunk"));
+    });
+    let t_tiled = start.elapsed().as_secs_f64();
+    let n = world.chunk_size() * side as usize + 1;
+    let start = Instant::now();
+    let mut grid = world
+        .generate_lattice([0, 0], config.cell, n, n)
+        .expect("valid region");
+    world.erode(&mut grid, &|_| {}).expect("valid settings");
+    let t_whole = start.elapsed().as_secs_f64();
+    println!(
+        "    {side}x{side} eroded chunks ({threads} threads, erosion tiles of {} cells, cache {:.0} MB): {:.2} s, {:.1} ms per chunk; \
+         the same {n}x{n} area eroded as one field: {:.2} s; ratio {:.2}",
+        tiles.tile_size(),
+        tiles.cache_bytes() as f64 / 1e6,
+        t_tiled,
+        t_tiled * 1e3 / coords.len() as f64,
+        t_whole,
+        t_tiled / t_whole
+    );
+}
+
 fn median_seconds(repeat: usize, mut f: impl FnMut()) -> f64 {
     f(); // warm caches and lazily initialised state
     let mut t: Vec<f64> = (0..repeat.max(1))
@@ -279,5 +336,6 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         t_glb * 1e3,
         bytes as f64 / 1e6 / t_glb
     );
+    chunks(args.repeat);
     Ok(())
 }
