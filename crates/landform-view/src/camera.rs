@@ -1,0 +1,128 @@
+//! The free-fly camera: position, yaw and pitch, and the matrices they make.
+
+use glam::{Mat4, Vec3};
+
+/// A camera at `position` (metres) looking along yaw (radians, 0 = towards -Z, north; positive
+/// turns towards +X, east) and pitch (radians, positive looks up, clamped short of vertical).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// World position in metres.
+    pub position: glam::DVec3,
+    /// Heading in radians.
+    pub yaw: f32,
+    /// Elevation angle in radians, within ±89°.
+    pub pitch: f32,
+    /// Vertical field of view in radians.
+    pub fov_y: f32,
+}
+
+/// Pitch stays this far from straight up or down, so the view never flips.
+pub const MAX_PITCH: f32 = 89.0 * std::f32::consts::PI / 180.0;
+
+impl Camera {
+    /// A camera at `position` with `yaw` and `pitch` in degrees and a 60° field of view.
+    #[must_use]
+    pub fn new(position: [f64; 3], yaw_degrees: f32, pitch_degrees: f32) -> Self {
+        Self {
+            position: glam::DVec3::from_array(position),
+            yaw: yaw_degrees.to_radians(),
+            pitch: pitch_degrees.to_radians().clamp(-MAX_PITCH, MAX_PITCH),
+            fov_y: 60f32.to_radians(),
+        }
+    }
+
+    /// Unit view direction.
+    #[must_use]
+    pub fn forward(&self) -> Vec3 {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        Vec3::new(sy * cp, sp, -cy * cp)
+    }
+
+    /// Unit direction to the camera's right, level with the ground.
+    #[must_use]
+    pub fn right(&self) -> Vec3 {
+        let (sy, cy) = self.yaw.sin_cos();
+        Vec3::new(cy, 0.0, sy)
+    }
+
+    /// Turns by mouse motion in radians, clamping the pitch.
+    pub fn turn(&mut self, dyaw: f32, dpitch: f32) {
+        self.yaw = (self.yaw + dyaw).rem_euclid(std::f32::consts::TAU);
+        self.pitch = (self.pitch + dpitch).clamp(-MAX_PITCH, MAX_PITCH);
+    }
+
+    /// View-projection for an image of `aspect` (width / height), with the world shifted so
+    /// that `origin` is at 0: rendering relative to a nearby origin keeps f32 precise far from
+    /// the world's origin. Reversed-Z is not used; the far plane is `far` metres.
+    #[must_use]
+    pub fn view_proj(&self, origin: glam::DVec3, aspect: f32, far: f32) -> Mat4 {
+        let eye = (self.position - origin).as_vec3();
+        let view = Mat4::look_to_rh(eye, self.forward(), Vec3::Y);
+        let proj = Mat4::perspective_rh(self.fov_y, aspect.max(1e-3), 0.5, far);
+        proj * view
+    }
+}
+
+/// The six planes of a view-projection's frustum, each `(normal, d)` with inside `n·p + d >= 0`.
+#[derive(Debug, Clone, Copy)]
+pub struct Frustum {
+    planes: [glam::Vec4; 6],
+}
+
+impl Frustum {
+    /// The frustum of `m` (clip = m * world, depth in [0, 1]).
+    #[must_use]
+    pub fn from_matrix(m: Mat4) -> Self {
+        let r = [m.row(0), m.row(1), m.row(2), m.row(3)];
+        let planes = [
+            r[3] + r[0],
+            r[3] - r[0],
+            r[3] + r[1],
+            r[3] - r[1],
+            r[2],
+            r[3] - r[2],
+        ]
+        .map(|p| p / p.truncate().length());
+        Self { planes }
+    }
+
+    /// Whether the box from `lo` to `hi` is at least partly inside.
+    #[must_use]
+    pub fn intersects(&self, lo: Vec3, hi: Vec3) -> bool {
+        self.planes.iter().all(|p| {
+            let n = p.truncate();
+            // The box corner farthest along the plane's normal.
+            let far = Vec3::new(
+                if n.x >= 0.0 { hi.x } else { lo.x },
+                if n.y >= 0.0 { hi.y } else { lo.y },
+                if n.z >= 0.0 { hi.z } else { lo.z },
+            );
+            n.dot(far) + p.w >= 0.0
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn yaw_zero_looks_north_and_pitch_is_clamped() {
+        let mut c = Camera::new([0.0, 10.0, 0.0], 0.0, 0.0);
+        assert!((c.forward() - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6);
+        c.turn(0.0, 10.0);
+        assert!((c.pitch - MAX_PITCH).abs() < 1e-6);
+        let east = Camera::new([0.0; 3], 90.0, 0.0);
+        assert!((east.forward() - Vec3::X).length() < 1e-6);
+    }
+
+    #[test]
+    fn frustum_keeps_what_is_ahead_and_drops_what_is_behind() {
+        let c = Camera::new([0.0, 0.0, 0.0], 0.0, 0.0);
+        let f = Frustum::from_matrix(c.view_proj(glam::DVec3::ZERO, 1.5, 1000.0));
+        assert!(f.intersects(Vec3::new(-5.0, -5.0, -60.0), Vec3::new(5.0, 5.0, -50.0)));
+        assert!(!f.intersects(Vec3::new(-5.0, -5.0, 50.0), Vec3::new(5.0, 5.0, 60.0)));
+        assert!(!f.intersects(Vec3::new(-5.0, -5.0, -2000.0), Vec3::new(5.0, 5.0, -1900.0)));
+    }
+}

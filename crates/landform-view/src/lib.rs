@@ -1,0 +1,9 @@
+//! `landform-view`: a realtime explorer for Landform worlds on wgpu.
+//!
+//! This crate owns drawing and streaming; worlds, chunks and meshes come from [`landform`].
+//! The same [`renderer::Renderer`] draws into a window or offscreen for screenshots, which is
+//! how the tests check the pictures.
+
+pub mod camera;
+pub mod renderer;
+pub mod streaming;

@@ -1,0 +1,199 @@
+//! `landform-view`: explore a Landform world, or render a screenshot headless.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{anyhow, Context};
+use clap::Parser;
+use landform::mesh::ColorMode;
+use landform::{World, WorldConfig};
+use landform_view::camera::Camera;
+use landform_view::renderer::{instance, Look, Renderer};
+use landform_view::streaming::{StreamSettings, Streamer};
+
+/// Realtime explorer for Landform worlds.
+#[derive(Debug, Parser)]
+#[command(name = "landform-view", version, about)]
+struct Args {
+    /// World config file (TOML).
+    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
+    config: Option<PathBuf>,
+    /// Embedded preset. By default `default`.
+    #[arg(long, value_name = "NAME")]
+    preset: Option<String>,
+    /// Override the world seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Render one frame offscreen to this PNG once every chunk in view is loaded, and exit.
+    #[arg(long, value_name = "PNG")]
+    screenshot: Option<PathBuf>,
+    /// Image size `WxH`.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Camera `x,y,z,yaw,pitch` (metres, degrees). By default above the origin, looking north.
+    #[arg(long, value_parser = parse_camera, allow_hyphen_values = true)]
+    camera: Option<[f64; 5]>,
+    /// Vertex colours.
+    #[arg(long, default_value = "biome-blend", value_parser = parse_mode)]
+    color_mode: ColorMode,
+    /// Fog density per metre.
+    #[arg(long, default_value_t = 0.00035)]
+    fog: f32,
+    /// Sun `azimuth,elevation` in degrees.
+    #[arg(long, default_value = "135,35", value_parser = parse_pair, allow_hyphen_values = true)]
+    sun: (f32, f32),
+    /// View distance in metres.
+    #[arg(long, default_value_t = 4000.0)]
+    view_distance: f64,
+    /// Flat shading.
+    #[arg(long)]
+    flat: bool,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{s}` is not WxH"))?;
+    let p = |t: &str| {
+        t.parse::<u32>()
+            .ok()
+            .filter(|v| (1..=16384).contains(v))
+            .ok_or_else(|| format!("`{t}` is not a size from 1 to 16384"))
+    };
+    Ok((p(w)?, p(h)?))
+}
+
+fn parse_camera(s: &str) -> Result<[f64; 5], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{t}` is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    let arr: [f64; 5] = v
+        .try_into()
+        .map_err(|_| format!("`{s}` is not x,y,z,yaw,pitch"))?;
+    if arr.iter().all(|x| x.is_finite()) {
+        Ok(arr)
+    } else {
+        Err(format!("`{s}` has a value that is not finite"))
+    }
+}
+
+fn parse_pair(s: &str) -> Result<(f32, f32), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("`{s}` is not A,B"))?;
+    let p = |t: &str| {
+        t.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{t}` is not a number"))
+    };
+    Ok((p(a)?, p(b)?))
+}
+
+fn parse_mode(s: &str) -> Result<ColorMode, String> {
+    ColorMode::from_name(s).ok_or_else(|| {
+        format!(
+            "`{s}` is not a colour mode (one of {})",
+            ColorMode::ALL.map(|m| m.name()).join(", ")
+        )
+    })
+}
+
+fn load_world(args: &Args) -> anyhow::Result<World> {
+    let mut config = match &args.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("--config {}: cannot read", path.display()))?;
+            WorldConfig::from_toml_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?
+        }
+        None => WorldConfig::preset(args.preset.as_deref().unwrap_or("default"))
+            .map_err(|e| anyhow!("--preset: {e}"))?,
+    };
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
+    World::new(&config).map_err(|e| anyhow!("config: {e}"))
+}
+
+fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Result<()> {
+    let world = Arc::new(world);
+    let camera = match args.camera {
+        Some([x, y, z, yaw, pitch]) => Camera::new([x, y, z], yaw as f32, pitch as f32),
+        None => {
+            let ground = f64::from(world.height_at(0.0, 0.0));
+            Camera::new([0.0, ground + 150.0, 0.0], 0.0, -12.0)
+        }
+    };
+    let look = Look {
+        fog_density: args.fog,
+        sun_azimuth: args.sun.0,
+        sun_elevation: args.sun.1,
+        flat: args.flat,
+        ..Look::default()
+    };
+    let renderer = Renderer::new(&instance(), None)?;
+    let settings = StreamSettings {
+        view_distance: args.view_distance,
+        color_mode: args.color_mode,
+        flat: args.flat,
+        uploads_per_frame: usize::MAX,
+        ..StreamSettings::default()
+    };
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let mut streamer = Streamer::new(world, settings, threads);
+    let deadline = Instant::now() + Duration::from_secs(600);
+    streamer.update(&camera);
+    while !streamer.settled() {
+        if streamer.receive(&renderer) == 0 {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        if Instant::now() > deadline {
+            return Err(anyhow!("chunks did not finish loading within 10 minutes"));
+        }
+    }
+    if let Some(e) = streamer.errors().first() {
+        return Err(anyhow!("{e}"));
+    }
+    let (pixels, stats) = renderer.render_to_image(args.size, &camera, &look, streamer.meshes())?;
+    let img = image::RgbaImage::from_raw(args.size.0, args.size.1, pixels).expect("sized buffer");
+    img.save(path)
+        .with_context(|| format!("{}: cannot write", path.display()))?;
+    eprintln!(
+        "{}: {}x{}, {} chunks, {} draw calls, {} triangles, {} culled, adapter {} ({:?})",
+        path.display(),
+        args.size.0,
+        args.size.1,
+        streamer.counts().0,
+        stats.draw_calls,
+        stats.triangles,
+        stats.culled,
+        renderer.adapter_info().name,
+        renderer.adapter_info().backend
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let result = load_world(&args).and_then(|world| match &args.screenshot {
+        Some(path) => screenshot(&args, world, path),
+        None => Err(anyhow!(
+            "the windowed explorer is not built yet; use --screenshot PNG"
+        )),
+    });
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

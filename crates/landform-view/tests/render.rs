@@ -1,0 +1,211 @@
+//! The real renderer draws offscreen (on Mesa's lavapipe where there is no GPU) and the tests
+//! check the pictures. Without any adapter they say so and skip, unless
+//! `LANDFORM_REQUIRE_GPU=1` (set by `.ci/run`), which makes a missing adapter a failure.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use landform::mesh::ColorMode;
+use landform::{World, WorldConfig};
+use landform_view::camera::Camera;
+use landform_view::renderer::{instance, project, Look, Renderer};
+use landform_view::streaming::{StreamSettings, Streamer};
+
+const SIZE: (u32, u32) = (160, 90);
+
+fn renderer() -> Option<Renderer> {
+    // Pictures are compared across runs: pin the backend (Vulkan and GL differ in a few pixels).
+    if std::env::var_os("WGPU_BACKEND").is_none() {
+        // SAFETY: set before any thread of this test binary reads the environment for wgpu.
+        unsafe { std::env::set_var("WGPU_BACKEND", "vulkan") };
+    }
+    match Renderer::new(&instance(), None) {
+        Ok(r) => Some(r),
+        Err(e) if std::env::var("LANDFORM_REQUIRE_GPU").as_deref() == Ok("1") => {
+            panic!("a graphics adapter is required: {e}")
+        }
+        Err(e) => {
+            eprintln!("SKIPPED: {e}");
+            None
+        }
+    }
+}
+
+fn world() -> Arc<World> {
+    Arc::new(World::new(&WorldConfig::preset("default").unwrap()).unwrap())
+}
+
+/// A camera 150 m above the origin's ground, looking north and a little down.
+fn camera(world: &World) -> Camera {
+    Camera::new(
+        [0.0, f64::from(world.height_at(0.0, 0.0)) + 150.0, 0.0],
+        0.0,
+        -10.0,
+    )
+}
+
+fn frame(r: &Renderer, world: &Arc<World>, settings: StreamSettings, look: &Look) -> Vec<[u8; 4]> {
+    let mut s = Streamer::new(
+        world.clone(),
+        StreamSettings {
+            uploads_per_frame: usize::MAX,
+            ..settings
+        },
+        2,
+    );
+    let cam = camera(world);
+    s.update(&cam);
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while !s.settled() {
+        if s.receive(r) == 0 {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert!(Instant::now() < deadline, "chunks did not load");
+    }
+    assert!(s.errors().is_empty(), "{:?}", s.errors());
+    let (pixels, stats) = r.render_to_image(SIZE, &cam, look, s.meshes()).unwrap();
+    assert!(stats.draw_calls > 0 && stats.culled > 0, "{stats:?}");
+    pixels
+        .chunks_exact(4)
+        .map(|p| [p[0], p[1], p[2], p[3]])
+        .collect()
+}
+
+fn at(img: &[[u8; 4]], x: u32, y: u32) -> [u8; 4] {
+    img[(y * SIZE.0 + x) as usize]
+}
+
+fn distance(a: [u8; 4], b: [u8; 4]) -> f32 {
+    (0..3)
+        .map(|k| (f32::from(a[k]) - f32::from(b[k])).powi(2))
+        .sum::<f32>()
+        .sqrt()
+}
+
+fn mean_difference(a: &[[u8; 4]], b: &[[u8; 4]]) -> f32 {
+    a.iter().zip(b).map(|(p, q)| distance(*p, *q)).sum::<f32>() / a.len() as f32
+}
+
+fn settings() -> StreamSettings {
+    StreamSettings {
+        view_distance: 2500.0,
+        ..StreamSettings::default()
+    }
+}
+
+#[test]
+fn sky_above_terrain_below_and_fog_towards_the_sky() {
+    let Some(r) = renderer() else { return };
+    let w = world();
+    let look = Look::default();
+    let img = frame(&r, &w, settings(), &look);
+    let top = at(&img, SIZE.0 / 2, 2);
+    assert!(
+        top[2] > top[0] && top[2] > 150,
+        "the top is blue sky: {top:?}"
+    );
+    let bottom = at(&img, SIZE.0 / 2, SIZE.1 - 2);
+    assert!(
+        distance(top, bottom) > 30.0,
+        "terrain below differs from the sky: {top:?} {bottom:?}"
+    );
+    assert!(img.iter().all(|p| p[3] == 255), "opaque");
+
+    // Fog: distant ground (just below the horizon) is nearer the horizon colour than near
+    // ground, and nearer than without fog.
+    let horizon = look.horizon.map(|c| (c.powf(1.0 / 2.2) * 255.0) as u8);
+    let horizon = [horizon[0], horizon[1], horizon[2], 255];
+    // Pixels of ground 300 m and 2200 m ahead of the camera.
+    let cam = camera(&w);
+    let pixel = |img: &[[u8; 4]], z: f64| {
+        let ground = glam::DVec3::new(0.0, f64::from(w.height_at(0.0, z)), z);
+        let (x, y) = project(&cam, SIZE, look.far, ground).expect("ahead of the camera");
+        at(img, x as u32, (y as u32).min(SIZE.1 - 1))
+    };
+    let (near, far) = (pixel(&img, -300.0), pixel(&img, -2200.0));
+    assert!(
+        distance(far, horizon) < distance(near, horizon),
+        "far {far:?} near {near:?}"
+    );
+    let clear = frame(
+        &r,
+        &w,
+        settings(),
+        &Look {
+            fog_density: 0.0,
+            ..look
+        },
+    );
+    let far_clear = pixel(&clear, -2200.0);
+    assert!(
+        distance(far, horizon) < distance(far_clear, horizon),
+        "fog {far:?} clear {far_clear:?}"
+    );
+    image::RgbaImage::from_raw(SIZE.0, SIZE.1, img.iter().flatten().copied().collect())
+        .unwrap()
+        .save(std::env::temp_dir().join("landform-view-test.png"))
+        .unwrap();
+}
+
+#[test]
+fn each_colour_mode_changes_the_picture() {
+    let Some(r) = renderer() else { return };
+    let w = world();
+    let look = Look::default();
+    let frames: Vec<(ColorMode, Vec<[u8; 4]>)> = ColorMode::ALL
+        .iter()
+        .map(|&m| {
+            (
+                m,
+                frame(
+                    &r,
+                    &w,
+                    StreamSettings {
+                        color_mode: m,
+                        ..settings()
+                    },
+                    &look,
+                ),
+            )
+        })
+        .collect();
+    for (i, (ma, a)) in frames.iter().enumerate() {
+        for (mb, b) in &frames[i + 1..] {
+            let d = mean_difference(a, b);
+            assert!(
+                d > 0.5,
+                "{} and {} look the same ({d})",
+                ma.name(),
+                mb.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn moving_the_sun_changes_the_lighting() {
+    let Some(r) = renderer() else { return };
+    let w = world();
+    let morning = frame(
+        &r,
+        &w,
+        settings(),
+        &Look {
+            sun_azimuth: 90.0,
+            sun_elevation: 20.0,
+            ..Look::default()
+        },
+    );
+    let evening = frame(
+        &r,
+        &w,
+        settings(),
+        &Look {
+            sun_azimuth: 270.0,
+            sun_elevation: 20.0,
+            ..Look::default()
+        },
+    );
+    let d = mean_difference(&morning, &evening);
+    assert!(d > 2.0, "the sun moved but the picture did not ({d})");
+}
