@@ -4,6 +4,7 @@
 //! The same [`renderer::Renderer`] draws into a window or offscreen for screenshots, which is
 //! how the tests check the pictures.
 
+pub mod app;
 pub mod camera;
 pub mod renderer;
 pub mod streaming;

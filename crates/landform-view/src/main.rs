@@ -181,13 +181,37 @@ fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Resu
     Ok(())
 }
 
+fn explore(args: &Args, world: World) -> anyhow::Result<()> {
+    let world = Arc::new(world);
+    let camera = match args.camera {
+        Some([x, y, z, yaw, pitch]) => Camera::new([x, y, z], yaw as f32, pitch as f32),
+        None => Camera::new(
+            [0.0, f64::from(world.height_at(0.0, 0.0)) + 150.0, 0.0],
+            0.0,
+            -12.0,
+        ),
+    };
+    let look = Look {
+        fog_density: args.fog,
+        sun_azimuth: args.sun.0,
+        sun_elevation: args.sun.1,
+        flat: args.flat,
+        ..Look::default()
+    };
+    let settings = StreamSettings {
+        view_distance: args.view_distance,
+        color_mode: args.color_mode,
+        flat: args.flat,
+        ..StreamSettings::default()
+    };
+    landform_view::app::App::new(world, camera, look, settings).run()
+}
+
 fn main() -> ExitCode {
     let args = Args::parse();
     let result = load_world(&args).and_then(|world| match &args.screenshot {
         Some(path) => screenshot(&args, world, path),
-        None => Err(anyhow!(
-            "the windowed explorer is not built yet; use --screenshot PNG"
-        )),
+        None => explore(&args, world),
     });
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,7 +9,7 @@ use wgpu::util::DeviceExt;
 
 use crate::camera::{Camera, Frustum};
 
-/// The colour format the renderer draws in (sRGB, so lighting happens in linear light).
+/// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -111,6 +111,8 @@ pub struct FrameStats {
 /// The device, pipelines and shared buffers.
 #[derive(Debug)]
 pub struct Renderer {
+    adapter: wgpu::Adapter,
+    format: wgpu::TextureFormat,
     device: wgpu::Device,
     queue: wgpu::Queue,
     globals: wgpu::Buffer,
@@ -170,6 +172,16 @@ impl Renderer {
         })
         .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         let adapter_info = adapter.get_info();
+        // Draw in the surface's preferred sRGB format when presenting, else in COLOR_FORMAT.
+        let format = surface.map_or(COLOR_FORMAT, |s| {
+            let formats = s.get_capabilities(&adapter).formats;
+            formats
+                .iter()
+                .copied()
+                .find(wgpu::TextureFormat::is_srgb)
+                .or_else(|| formats.first().copied())
+                .unwrap_or(COLOR_FORMAT)
+        });
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("landform-view"),
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
@@ -264,7 +276,7 @@ impl Renderer {
                     entry_point: Some(fs),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
+                        format,
                         blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
@@ -304,6 +316,8 @@ impl Renderer {
             Some(wgpu::BlendState::ALPHA_BLENDING),
         );
         Ok(Self {
+            adapter,
+            format,
             device,
             queue,
             globals,
@@ -314,6 +328,26 @@ impl Renderer {
             water,
             adapter_info,
         })
+    }
+
+    /// The colour format frames are drawn in.
+    #[must_use]
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// The surface configuration for a window of `width x height` pixels.
+    #[must_use]
+    pub fn surface_config(
+        &self,
+        surface: &wgpu::Surface<'_>,
+        width: u32,
+        height: u32,
+    ) -> Option<wgpu::SurfaceConfiguration> {
+        let mut config = surface.get_default_config(&self.adapter, width.max(1), height.max(1))?;
+        config.format = self.format;
+        config.present_mode = wgpu::PresentMode::AutoVsync;
+        Some(config)
     }
 
     /// The adapter in use.
@@ -389,7 +423,7 @@ impl Renderer {
         }
     }
 
-    /// Draws one frame of `meshes` seen by `camera` into `target` (of `size`, [`COLOR_FORMAT`]).
+    /// Draws one frame of `meshes` seen by `camera` into `target` (of `size`, in [`Self::format`]).
     pub fn render<'m>(
         &self,
         target: &wgpu::TextureView,
@@ -520,7 +554,7 @@ impl Renderer {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: COLOR_FORMAT,
+            format: self.format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });

@@ -1,0 +1,418 @@
+//! The window: winit events, the free-fly camera, streaming every frame, and the egui HUD.
+
+use std::collections::HashSet;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use landform::mesh::ColorMode;
+use landform::World;
+use winit::application::ApplicationHandler;
+use winit::event::{DeviceEvent, ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{CursorGrabMode, Window, WindowId};
+
+use crate::camera::Camera;
+use crate::renderer::{instance, Look, Renderer};
+use crate::streaming::{StreamSettings, Streamer};
+
+/// Height of the eyes above the ground in walk mode, metres.
+const EYE_HEIGHT: f64 = 1.8;
+
+struct Gpu {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: Option<wgpu::SurfaceConfiguration>,
+    renderer: Renderer,
+    streamer: Streamer,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+}
+
+/// The explorer's state.
+pub struct App {
+    world: Arc<World>,
+    camera: Camera,
+    look: Look,
+    settings: StreamSettings,
+    gpu: Option<Gpu>,
+    egui: egui::Context,
+    keys: HashSet<KeyCode>,
+    grabbed: bool,
+    walk: bool,
+    speed: f64,
+    last: Instant,
+    frame_times: Vec<f32>,
+    error: Option<String>,
+    device_lost: Arc<std::sync::Mutex<Option<String>>>,
+}
+
+impl App {
+    /// An explorer of `world` starting at `camera`.
+    #[must_use]
+    pub fn new(world: Arc<World>, camera: Camera, look: Look, settings: StreamSettings) -> Self {
+        Self {
+            world,
+            camera,
+            look,
+            settings,
+            gpu: None,
+            egui: egui::Context::default(),
+            keys: HashSet::new(),
+            grabbed: false,
+            walk: false,
+            speed: 60.0,
+            last: Instant::now(),
+            frame_times: Vec::new(),
+            error: None,
+            device_lost: Arc::default(),
+        }
+    }
+
+    /// Opens the window and runs until it closes.
+    ///
+    /// # Errors
+    /// If there is no display or no graphics adapter, or the device is lost.
+    pub fn run(mut self) -> anyhow::Result<()> {
+        let event_loop =
+            EventLoop::new().map_err(|e| anyhow::anyhow!("no display to open a window on: {e}"))?;
+        event_loop.set_control_flow(ControlFlow::Poll);
+        event_loop.run_app(&mut self)?;
+        match self.error {
+            Some(e) => Err(anyhow::anyhow!(e)),
+            None => Ok(()),
+        }
+    }
+
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        let window = Arc::new(
+            event_loop.create_window(
+                Window::default_attributes()
+                    .with_title("landform-view")
+                    .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0)),
+            )?,
+        );
+        let instance = instance();
+        let surface = instance.create_surface(window.clone())?;
+        let renderer = Renderer::new(&instance, Some(&surface))?;
+        let lost = self.device_lost.clone();
+        renderer
+            .device()
+            .set_device_lost_callback(move |reason, message| {
+                if let Ok(mut l) = lost.lock() {
+                    *l = Some(format!(
+                        "the graphics device was lost ({reason:?}): {message}"
+                    ));
+                }
+            });
+        let size = window.inner_size();
+        let config = renderer.surface_config(&surface, size.width, size.height);
+        if let Some(c) = &config {
+            surface.configure(renderer.device(), c);
+        }
+        let egui_state = egui_winit::State::new(
+            self.egui.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(renderer.device().limits().max_texture_dimension_2d as usize),
+        );
+        let egui_renderer =
+            egui_wgpu::Renderer::new(renderer.device(), renderer.format(), Default::default());
+        let threads =
+            std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
+        let streamer = Streamer::new(self.world.clone(), self.settings, threads);
+        self.gpu = Some(Gpu {
+            window,
+            surface,
+            config,
+            renderer,
+            streamer,
+            egui_state,
+            egui_renderer,
+        });
+        Ok(())
+    }
+
+    fn fly(&mut self, dt: f64) {
+        let k = |c: KeyCode| self.keys.contains(&c);
+        let boost = if k(KeyCode::ShiftLeft) || k(KeyCode::ShiftRight) {
+            5.0
+        } else {
+            1.0
+        };
+        let forward = self.camera.forward().as_dvec3();
+        let right = self.camera.right().as_dvec3();
+        let mut v = glam::DVec3::ZERO;
+        let axis = |a: KeyCode, b: KeyCode| f64::from(u8::from(k(a))) - f64::from(u8::from(k(b)));
+        v += forward * axis(KeyCode::KeyW, KeyCode::KeyS);
+        v += right * axis(KeyCode::KeyD, KeyCode::KeyA);
+        let up = f64::from(u8::from(k(KeyCode::Space) || k(KeyCode::KeyE)))
+            - f64::from(u8::from(k(KeyCode::ControlLeft) || k(KeyCode::KeyQ)));
+        v.y += up;
+        if v.length_squared() > 0.0 {
+            // Speed in metres per second, whatever the frame rate.
+            self.camera.position += v.normalize() * self.speed * boost * dt;
+        }
+        let ground = f64::from(
+            self.world
+                .height_at(self.camera.position.x, self.camera.position.z),
+        );
+        let floor = ground + EYE_HEIGHT;
+        if self.walk || self.camera.position.y < floor {
+            self.camera.position.y = floor;
+        }
+    }
+
+    fn hud(&mut self, ctx: &egui::Context) {
+        let Some(gpu) = &mut self.gpu else { return };
+        let (loaded, pending) = gpu.streamer.counts();
+        let p = self.camera.position;
+        let sample = self.world.sample(p.x, p.z);
+        let biome = sample
+            .weights
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or("?", |(b, _)| self.world.biomes()[b].name.as_str());
+        let ms = self.frame_times.last().copied().unwrap_or(0.0);
+        let mut settings = self.settings;
+        egui::Window::new("landform").default_width(260.0).show(ctx, |ui| {
+            ui.label(format!("{ms:.1} ms  ({:.0} fps)", 1000.0 / ms.max(0.01)));
+            ui.label(format!("chunks: {loaded} loaded, {pending} pending"));
+            ui.label(format!("camera: {:.0}, {:.0}, {:.0} m", p.x, p.y, p.z));
+            ui.label(format!("ground: {:.1} m, {biome}", sample.height));
+            ui.label(format!("speed: {:.0} m/s (wheel)  walk: {} (G)", self.speed, if self.walk { "on" } else { "off" }));
+            ui.separator();
+            ui.add(egui::Slider::new(&mut self.look.fog_density, 0.0..=0.003).text("fog"));
+            ui.add(egui::Slider::new(&mut self.look.sun_azimuth, 0.0..=360.0).text("sun azimuth"));
+            ui.add(egui::Slider::new(&mut self.look.sun_elevation, -5.0..=90.0).text("sun elevation"));
+            ui.add(egui::Slider::new(&mut settings.view_distance, 500.0..=8000.0).text("view distance"));
+            ui.checkbox(&mut settings.flat, "flat shading");
+            self.look.flat = settings.flat;
+            egui::ComboBox::from_label("colours")
+                .selected_text(settings.color_mode.name())
+                .show_ui(ui, |ui| {
+                    for (k, m) in ColorMode::ALL.iter().enumerate() {
+                        ui.selectable_value(&mut settings.color_mode, *m, format!("{} {}", k + 1, m.name()));
+                    }
+                });
+            for e in gpu.streamer.errors().iter().rev().take(3) {
+                ui.colored_label(egui::Color32::LIGHT_RED, e);
+            }
+            ui.small("WASD move, Space/E up, Ctrl/Q down, Shift fast, click to look, Esc release, 1-7 colours");
+        });
+        if settings != self.settings {
+            self.settings = settings;
+            gpu.streamer.set_settings(settings);
+        }
+    }
+
+    fn frame(&mut self) -> anyhow::Result<()> {
+        let now = Instant::now();
+        let dt = (now - self.last).as_secs_f64().min(0.25);
+        self.last = now;
+        self.frame_times.push((dt * 1000.0) as f32);
+        if self.frame_times.len() > 600 {
+            self.frame_times.drain(..300);
+        }
+        if let Some(e) = self.device_lost.lock().ok().and_then(|mut l| l.take()) {
+            return Err(anyhow::anyhow!(e));
+        }
+        self.fly(dt);
+        let Some(gpu) = &mut self.gpu else {
+            return Ok(());
+        };
+        gpu.streamer.update(&self.camera);
+        gpu.streamer.receive(&gpu.renderer);
+        let Some(config) = gpu.config.clone() else {
+            return Ok(());
+        };
+        let frame = match gpu.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                gpu.surface.configure(gpu.renderer.device(), &config);
+                return Ok(());
+            }
+            _ => return Ok(()),
+        };
+        let view = frame.texture.create_view(&Default::default());
+        gpu.renderer.render(
+            &view,
+            (config.width, config.height),
+            &self.camera,
+            &self.look,
+            gpu.streamer.meshes(),
+        );
+        let raw = gpu.egui_state.take_egui_input(&gpu.window);
+        let ctx = self.egui.clone();
+        let output = ctx.run_pass(raw, |ctx| self.hud(ctx));
+        let Some(gpu) = &mut self.gpu else {
+            return Ok(());
+        };
+        gpu.egui_state
+            .handle_platform_output(&gpu.window, output.platform_output);
+        let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [config.width, config.height],
+            pixels_per_point: output.pixels_per_point,
+        };
+        let (device, queue) = (gpu.renderer.device(), gpu.renderer.queue());
+        for (id, deltas) in &output.textures_delta.set {
+            for delta in deltas {
+                gpu.egui_renderer.update_texture(device, queue, *id, delta);
+            }
+        }
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let extra = gpu
+            .egui_renderer
+            .update_buffers(device, queue, &mut encoder, &jobs, &screen);
+        {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("hud"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let mut pass = pass.forget_lifetime();
+            gpu.egui_renderer.render(&mut pass, &jobs, &screen);
+        }
+        queue.submit(extra.into_iter().chain([encoder.finish()]));
+        for id in &output.textures_delta.free {
+            gpu.egui_renderer.free_texture(id);
+        }
+        queue.present(frame);
+        Ok(())
+    }
+
+    fn grab(&mut self, on: bool) {
+        let Some(gpu) = &self.gpu else { return };
+        if on {
+            let grabbed = gpu
+                .window
+                .set_cursor_grab(CursorGrabMode::Locked)
+                .or_else(|_| gpu.window.set_cursor_grab(CursorGrabMode::Confined));
+            self.grabbed = grabbed.is_ok();
+        } else {
+            let _ = gpu.window.set_cursor_grab(CursorGrabMode::None);
+            self.grabbed = false;
+        }
+        gpu.window.set_cursor_visible(!self.grabbed);
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gpu.is_none() {
+            if let Err(e) = self.start(event_loop) {
+                self.error = Some(format!("{e:#}"));
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        if let Some(gpu) = &mut self.gpu {
+            let response = gpu.egui_state.on_window_event(&gpu.window, &event);
+            if response.consumed && !self.grabbed {
+                return;
+            }
+        }
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if let Some(gpu) = &mut self.gpu {
+                    // A 0x0 window (minimised) draws nothing until it has a size again.
+                    gpu.config = if size.width == 0 || size.height == 0 {
+                        None
+                    } else {
+                        gpu.renderer
+                            .surface_config(&gpu.surface, size.width, size.height)
+                    };
+                    if let Some(c) = &gpu.config {
+                        gpu.surface.configure(gpu.renderer.device(), c);
+                    }
+                }
+            }
+            WindowEvent::MouseInput {
+                state: ElementState::Pressed,
+                button: MouseButton::Left,
+                ..
+            } => self.grab(true),
+            WindowEvent::MouseWheel { delta, .. } => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => f64::from(y),
+                    MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
+                };
+                self.speed = (self.speed * 1.2f64.powf(steps)).clamp(1.0, 5000.0);
+            }
+            WindowEvent::KeyboardInput { event, .. } => {
+                let PhysicalKey::Code(code) = event.physical_key else {
+                    return;
+                };
+                if event.state == ElementState::Pressed {
+                    self.keys.insert(code);
+                    let digit = [
+                        KeyCode::Digit1,
+                        KeyCode::Digit2,
+                        KeyCode::Digit3,
+                        KeyCode::Digit4,
+                        KeyCode::Digit5,
+                        KeyCode::Digit6,
+                        KeyCode::Digit7,
+                    ]
+                    .iter()
+                    .position(|&d| d == code);
+                    if let Some(k) = digit {
+                        self.settings.color_mode = ColorMode::ALL[k];
+                        if let Some(gpu) = &mut self.gpu {
+                            gpu.streamer.set_settings(self.settings);
+                        }
+                    }
+                    match code {
+                        KeyCode::Escape => self.grab(false),
+                        KeyCode::KeyG => self.walk = !self.walk,
+                        _ => {}
+                    }
+                } else {
+                    self.keys.remove(&code);
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.frame() {
+                    self.error = Some(format!("{e:#}"));
+                    event_loop.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn device_event(&mut self, _: &ActiveEventLoop, _: winit::event::DeviceId, event: DeviceEvent) {
+        if let DeviceEvent::MouseMotion { delta } = event {
+            if self.grabbed {
+                self.camera
+                    .turn(delta.0 as f32 * 0.0025, -delta.1 as f32 * 0.0025);
+            }
+        }
+    }
+
+    fn about_to_wait(&mut self, _: &ActiveEventLoop) {
+        if let Some(gpu) = &self.gpu {
+            gpu.window.request_redraw();
+        }
+        std::thread::sleep(Duration::from_millis(0));
+    }
+}
