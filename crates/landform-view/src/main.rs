@@ -50,6 +50,10 @@ struct Args {
     /// Flat shading.
     #[arg(long)]
     flat: bool,
+    /// Fly a fixed path for N frames offscreen (80 m/s north, 60 simulated frames a second) and
+    /// print frame-time percentiles, chunk latency, triangles and draw calls.
+    #[arg(long, value_name = "N")]
+    bench_frames: Option<u32>,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -181,6 +185,112 @@ fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Resu
     Ok(())
 }
 
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return 0.0;
+    }
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+fn bench_frames(args: &Args, world: World, frames: u32) -> anyhow::Result<()> {
+    let world = Arc::new(world);
+    let start = match args.camera {
+        Some([x, y, z, yaw, pitch]) => Camera::new([x, y, z], yaw as f32, pitch as f32),
+        None => Camera::new(
+            [0.0, f64::from(world.height_at(0.0, 0.0)) + 150.0, 0.0],
+            0.0,
+            -8.0,
+        ),
+    };
+    let look = Look {
+        fog_density: args.fog,
+        sun_azimuth: args.sun.0,
+        sun_elevation: args.sun.1,
+        flat: args.flat,
+        ..Look::default()
+    };
+    let renderer = Renderer::new(&instance(), None)?;
+    let settings = StreamSettings {
+        view_distance: args.view_distance,
+        color_mode: args.color_mode,
+        flat: args.flat,
+        ..StreamSettings::default()
+    };
+    let threads =
+        std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
+    let mut streamer = Streamer::new(world.clone(), settings, threads);
+    let target = renderer.device().create_texture(&wgpu::TextureDescriptor {
+        label: Some("bench"),
+        size: wgpu::Extent3d {
+            width: args.size.0,
+            height: args.size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: renderer.format(),
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let (mut times, mut tris, mut calls) = (Vec::new(), Vec::new(), Vec::new());
+    let mut camera = start;
+    for f in 0..frames {
+        let t0 = Instant::now();
+        camera.position = start.position + glam::DVec3::new(0.0, 0.0, -80.0 * f64::from(f) / 60.0);
+        let ground = f64::from(world.height_at(camera.position.x, camera.position.z));
+        camera.position.y = camera.position.y.max(ground + 30.0);
+        streamer.update(&camera);
+        streamer.receive(&renderer);
+        let stats = renderer.render(&view, args.size, &camera, &look, streamer.meshes());
+        renderer
+            .device()
+            .poll(wgpu::PollType::wait_indefinitely())?;
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
+        tris.push(stats.triangles);
+        calls.push(stats.draw_calls);
+    }
+    let mut sorted = times.clone();
+    sorted.sort_by(f64::total_cmp);
+    let mut lat: Vec<f64> = streamer
+        .latencies()
+        .iter()
+        .map(|d| d.as_secs_f64() * 1e3)
+        .collect();
+    lat.sort_by(f64::total_cmp);
+    let max_tris = tris.iter().copied().max().unwrap_or(0);
+    let mean_tris = tris.iter().sum::<u64>() as f64 / tris.len().max(1) as f64;
+    println!(
+        "{frames} frames at {}x{} on {} ({:?}), view distance {:.0} m",
+        args.size.0,
+        args.size.1,
+        renderer.adapter_info().name,
+        renderer.adapter_info().backend,
+        args.view_distance
+    );
+    println!(
+        "frame time ms: p50 {:.2}  p90 {:.2}  p99 {:.2}  max {:.2}",
+        percentile(&sorted, 0.5),
+        percentile(&sorted, 0.9),
+        percentile(&sorted, 0.99),
+        sorted.last().copied().unwrap_or(0.0)
+    );
+    println!(
+        "chunk latency ms (request to upload, {} chunks): p50 {:.1}  p90 {:.1}  max {:.1}",
+        lat.len(),
+        percentile(&lat, 0.5),
+        percentile(&lat, 0.9),
+        lat.last().copied().unwrap_or(0.0)
+    );
+    println!(
+        "triangles drawn: mean {mean_tris:.0}, max {max_tris}; draw calls: mean {:.1}, max {}",
+        calls.iter().map(|&c| f64::from(c)).sum::<f64>() / calls.len().max(1) as f64,
+        calls.iter().copied().max().unwrap_or(0)
+    );
+    Ok(())
+}
+
 fn explore(args: &Args, world: World) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let camera = match args.camera {
@@ -209,9 +319,10 @@ fn explore(args: &Args, world: World) -> anyhow::Result<()> {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let result = load_world(&args).and_then(|world| match &args.screenshot {
-        Some(path) => screenshot(&args, world, path),
-        None => explore(&args, world),
+    let result = load_world(&args).and_then(|world| match (&args.screenshot, args.bench_frames) {
+        (_, Some(frames)) => bench_frames(&args, world, frames),
+        (Some(path), None) => screenshot(&args, world, path),
+        (None, None) => explore(&args, world),
     });
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -209,3 +209,94 @@ fn moving_the_sun_changes_the_lighting() {
     let d = mean_difference(&morning, &evening);
     assert!(d > 2.0, "the sun moved but the picture did not ({d})");
 }
+
+#[test]
+fn chunks_that_fail_are_reported_and_the_viewer_goes_on() {
+    let Some(r) = renderer() else { return };
+    let w = world();
+    // Beyond the coordinates the noise supports: every chunk fails with a clear error.
+    let cam = Camera::new([2.0e9, 100.0, 0.0], 0.0, 0.0);
+    let mut s = Streamer::new(
+        w.clone(),
+        StreamSettings {
+            view_distance: 600.0,
+            uploads_per_frame: usize::MAX,
+            ..StreamSettings::default()
+        },
+        2,
+    );
+    s.update(&cam);
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while !s.settled() {
+        s.receive(&r);
+        std::thread::sleep(Duration::from_millis(2));
+        assert!(Instant::now() < deadline);
+    }
+    assert!(!s.errors().is_empty());
+    assert!(s.errors()[0].contains("origin"), "{}", s.errors()[0]);
+    let (pixels, stats) = r
+        .render_to_image(SIZE, &cam, &Look::default(), s.meshes())
+        .unwrap();
+    assert_eq!(stats.draw_calls, 0);
+    assert_eq!(
+        pixels.len(),
+        (SIZE.0 * SIZE.1 * 4) as usize,
+        "the sky still draws"
+    );
+}
+
+fn view_bin(args: &[&str]) -> std::process::Output {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_landform-view"));
+    if std::env::var_os("WGPU_BACKEND").is_none() {
+        cmd.env("WGPU_BACKEND", "vulkan");
+    }
+    cmd.args(args).output().unwrap()
+}
+
+#[test]
+fn screenshot_and_bench_frames_from_the_command_line() {
+    if renderer().is_none() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("landform-view-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = dir.join("shot.png");
+    let o = view_bin(&[
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--size",
+        "200x120",
+        "--camera",
+        "500,300,-200,45,-15",
+        "--color-mode",
+        "height-bands",
+        "--view-distance",
+        "1500",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&shot).unwrap();
+    assert_eq!((img.width(), img.height()), (200, 120));
+    let o = view_bin(&[
+        "--bench-frames",
+        "8",
+        "--size",
+        "96x54",
+        "--view-distance",
+        "1200",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("frame time ms: p50") && out.contains("draw calls"),
+        "{out}"
+    );
+    let o = view_bin(&[
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--color-mode",
+        "rainbow",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("rainbow"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
