@@ -45,6 +45,7 @@ pub struct App {
     frame_times: Vec<f32>,
     error: Option<String>,
     device_lost: Arc<std::sync::Mutex<Option<String>>>,
+    skybox: Option<std::path::PathBuf>,
 }
 
 impl App {
@@ -66,7 +67,15 @@ impl App {
             frame_times: Vec::new(),
             error: None,
             device_lost: Arc::default(),
+            skybox: None,
         }
+    }
+
+    /// Uses the six-image skybox in `dir` instead of the procedural sky.
+    #[must_use]
+    pub fn with_skybox(mut self, dir: Option<std::path::PathBuf>) -> Self {
+        self.skybox = dir;
+        self
     }
 
     /// Opens the window and runs until it closes.
@@ -94,7 +103,12 @@ impl App {
         );
         let instance = instance();
         let surface = instance.create_surface(window.clone())?;
-        let renderer = Renderer::new(&instance, Some(&surface))?;
+        let mut renderer = Renderer::new(&instance, Some(&surface))?;
+        if let Some(dir) = &self.skybox {
+            renderer
+                .load_skybox(dir)
+                .map_err(|e| anyhow::anyhow!("--skybox {e}"))?;
+        }
         let lost = self.device_lost.clone();
         renderer
             .device()

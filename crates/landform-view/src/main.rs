@@ -50,6 +50,10 @@ struct Args {
     /// Flat shading.
     #[arg(long)]
     flat: bool,
+    /// A six-image skybox folder (`px nx py ny pz nz` or `right left top bottom front back`,
+    /// `.png` or `.jpg`) instead of the procedural sky.
+    #[arg(long, value_name = "DIR")]
+    skybox: Option<PathBuf>,
     /// Fly a fixed path for N frames offscreen (80 m/s north, 60 simulated frames a second) and
     /// print frame-time percentiles, chunk latency, triangles and draw calls.
     #[arg(long, value_name = "N")]
@@ -143,7 +147,12 @@ fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Resu
         flat: args.flat,
         ..Look::default()
     };
-    let renderer = Renderer::new(&instance(), None)?;
+    let mut renderer = Renderer::new(&instance(), None)?;
+    if let Some(dir) = &args.skybox {
+        renderer
+            .load_skybox(dir)
+            .map_err(|e| anyhow!("--skybox {e}"))?;
+    }
     let settings = StreamSettings {
         view_distance: args.view_distance,
         color_mode: args.color_mode,
@@ -314,7 +323,9 @@ fn explore(args: &Args, world: World) -> anyhow::Result<()> {
         flat: args.flat,
         ..StreamSettings::default()
     };
-    landform_view::app::App::new(world, camera, look, settings).run()
+    landform_view::app::App::new(world, camera, look, settings)
+        .with_skybox(args.skybox.clone())
+        .run()
 }
 
 fn main() -> ExitCode {

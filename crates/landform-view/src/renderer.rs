@@ -121,8 +121,16 @@ pub struct Renderer {
     sky: wgpu::RenderPipeline,
     terrain: wgpu::RenderPipeline,
     water: wgpu::RenderPipeline,
+    /// The cubemap sky, when a skybox is loaded.
+    skybox: Option<(wgpu::RenderPipeline, wgpu::BindGroup)>,
+    globals_layout: wgpu::BindGroupLayout,
     adapter_info: wgpu::AdapterInfo,
 }
+
+/// The six faces of a skybox, in wgpu's cube order: +X, -X, +Y, -Y, +Z, -Z.
+pub const SKYBOX_FACES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
+/// The same faces under the names many published skyboxes use.
+const SKYBOX_ALIASES: [&str; 6] = ["right", "left", "top", "bottom", "front", "back"];
 
 /// Why no renderer could be made.
 #[derive(Debug, thiserror::Error)]
@@ -326,8 +334,186 @@ impl Renderer {
             sky,
             terrain,
             water,
+            skybox: None,
+            globals_layout,
             adapter_info,
         })
+    }
+
+    /// Loads a six-image skybox from `dir`: `px nx py ny pz nz` or `right left top bottom front
+    /// back`, each `.png` or `.jpg`, all square and the same size. It replaces the procedural sky.
+    ///
+    /// # Errors
+    /// A message naming the face that is missing, unreadable or of the wrong size.
+    pub fn load_skybox(&mut self, dir: &std::path::Path) -> Result<(), String> {
+        let mut faces = Vec::with_capacity(6);
+        for (name, alias) in SKYBOX_FACES.iter().zip(SKYBOX_ALIASES) {
+            let path = ["png", "jpg", "jpeg"]
+                .iter()
+                .flat_map(|ext| {
+                    [
+                        dir.join(format!("{name}.{ext}")),
+                        dir.join(format!("{alias}.{ext}")),
+                    ]
+                })
+                .find(|p| p.is_file())
+                .ok_or_else(|| {
+                    format!(
+                        "{}: no face `{name}` (or `{alias}`) as .png or .jpg",
+                        dir.display()
+                    )
+                })?;
+            let img = image::open(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?
+                .to_rgba8();
+            faces.push((path, img));
+        }
+        let side = faces[0].1.width();
+        if let Some((p, img)) = faces
+            .iter()
+            .find(|(_, i)| i.width() != side || i.height() != side)
+        {
+            return Err(format!(
+                "{}: {}x{}, but every face must be {side}x{side}",
+                p.display(),
+                img.width(),
+                img.height()
+            ));
+        }
+        let size = wgpu::Extent3d {
+            width: side,
+            height: side,
+            depth_or_array_layers: 6,
+        };
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("skybox"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        for (layer, (_, img)) in faces.iter().enumerate() {
+            self.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d {
+                        x: 0,
+                        y: 0,
+                        z: layer as u32,
+                    },
+                    aspect: wgpu::TextureAspect::All,
+                },
+                img.as_raw(),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(side * 4),
+                    rows_per_image: Some(side),
+                },
+                wgpu::Extent3d {
+                    width: side,
+                    height: side,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+        let view = texture.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::Cube),
+            ..Default::default()
+        });
+        let sampler = self.device.create_sampler(&wgpu::SamplerDescriptor {
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let layout = self
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("skybox"),
+                entries: &[
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 0,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::Cube,
+                            multisampled: false,
+                        },
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                ],
+            });
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("skybox"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ],
+        });
+        let shader = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("sky_cube.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(include_str!("sky_cube.wgsl").into()),
+            });
+        let pipeline_layout = self
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("skybox"),
+                bind_group_layouts: &[Some(&self.globals_layout), Some(&layout)],
+                immediate_size: 0,
+            });
+        let pipeline = self
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("skybox"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs_sky"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::Always),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs_sky"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: self.format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+        self.skybox = Some((pipeline, group));
+        Ok(())
     }
 
     /// The colour format frames are drawn in.
@@ -514,7 +700,13 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &self.globals_group, &[]);
-            pass.set_pipeline(&self.sky);
+            match &self.skybox {
+                Some((pipeline, group)) => {
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(1, group, &[]);
+                }
+                None => pass.set_pipeline(&self.sky),
+            }
             pass.draw(0..3, 0..1);
             pass.set_pipeline(&self.terrain);
             for m in &visible {

@@ -300,3 +300,41 @@ fn screenshot_and_bench_frames_from_the_command_line() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("rainbow"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_skybox_replaces_the_procedural_sky() {
+    let Some(mut r) = renderer() else { return };
+    let dir = std::env::temp_dir().join(format!("landform-skybox-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, rgb) in [
+        ("px", [0, 255, 0]),
+        ("nx", [0, 255, 0]),
+        ("py", [255, 0, 0]),
+        ("ny", [0, 255, 0]),
+        ("pz", [0, 255, 0]),
+        ("nz", [0, 0, 255]),
+    ] {
+        image::RgbImage::from_pixel(8, 8, image::Rgb(rgb))
+            .save(dir.join(format!("{name}.png")))
+            .unwrap();
+    }
+    r.load_skybox(&dir).unwrap();
+    let look = Look {
+        sun_elevation: -30.0,
+        ..Look::default()
+    };
+    let up = Camera::new([0.0, 5000.0, 0.0], 0.0, 89.0);
+    let (img, _) = r.render_to_image(SIZE, &up, &look, []).unwrap();
+    let centre = |img: &[u8]| {
+        let i = ((SIZE.1 / 2 * SIZE.0 + SIZE.0 / 2) * 4) as usize;
+        [img[i], img[i + 1], img[i + 2]]
+    };
+    assert_eq!(centre(&img), [255, 0, 0], "looking up sees +Y");
+    let north = Camera::new([0.0, 5000.0, 0.0], 0.0, 0.0);
+    let (img, _) = r.render_to_image(SIZE, &north, &look, []).unwrap();
+    assert_eq!(centre(&img), [0, 0, 255], "looking north (-Z) sees -Z");
+    std::fs::remove_file(dir.join("nz.png")).unwrap();
+    let err = r.load_skybox(&dir).unwrap_err();
+    assert!(err.contains("nz"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
