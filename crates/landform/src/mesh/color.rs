@@ -109,14 +109,20 @@ pub(crate) struct VertexFacts<'a> {
     pub weights: &'a [f32],
 }
 
+/// Rounds a channel value in [0, 255] to the nearest integer. `f32::round` is a library call on
+/// baseline x86-64 (no SSE4.1), and this runs per vertex: adding 0.5 and truncating is the same
+/// for values that are not negative.
+#[inline]
+fn channel(v: f32) -> u8 {
+    (v.clamp(0.0, 255.0) + 0.5) as u8
+}
+
 fn mix(a: [u8; 3], b: [u8; 3], t: f32) -> [u8; 3] {
-    std::array::from_fn(|k| {
-        (f32::from(a[k]) + (f32::from(b[k]) - f32::from(a[k])) * t).round() as u8
-    })
+    std::array::from_fn(|k| channel(f32::from(a[k]) + (f32::from(b[k]) - f32::from(a[k])) * t))
 }
 
 fn grey(v: f32) -> [u8; 3] {
-    let g = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let g = channel(v.clamp(0.0, 1.0) * 255.0);
     [g, g, g]
 }
 
@@ -153,7 +159,7 @@ impl ColorMode {
                         rgb[k] += w * f32::from(c[k]);
                     }
                 }
-                rgb.map(|v| v.round().clamp(0.0, 255.0) as u8)
+                rgb.map(channel)
             }
             Self::BlendZones => {
                 let dim = mix(biomes[best], [0, 0, 0], 0.55);
