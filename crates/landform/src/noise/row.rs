@@ -82,8 +82,11 @@ impl Lattice {
         // Whole blocks of 64 for the byte-permute path, then room for a SIMD window past the end.
         let len = columns.next_multiple_of(64) + PAD;
         for v in [&mut self.gx0, &mut self.gy0, &mut self.gx1, &mut self.gy1] {
-            v.clear();
-            v.resize(len, 0.0);
+            // Only grow: entries past `columns` may hold an earlier row's values, which the
+            // SIMD window loads read but no lane ever selects.
+            if v.len() < len {
+                v.resize(len, 0.0);
+            }
         }
         let first = first_cell.rem_euclid(256.0) as usize;
         #[cfg(target_arch = "x86_64")]
