@@ -8,8 +8,8 @@ use clap::ValueEnum;
 use landform::mesh::{apron_region, build_mesh, ColorMode, MeshOptions, Shading, Winding};
 use landform::World;
 use landform_io::{
-    quantize_heights, splat_weights, write_glb, write_obj, write_png16, write_r16, write_rgba8,
-    HeightRange, OutputDir,
+    quantize_heights, splat_channel, write_glb, write_obj, write_png16, write_r16,
+    write_splat_maps, HeightRange, OutputDir,
 };
 use serde_json::json;
 
@@ -189,23 +189,8 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
             ));
         }
     }
-    let mut splat_channels = Vec::new();
     if wants(Format::Splat) {
-        let splat = splat_weights(&weights, heights.len());
-        for (k, group) in splat.chunks(4).enumerate() {
-            let name = if k == 0 {
-                "splat.png".to_string()
-            } else {
-                format!("splat_{k}.png")
-            };
-            let mut rgba = vec![0u8; w * h * 4];
-            for (ch, plane) in group.iter().enumerate() {
-                for (i, &v) in plane.iter().enumerate() {
-                    rgba[i * 4 + ch] = v;
-                }
-                splat_channels.push(format!("{name}:{}", ["R", "G", "B", "A"][ch]));
-            }
-            write_rgba8(&out.file(&name), w, h, rgba).map_err(Failure::other)?;
+        for name in write_splat_maps(&out.file(""), &weights, w, h).map_err(Failure::other)? {
             files.push((
                 name,
                 "biome weights as RGBA; a pixel's channels sum to 255".into(),
@@ -226,7 +211,7 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
             "name": biome.name,
             "file_stem": file_stem(&biome.name),
             "color": biome.color,
-            "splat_channel": splat_channels.get(b),
+            "splat_channel": wants(Format::Splat).then(|| splat_channel(b)),
         })).collect::<Vec<_>>(),
         "mesh": mesh_info,
         "files": files,

@@ -9,7 +9,8 @@ use landform::erosion_tiles::ErosionTiles;
 use landform::scatter::{scatter, Ground, Instance, Species};
 use landform::{World, WorldConfig, WorldGrid};
 use landform_io::{
-    quantize_heights, splat_weights, write_png16, write_r16, write_rgba8, HeightRange, OutputDir,
+    quantize_heights, splat_channel, write_png16, write_r16, write_splat_maps, HeightRange,
+    OutputDir,
 };
 use rayon::prelude::*;
 use serde_json::json;
@@ -165,21 +166,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             let q = quantize_heights(&grid.heights, range);
             write_png16(&dir.join("heightmap.png"), n + 1, n + 1, &q).map_err(Failure::other)?;
             write_r16(&dir.join("heightmap.r16"), &q).map_err(Failure::other)?;
-            let splat = splat_weights(&grid.weights, grid.heights.len());
-            for (k, group) in splat.chunks(4).enumerate() {
-                let name = if k == 0 {
-                    "splat.png".to_string()
-                } else {
-                    format!("splat_{k}.png")
-                };
-                let mut rgba = vec![0u8; (n + 1) * (n + 1) * 4];
-                for (ch, plane) in group.iter().enumerate() {
-                    for (i, &v) in plane.iter().enumerate() {
-                        rgba[i * 4 + ch] = v;
-                    }
-                }
-                write_rgba8(&dir.join(name), n + 1, n + 1, rgba).map_err(Failure::other)?;
-            }
+            write_splat_maps(&dir, &grid.weights, n + 1, n + 1).map_err(Failure::other)?;
             // Instances the tile owns: its half-open square of the world.
             let x = [first[0] as f64 * cell, (first[0] + n as i64) as f64 * cell];
             let z = [first[1] as f64 * cell, (first[1] + n as i64) as f64 * cell];
@@ -226,7 +213,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             "name": biome.name,
             "file_stem": file_stem(&biome.name),
             "color": biome.color,
-            "splat_channel": format!("{}:{}", if b < 4 { "splat.png".to_string() } else { format!("splat_{}.png", b / 4) }, ["R", "G", "B", "A"][b % 4]),
+            "splat_channel": splat_channel(b),
         })).collect::<Vec<_>>(),
         "species": species.iter().map(|s| json!({"name": s.name, "model": s.config.model})).collect::<Vec<_>>(),
     });

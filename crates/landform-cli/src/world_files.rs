@@ -2,8 +2,8 @@
 
 use landform::{LayoutMap, WorldConfig, WorldGrid};
 use landform_io::{
-    biome_map, layout_ramp, quantize_heights, relief, splat_weights, write_gray8, write_png16,
-    write_r16, write_rgb8, write_rgba8, BiomeInfo, HeightRange, IoError, OutputDir,
+    biome_map, layout_ramp, quantize_heights, relief, splat_channel, write_gray8, write_png16,
+    write_r16, write_rgb8, write_splat_maps, BiomeInfo, HeightRange, IoError, OutputDir,
     LAYOUT_RAMP_COLOURS,
 };
 use sha2::{Digest, Sha256};
@@ -133,30 +133,17 @@ pub fn write_world_files(
         note(&name, "8-bit weight of one biome, 255 = 1");
     }
 
-    let splat = splat_weights(&grid.weights, grid.heights.len());
-    let mut biomes: Vec<BiomeInfo> = config
+    let biomes: Vec<BiomeInfo> = config
         .biomes
         .iter()
-        .map(|b| BiomeInfo {
-            name: b.name.clone(),
-            color: b.color,
-            splat_channel: None,
+        .enumerate()
+        .map(|(b, biome)| BiomeInfo {
+            name: biome.name.clone(),
+            color: biome.color,
+            splat_channel: Some(splat_channel(b)),
         })
         .collect();
-    for (k, group) in splat.chunks(4).enumerate() {
-        let name = if k == 0 {
-            "splat.png".to_string()
-        } else {
-            format!("splat_{k}.png")
-        };
-        let mut rgba = vec![0u8; w * h * 4];
-        for (ch, plane) in group.iter().enumerate() {
-            for (i, &v) in plane.iter().enumerate() {
-                rgba[i * 4 + ch] = v;
-            }
-            biomes[k * 4 + ch].splat_channel = Some(format!("{name}:{}", ["R", "G", "B", "A"][ch]));
-        }
-        write_rgba8(&out.file(&name), w, h, rgba)?;
+    for name in write_splat_maps(&out.file(""), &grid.weights, w, h)? {
         note(
             &name,
             "biome weights as RGBA channels; all splat channels of a pixel sum to 255",

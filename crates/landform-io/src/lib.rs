@@ -23,4 +23,4 @@ pub use metadata::{BiomeInfo, ErosionInfo, StageTime, WorldMetadata};
 pub use obj::write_obj;
 pub use output::OutputDir;
 pub use preview::{biome_map, layout_ramp, relief, LAYOUT_RAMP_COLOURS};
-pub use splat::splat_weights;
+pub use splat::{splat_channel, splat_weights, write_splat_maps};

@@ -34,6 +34,48 @@ pub fn splat_weights(weights: &[Vec<f32>], len: usize) -> Vec<Vec<u8>> {
     out
 }
 
+/// The image and channel that holds biome `b`'s weight: `splat.png:R` for the first four
+/// biomes, then `splat_1.png:R` and so on.
+#[must_use]
+pub fn splat_channel(b: usize) -> String {
+    format!("{}:{}", splat_file(b / 4), ["R", "G", "B", "A"][b % 4])
+}
+
+fn splat_file(k: usize) -> String {
+    if k == 0 {
+        "splat.png".to_string()
+    } else {
+        format!("splat_{k}.png")
+    }
+}
+
+/// Writes the splat maps of `weights` (one plane per biome, `width x height`) into `dir`, four
+/// biomes an RGBA image; returns the file names written.
+///
+/// # Errors
+/// If a file cannot be written.
+pub fn write_splat_maps(
+    dir: &std::path::Path,
+    weights: &[Vec<f32>],
+    width: usize,
+    height: usize,
+) -> Result<Vec<String>, crate::IoError> {
+    let splat = splat_weights(weights, width * height);
+    let mut files = Vec::new();
+    for (k, group) in splat.chunks(4).enumerate() {
+        let name = splat_file(k);
+        let mut rgba = vec![0u8; width * height * 4];
+        for (ch, plane) in group.iter().enumerate() {
+            for (i, &v) in plane.iter().enumerate() {
+                rgba[i * 4 + ch] = v;
+            }
+        }
+        crate::write_rgba8(&dir.join(&name), width, height, rgba)?;
+        files.push(name);
+    }
+    Ok(files)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

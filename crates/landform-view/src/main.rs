@@ -131,22 +131,43 @@ fn load_world(args: &Args) -> anyhow::Result<World> {
     World::new(&config).map_err(|e| anyhow!("config: {e}"))
 }
 
-fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Result<()> {
-    let world = Arc::new(world);
-    let camera = match args.camera {
+/// The camera `--camera` asks for, or 150 m above the ground at the origin looking north.
+fn start_camera(args: &Args, world: &World, pitch: f32) -> Camera {
+    match args.camera {
         Some([x, y, z, yaw, pitch]) => Camera::new([x, y, z], yaw as f32, pitch as f32),
-        None => {
-            let ground = f64::from(world.height_at(0.0, 0.0));
-            Camera::new([0.0, ground + 150.0, 0.0], 0.0, -12.0)
-        }
-    };
-    let look = Look {
+        None => Camera::new(
+            [0.0, f64::from(world.height_at(0.0, 0.0)) + 150.0, 0.0],
+            0.0,
+            pitch,
+        ),
+    }
+}
+
+/// Fog, sun and shading from the flags.
+fn look(args: &Args) -> Look {
+    Look {
         fog_density: args.fog,
         sun_azimuth: args.sun.0,
         sun_elevation: args.sun.1,
         flat: args.flat,
         ..Look::default()
-    };
+    }
+}
+
+/// Streaming from the flags.
+fn stream_settings(args: &Args) -> StreamSettings {
+    StreamSettings {
+        view_distance: args.view_distance,
+        color_mode: args.color_mode,
+        flat: args.flat,
+        ..StreamSettings::default()
+    }
+}
+
+fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Result<()> {
+    let world = Arc::new(world);
+    let camera = start_camera(args, &world, -12.0);
+    let look = look(args);
     let mut renderer = Renderer::new(&instance(), None)?;
     if let Some(dir) = &args.skybox {
         renderer
@@ -154,11 +175,8 @@ fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Resu
             .map_err(|e| anyhow!("--skybox {e}"))?;
     }
     let settings = StreamSettings {
-        view_distance: args.view_distance,
-        color_mode: args.color_mode,
-        flat: args.flat,
         uploads_per_frame: usize::MAX,
-        ..StreamSettings::default()
+        ..stream_settings(args)
     };
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
     let mut streamer = Streamer::new(world, settings, threads);
@@ -203,28 +221,10 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 
 fn bench_frames(args: &Args, world: World, frames: u32) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let start = match args.camera {
-        Some([x, y, z, yaw, pitch]) => Camera::new([x, y, z], yaw as f32, pitch as f32),
-        None => Camera::new(
-            [0.0, f64::from(world.height_at(0.0, 0.0)) + 150.0, 0.0],
-            0.0,
-            -8.0,
-        ),
-    };
-    let look = Look {
-        fog_density: args.fog,
-        sun_azimuth: args.sun.0,
-        sun_elevation: args.sun.1,
-        flat: args.flat,
-        ..Look::default()
-    };
+    let start = start_camera(args, &world, -8.0);
+    let look = look(args);
     let renderer = Renderer::new(&instance(), None)?;
-    let settings = StreamSettings {
-        view_distance: args.view_distance,
-        color_mode: args.color_mode,
-        flat: args.flat,
-        ..StreamSettings::default()
-    };
+    let settings = stream_settings(args);
     let threads =
         std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
     let mut streamer = Streamer::new(world.clone(), settings, threads);
@@ -302,27 +302,9 @@ fn bench_frames(args: &Args, world: World, frames: u32) -> anyhow::Result<()> {
 
 fn explore(args: &Args, world: World) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let camera = match args.camera {
-        Some([x, y, z, yaw, pitch]) => Camera::new([x, y, z], yaw as f32, pitch as f32),
-        None => Camera::new(
-            [0.0, f64::from(world.height_at(0.0, 0.0)) + 150.0, 0.0],
-            0.0,
-            -12.0,
-        ),
-    };
-    let look = Look {
-        fog_density: args.fog,
-        sun_azimuth: args.sun.0,
-        sun_elevation: args.sun.1,
-        flat: args.flat,
-        ..Look::default()
-    };
-    let settings = StreamSettings {
-        view_distance: args.view_distance,
-        color_mode: args.color_mode,
-        flat: args.flat,
-        ..StreamSettings::default()
-    };
+    let camera = start_camera(args, &world, -12.0);
+    let look = look(args);
+    let settings = stream_settings(args);
     landform_view::app::App::new(world, camera, look, settings)
         .with_skybox(args.skybox.clone())
         .run()
