@@ -191,6 +191,17 @@ pub(crate) struct Bounds {
     pub max_z: f32,
 }
 
+/// The cell holding a position on the field. Positions are checked to lie in
+/// `[0, max_x) x [0, max_z)` before they are stored, so truncation is the floor, and the fast
+/// conversion skips the saturating float-to-int fix-ups (which showed in profiles).
+#[inline(always)]
+fn cell_of(x: f32, z: f32) -> (usize, usize) {
+    debug_assert!(x >= 0.0 && z >= 0.0 && x.is_finite() && z.is_finite());
+    // SAFETY: x and z are finite, not negative and below the field's size (see above), so they
+    // fit a u32.
+    unsafe { (x.to_int_unchecked::<u32>() as usize, z.to_int_unchecked::<u32>() as usize) }
+}
+
 /// One droplet in flight.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Droplet {
@@ -236,7 +247,7 @@ impl Droplet {
             return false;
         }
         self.steps += 1;
-        let (c, r) = (self.x as usize, self.z as usize);
+        let (c, r) = cell_of(self.x, self.z);
         let (u, v) = (self.x - c as f32, self.z - r as f32);
         let (h, gx, gz) = patch.height_gradient(c, r, u, v);
         let mut dx = self.dx * p.inertia - gx * (1.0 - p.inertia);
@@ -261,13 +272,14 @@ impl Droplet {
             patch.lost += f64::from(self.sediment);
             return false;
         }
-        // x and z are not negative here, so truncation is the floor.
-        let (nc, nr) = (x as usize, z as usize);
+        let (nc, nr) = cell_of(x, z);
         let (new_h, _, _) = patch.height_gradient(nc, nr, x - nc as f32, z - nr as f32);
         let dh = new_h - h;
         // The drop of this step in height units: the published algorithm's slope term.
         let slope = -dh * p.inv_unit;
-        let capacity = slope.max(p.min_slope) * self.speed * self.water * p.capacity * p.unit;
+        // (A plain comparison: `f32::max` also handles NaN, which cannot occur here, at a cost.)
+        let least = if slope > p.min_slope { slope } else { p.min_slope };
+        let capacity = least * self.speed * self.water * p.capacity * p.unit;
         if self.sediment > capacity || dh > 0.0 {
             let amount = if dh > 0.0 {
                 dh.min(self.sediment)
