@@ -2,7 +2,7 @@
 //! thread), uploaded within a per-frame budget, replaced when their level of detail changes
 //! and evicted past the view distance.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -71,7 +71,8 @@ pub struct Streamer {
     jobs: Option<Sender<(Job, Instant)>>,
     done: Receiver<Done>,
     workers: Vec<JoinHandle<()>>,
-    loaded: HashMap<ChunkCoord, Loaded>,
+    /// Ordered, so meshes draw in the same order every run and a frame's pixels repeat.
+    loaded: BTreeMap<ChunkCoord, Loaded>,
     pending: HashMap<ChunkCoord, u32>,
     wanted: HashMap<ChunkCoord, u32>,
     failed: HashSet<(ChunkCoord, u32)>,
@@ -137,7 +138,7 @@ impl Streamer {
             jobs: Some(jobs),
             done,
             workers,
-            loaded: HashMap::new(),
+            loaded: BTreeMap::new(),
             pending: HashMap::new(),
             wanted: HashMap::new(),
             failed: HashSet::new(),

@@ -338,3 +338,12 @@ fn a_skybox_replaces_the_procedural_sky() {
     assert!(err.contains("nz"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_same_frame_renders_to_the_same_pixels() {
+    let Some(r) = renderer() else { return };
+    let w = world();
+    let a = frame(&r, &w, settings(), &Look::default());
+    let b = frame(&r, &w, settings(), &Look::default());
+    assert!(a == b, "two renders of one view differ");
+}

@@ -199,7 +199,12 @@ fn cell_of(x: f32, z: f32) -> (usize, usize) {
     debug_assert!(x >= 0.0 && z >= 0.0 && x.is_finite() && z.is_finite());
     // SAFETY: x and z are finite, not negative and below the field's size (see above), so they
     // fit a u32.
-    unsafe { (x.to_int_unchecked::<u32>() as usize, z.to_int_unchecked::<u32>() as usize) }
+    unsafe {
+        (
+            x.to_int_unchecked::<u32>() as usize,
+            z.to_int_unchecked::<u32>() as usize,
+        )
+    }
 }
 
 /// One droplet in flight.
@@ -278,7 +283,11 @@ impl Droplet {
         // The drop of this step in height units: the published algorithm's slope term.
         let slope = -dh * p.inv_unit;
         // (A plain comparison: `f32::max` also handles NaN, which cannot occur here, at a cost.)
-        let least = if slope > p.min_slope { slope } else { p.min_slope };
+        let least = if slope > p.min_slope {
+            slope
+        } else {
+            p.min_slope
+        };
         let capacity = least * self.speed * self.water * p.capacity * p.unit;
         if self.sediment > capacity || dh > 0.0 {
             let amount = if dh > 0.0 {
