@@ -86,6 +86,20 @@ impl Ground for TileGround<'_> {
     }
 }
 
+/// One `instances.csv` row: `species,x,y,z,yaw,scale` (metres to the millimetre, radians).
+#[must_use]
+pub fn instance_line(species: &[Species], i: &Instance) -> String {
+    format!(
+        "{},{:.3},{:.3},{:.3},{:.5},{:.4}",
+        species[i.species as usize].name,
+        i.position[0],
+        i.position[1],
+        i.position[2],
+        i.yaw,
+        i.scale
+    )
+}
+
 fn write_instances(
     path: &Path,
     species: &[Species],
@@ -95,16 +109,7 @@ fn write_instances(
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(out, "species,x,y,z,yaw,scale")?;
     for i in instances {
-        writeln!(
-            out,
-            "{},{:.3},{:.3},{:.3},{:.5},{:.4}",
-            species[i.species as usize].name,
-            i.position[0],
-            i.position[1],
-            i.position[2],
-            i.yaw,
-            i.scale
-        )?;
+        writeln!(out, "{}", instance_line(species, i))?;
     }
     out.flush()
 }

@@ -14,28 +14,32 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Decodes a 16-bit grey PNG with the `png` crate directly.
-fn read_png16(path: &Path) -> (u32, u32, Vec<u16>) {
+/// Decodes a PNG with the `png` crate directly: its header and its pixel bytes.
+fn decode(path: &Path) -> (png::OutputInfo, Vec<u8>) {
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info, buf)
+}
+
+/// A 16-bit grey PNG's size and values.
+fn read_png16(path: &Path) -> (u32, u32, Vec<u16>) {
+    let (info, buf) = decode(path);
     assert_eq!(info.bit_depth, png::BitDepth::Sixteen);
     assert_eq!(info.color_type, png::ColorType::Grayscale);
-    let values = buf[..info.buffer_size()]
+    let values = buf
         .chunks_exact(2)
         .map(|b| u16::from_be_bytes([b[0], b[1]]))
         .collect();
     (info.width, info.height, values)
 }
 
+/// An RGBA PNG's bytes.
 fn read_rgba(path: &Path) -> Vec<u8> {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
+    let (info, buf) = decode(path);
     assert_eq!(info.color_type, png::ColorType::Rgba);
-    buf.truncate(info.buffer_size());
     buf
 }
 
@@ -413,17 +417,7 @@ fn tiles_reassemble_into_one_world_and_share_one_height_range() {
     let mut expected: Vec<String> = world
         .scatter([-16.0 * cell, 16.0 * cell], [32.0 * cell, 64.0 * cell])
         .iter()
-        .map(|i| {
-            format!(
-                "{},{:.3},{:.3},{:.3},{:.5},{:.4}",
-                species[i.species as usize].name,
-                i.position[0],
-                i.position[1],
-                i.position[2],
-                i.yaw,
-                i.scale
-            )
-        })
+        .map(|i| landform_cli::tiles::instance_line(&species, i))
         .collect();
     expected.sort();
     lines_from_tiles.sort();
