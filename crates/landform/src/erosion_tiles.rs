@@ -15,9 +15,7 @@
 use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use crate::erosion::{erode, Climate, ErosionError};
-use crate::field::HeightField;
-use crate::layout::LayoutMap;
+use crate::erosion::ErosionError;
 use crate::seed::{derive_seed, mix64};
 use crate::world::{World, WorldGrid};
 
@@ -133,19 +131,13 @@ impl<'w> ErosionTiles<'w> {
                 message: e.to_string(),
             })?;
         let base = grid.heights.clone();
-        let erodibility = self.world.erodibility(&grid);
-        let mut field = HeightField::new(n, n, config.cell, std::mem::take(&mut grid.heights));
         let seed =
             mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
-        let climate = Climate {
-            humidity: Some(&grid.layout[LayoutMap::Humidity.index()]),
-            erodibility: Some(&erodibility),
-        };
-        erode(&mut field, &config.erosion, seed, &climate, &|_| {})?;
+        self.world.erode_seeded(&mut grid, seed, &|_| {})?;
         Ok(TileWindow {
             first,
             base,
-            eroded: field.into_data(),
+            eroded: grid.heights,
         })
     }
 

@@ -383,6 +383,19 @@ impl World {
         grid: &mut WorldGrid,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<crate::ErosionMaps, crate::erosion::ErosionError> {
+        self.erode_seeded(grid, derive_seed(self.config.seed, "erosion"), progress)
+    }
+
+    /// [`Self::erode`] with droplets placed by `seed` (erosion tiles give each tile its own).
+    ///
+    /// # Errors
+    /// If the erosion settings are out of range (a validated config's never are).
+    pub fn erode_seeded(
+        &self,
+        grid: &mut WorldGrid,
+        seed: u64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<crate::ErosionMaps, crate::erosion::ErosionError> {
         let erodibility = self.erodibility(grid);
         let region = grid.region;
         let mut field = crate::HeightField::new(
@@ -395,13 +408,8 @@ impl World {
             humidity: Some(&grid.layout[LayoutMap::Humidity.index()]),
             erodibility: Some(&erodibility),
         };
-        let result = crate::erosion::erode(
-            &mut field,
-            &self.config.erosion,
-            derive_seed(self.config.seed, "erosion"),
-            &climate,
-            progress,
-        );
+        let result =
+            crate::erosion::erode(&mut field, &self.config.erosion, seed, &climate, progress);
         grid.heights = field.into_data();
         result
     }
