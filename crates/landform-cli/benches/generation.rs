@@ -4,7 +4,7 @@
 //! table of ratios.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use landform::noise::Kernel;
+use landform::simd::Kernel;
 use landform::{World, WorldConfig};
 use landform_cli::bench::{
     baseline_erosion, build_mesh, default_world_grid, erosion_field, landform_erosion,

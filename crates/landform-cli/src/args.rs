@@ -1,10 +1,14 @@
 //! Flags, parsed by clap into plain structs, then resolved into pipeline objects.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{anyhow, Context};
-use clap::{Args, Parser, Subcommand};
+use std::ops::Range;
+
+use anyhow::anyhow;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use landform::mesh::ColorMode;
 use landform::{Region, WorldConfig};
+use landform_io::options::{parse_color_mode, parse_numbers, WorldSource};
 
 use crate::Failure;
 
@@ -93,10 +97,12 @@ pub struct ExportArgs {
     pub world: WorldArgs,
     /// What to write; repeat or separate with commas.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
-    pub format: Vec<crate::export::Format>,
+    pub format: Vec<Format>,
     /// Vertex colours of the mesh.
-    #[arg(long, value_enum, default_value = "biome-blend")]
-    pub color_mode: crate::export::ColorArg,
+    /// (`height-bands`, `dominant-biome`, `biome-blend`, `blend-zones`, `dominant-75`, `purity`,
+    /// `slope`).
+    #[arg(long, default_value = "biome-blend", value_parser = parse_color_mode)]
+    pub color_mode: ColorMode,
     /// Level of detail: every 2^N-th sample becomes a vertex (cells must divide by 2^N).
     #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=10))]
     pub lod: u32,
@@ -125,8 +131,8 @@ pub struct TilesArgs {
     #[command(flatten)]
     pub world: WorldArgs,
     /// Tile coordinates `X0..X1,Z0..Z1`, ends exclusive.
-    #[arg(long, value_name = "X0..X1,Z0..Z1", value_parser = crate::tiles::parse_range, allow_hyphen_values = true)]
-    pub range: (std::ops::Range<i64>, std::ops::Range<i64>),
+    #[arg(long, value_name = "X0..X1,Z0..Z1", value_parser = parse_range, allow_hyphen_values = true)]
+    pub range: (Range<i64>, Range<i64>),
     /// Cells a tile side (samples: one more). By default the config's `chunk_size`.
     #[arg(long, value_name = "N")]
     pub tile_size: Option<usize>,
@@ -149,32 +155,58 @@ pub struct BenchArgs {
     pub repeat: usize,
 }
 
+/// The largest side `--size` takes, in samples.
+pub const MAX_SIDE: usize = 1 << 20;
+
 fn parse_size(s: &str) -> Result<(usize, usize), String> {
-    let parse = |t: &str| {
-        t.trim()
-            .parse::<usize>()
-            .ok()
-            .filter(|&v| v > 0)
-            .ok_or_else(|| format!("`{t}` is not a positive whole number of samples"))
-    };
-    match s.split_once(['x', 'X']) {
-        Some((w, h)) => Ok((parse(w)?, parse(h)?)),
-        None => parse(s).map(|w| (w, w)),
-    }
+    landform_io::options::parse_size(s, MAX_SIDE)
 }
 
 fn parse_origin(s: &str) -> Result<[f64; 2], String> {
+    parse_numbers::<2>(s, "X,Z")
+}
+
+/// What `--format` asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Binary glTF mesh (`terrain.glb`).
+    Glb,
+    /// Wavefront OBJ and MTL (`terrain.obj`, `terrain.mtl`).
+    Obj,
+    /// 16-bit grey PNG heightmap (`heightmap.png`).
+    Png16,
+    /// RAW u16 little-endian heightmap (`heightmap.r16`).
+    R16,
+    /// RGBA splat maps, four biomes an image (`splat.png`, `splat_1.png`, ...).
+    Splat,
+    /// All of the above.
+    All,
+}
+
+/// Parses `X0..X1,Z0..Z1` (end exclusive).
+///
+/// # Errors
+/// A message naming what is wrong.
+pub fn parse_range(s: &str) -> Result<(Range<i64>, Range<i64>), String> {
     let (x, z) = s
         .split_once(',')
-        .ok_or_else(|| format!("`{s}` is not `X,Z`"))?;
-    let parse = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{t}` is not a finite number of metres"))
+        .ok_or_else(|| format!("`{s}` is not `X0..X1,Z0..Z1`"))?;
+    let one = |t: &str| -> Result<Range<i64>, String> {
+        let (a, b) = t
+            .split_once("..")
+            .ok_or_else(|| format!("`{t}` is not `A..B`"))?;
+        let p = |v: &str| {
+            v.trim()
+                .parse::<i64>()
+                .map_err(|_| format!("`{v}` is not a whole number"))
+        };
+        let (a, b) = (p(a)?, p(b)?);
+        if a >= b {
+            return Err(format!("`{t}` is empty (the end is exclusive)"));
+        }
+        Ok(a..b)
     };
-    Ok([parse(x)?, parse(z)?])
+    Ok((one(x)?, one(z)?))
 }
 
 /// Memory the generate pipeline needs per sample, in bytes, for `biomes` biomes: heights,
@@ -193,16 +225,13 @@ impl WorldArgs {
     /// # Errors
     /// Bad input (exit code 2): unreadable file, invalid config, unknown preset.
     pub fn config(&self) -> Result<WorldConfig, Failure> {
-        let mut config = match (&self.config, &self.preset) {
-            (Some(path), _) => load_config(path)?,
-            (None, preset) => {
-                let name = preset.as_deref().unwrap_or("default");
-                WorldConfig::preset(name).map_err(|e| Failure::input(anyhow!("--preset: {e}")))?
-            }
-        };
-        if let Some(seed) = self.seed {
-            config.seed = seed;
+        let config = WorldSource {
+            config: self.config.clone(),
+            preset: self.preset.clone(),
+            seed: self.seed,
         }
+        .load()
+        .map_err(Failure::input)?;
         Ok(config)
     }
 
@@ -221,14 +250,7 @@ impl WorldArgs {
     pub fn region_with(&self, config: &WorldConfig, per_sample: usize) -> Result<Region, Failure> {
         let (width, height) = self.size;
         let cell = self.cell.unwrap_or(config.cell);
-        let region = Region {
-            origin: self.origin,
-            cell,
-            width,
-            height,
-        };
-        region
-            .validate()
+        let region = Region::new(self.origin, cell, width, height)
             .map_err(|e| Failure::input(anyhow!("--{e}")))?;
         let estimate = (width as u64)
             .saturating_mul(height as u64)
@@ -243,16 +265,4 @@ impl WorldArgs {
         }
         Ok(region)
     }
-}
-
-/// Reads and validates a config file.
-///
-/// # Errors
-/// Bad input (exit code 2), naming the file.
-pub fn load_config(path: &Path) -> Result<WorldConfig, Failure> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("--config {}: cannot read", path.display()))
-        .map_err(Failure::input)?;
-    WorldConfig::from_toml_str(&text)
-        .map_err(|e| Failure::input(anyhow!("{}: {e}", path.display())))
 }

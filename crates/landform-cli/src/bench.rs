@@ -7,7 +7,8 @@
 
 use std::time::Instant;
 
-use landform::noise::{Fbm, Kernel, NoiseSettings, RowScratch};
+use landform::noise::{Fbm, NoiseSettings, RowScratch};
+use landform::simd::Kernel;
 use landform::{Region, World, WorldConfig};
 
 use crate::args::BenchArgs;
@@ -82,14 +83,9 @@ pub fn libnoise_grid(size: usize) -> f64 {
 /// Never for the embedded default preset.
 #[must_use]
 pub fn default_world_grid(world: &World, size: usize) -> f32 {
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: world.config().cell,
-        width: size,
-        height: size,
-    };
-    let grid = world.generate(&region).expect("valid region");
-    grid.heights[grid.heights.len() / 2]
+    let region = Region::new([0.0, 0.0], world.config().cell, size, size).expect("valid region");
+    let grid = world.generate(&region);
+    grid.heights()[grid.heights().len() / 2]
 }
 
 /// The default world's heights at `size x size`, for the erosion benchmark.
@@ -100,14 +96,9 @@ pub fn default_world_grid(world: &World, size: usize) -> f32 {
 pub fn erosion_field(size: usize) -> (WorldConfig, landform::HeightField) {
     let config = WorldConfig::preset("default").expect("embedded preset");
     let world = World::new(&config).expect("valid preset");
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: config.cell,
-        width: size,
-        height: size,
-    };
-    let grid = world.generate(&region).expect("valid region");
-    let field = landform::HeightField::new(size, size, config.cell, grid.heights);
+    let region = Region::new([0.0, 0.0], config.cell, size, size).expect("valid region");
+    let grid = world.generate(&region);
+    let field = landform::HeightField::new(size, size, config.cell, grid.heights().to_vec());
     (config, field)
 }
 
@@ -150,15 +141,8 @@ pub fn baseline_erosion(
 pub fn mesh_grid(size: usize) -> (landform::WorldGrid, Vec<[u8; 3]>) {
     let config = WorldConfig::preset("default").expect("embedded preset");
     let world = World::new(&config).expect("valid preset");
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: config.cell,
-        width: size,
-        height: size,
-    };
-    let grid = world
-        .generate(&landform::mesh::apron_region(&region))
-        .expect("valid region");
+    let region = Region::new([0.0, 0.0], config.cell, size, size).expect("valid region");
+    let grid = world.generate(&region.grown(1).expect("inside the range"));
     let colours = config.biomes.iter().map(|b| b.color).collect();
     (grid, colours)
 }
@@ -176,7 +160,7 @@ pub fn build_mesh(grid: &landform::WorldGrid, colours: &[[u8; 3]]) -> landform::
 /// (e) chunks: one 128-cell chunk with its mesh on one thread, and eroded chunks of a 16x16
 /// area (seamless erosion tiles) against eroding that area as one field.
 fn chunks(repeat: usize) {
-    use landform::erosion_tiles::ErosionTiles;
+    use landform::join::erosion_tiles::ErosionTiles;
     use landform::mesh::MeshOptions;
     use landform::ChunkCoord;
     use rayon::prelude::*;

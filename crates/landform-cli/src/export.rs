@@ -4,8 +4,7 @@
 use std::time::Instant;
 
 use anyhow::anyhow;
-use clap::ValueEnum;
-use landform::mesh::{apron_region, build_mesh, ColorMode, MeshOptions, Shading, Winding};
+use landform::mesh::{build_mesh, MeshOptions, Shading, Winding};
 use landform::World;
 use landform_io::{
     quantize_heights, splat_channel, write_glb, write_obj, write_png16, write_r16,
@@ -13,60 +12,10 @@ use landform_io::{
 };
 use serde_json::json;
 
-use crate::args::ExportArgs;
+use crate::args::{ExportArgs, Format};
 use crate::generate::progress_bar;
 use crate::world_files::{config_digest, file_stem};
 use crate::Failure;
-
-/// What `--format` asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// Binary glTF mesh (`terrain.glb`).
-    Glb,
-    /// Wavefront OBJ and MTL (`terrain.obj`, `terrain.mtl`).
-    Obj,
-    /// 16-bit grey PNG heightmap (`heightmap.png`).
-    Png16,
-    /// RAW u16 little-endian heightmap (`heightmap.r16`).
-    R16,
-    /// RGBA splat maps, four biomes an image (`splat.png`, `splat_1.png`, ...).
-    Splat,
-    /// All of the above.
-    All,
-}
-
-/// The colour modes as command-line values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ColorArg {
-    /// Water, sand, grass, rock, snow by height.
-    HeightBands,
-    /// The dominant biome's colour.
-    DominantBiome,
-    /// Biome colours blended by weight.
-    BiomeBlend,
-    /// Blend zones highlighted.
-    BlendZones,
-    /// Biome colour above 75 % weight, grey elsewhere.
-    Dominant75,
-    /// Biome purity in grey.
-    Purity,
-    /// Slope in grey.
-    Slope,
-}
-
-impl From<ColorArg> for ColorMode {
-    fn from(c: ColorArg) -> Self {
-        match c {
-            ColorArg::HeightBands => Self::HeightBands,
-            ColorArg::DominantBiome => Self::DominantBiome,
-            ColorArg::BiomeBlend => Self::BiomeBlend,
-            ColorArg::BlendZones => Self::BlendZones,
-            ColorArg::Dominant75 => Self::Dominant75,
-            ColorArg::Purity => Self::Purity,
-            ColorArg::Slope => Self::Slope,
-        }
-    }
-}
 
 /// Runs `landform export`.
 ///
@@ -90,20 +39,20 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
         } else {
             Shading::Smooth
         },
-        color_mode: args.color_mode.into(),
+        color_mode: args.color_mode,
         skirts: args.skirts,
         ..MeshOptions::default()
     };
     let stride = 1usize << args.lod.min(20);
     let wants = |f: Format| args.format.contains(&f) || args.format.contains(&Format::All);
     let meshing = wants(Format::Glb) || wants(Format::Obj);
-    if meshing && ((region.width - 1) % stride != 0 || (region.height - 1) % stride != 0) {
+    if meshing && ((region.width() - 1) % stride != 0 || (region.height() - 1) % stride != 0) {
         return Err(Failure::input(anyhow!(
             "--lod {}: the region's cells ({}x{}) must be a multiple of {stride}; try --size {}",
             args.lod,
-            region.width - 1,
-            region.height - 1,
-            (region.width - 1).div_ceil(stride) * stride + 1
+            region.width() - 1,
+            region.height() - 1,
+            (region.width() - 1).div_ceil(stride) * stride + 1
         )));
     }
     let out = OutputDir::create(&args.out).map_err(Failure::other)?;
@@ -111,11 +60,11 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
 
     // Generate with a one-sample apron: the mesh's edge normals need it, and erosion then
     // shapes the apron too.
-    let apron = apron_region(&region);
-    let bar = progress_bar(apron.height as u64, "rows");
-    let mut grid = world
-        .generate_with_progress(&apron, &|n| bar.inc(n as u64))
-        .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    let apron = region
+        .grown(1)
+        .map_err(|e| Failure::input(anyhow!("--{e}")))?;
+    let bar = progress_bar(apron.height() as u64, "rows");
+    let mut grid = world.generate_with_progress(&apron, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
     if args.world_erosion {
         let bar = progress_bar(config.erosion.droplet_count(apron.len()), "droplets");
@@ -124,15 +73,17 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::input(anyhow!("{e}")))?;
         bar.finish_and_clear();
     }
-    // The layout planes are not exported: free them before the mesh takes its memory.
-    grid.layout = Default::default();
     let inner_plane = |plane: &[f32]| -> Vec<f32> {
-        let aw = apron.width;
-        (1..=region.height)
-            .flat_map(|r| plane[r * aw + 1..r * aw + 1 + region.width].iter().copied())
+        let aw = apron.width();
+        (1..=region.height())
+            .flat_map(|r| {
+                plane[r * aw + 1..r * aw + 1 + region.width()]
+                    .iter()
+                    .copied()
+            })
             .collect()
     };
-    let heights = inner_plane(&grid.heights);
+    let heights = inner_plane(grid.heights());
     let (min, max) = heights
         .iter()
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
@@ -168,9 +119,9 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
             "origin": mesh.origin(),
         });
     }
-    let weights: Vec<Vec<f32>> = grid.weights.iter().map(|p| inner_plane(p)).collect();
+    let weights: Vec<Vec<f32>> = grid.weights().iter().map(|p| inner_plane(p)).collect();
     drop(grid);
-    let (w, h) = (region.width, region.height);
+    let (w, h) = (region.width(), region.height());
 
     if wants(Format::Png16) || wants(Format::R16) {
         let q = quantize_heights(&heights, range);
@@ -202,8 +153,8 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
         "seed": config.seed,
         "config_digest": config_digest(&config),
         "size": [w, h],
-        "cell": region.cell,
-        "origin": region.origin,
+        "cell": region.cell(),
+        "origin": region.origin(),
         "eroded": args.world_erosion,
         "height_range": { "min": range.min, "max": range.max },
         "height_step": range.step(),

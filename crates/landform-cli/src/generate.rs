@@ -39,10 +39,8 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let out = OutputDir::create(&args.out).map_err(Failure::other)?;
 
     let started = Instant::now();
-    let bar = progress_bar(region.height as u64, "rows");
-    let mut grid = world
-        .generate_with_progress(&region, &|n| bar.inc(n as u64))
-        .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    let bar = progress_bar(region.height() as u64, "rows");
+    let mut grid = world.generate_with_progress(&region, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
     let generated = started.elapsed().as_secs_f64();
 
@@ -97,9 +95,9 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         generator: format!("landform {}", env!("CARGO_PKG_VERSION")),
         seed: config.seed,
         config_digest: config_digest(&config),
-        size: [region.width, region.height],
-        cell: region.cell,
-        origin: region.origin,
+        size: [region.width(), region.height()],
+        cell: region.cell(),
+        origin: region.origin(),
         height_range: written.range,
         height_step: written.range.step(),
         biomes: written.biomes,
@@ -113,10 +111,10 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let target = out.commit().map_err(Failure::other)?;
     eprintln!(
         "wrote {}x{} samples ({:.0} m x {:.0} m, heights {:.1} to {:.1} m) to {} in {:.2} s",
-        region.width,
-        region.height,
-        region.width as f64 * region.cell,
-        region.height as f64 * region.cell,
+        region.width(),
+        region.height(),
+        region.width() as f64 * region.cell(),
+        region.height() as f64 * region.cell(),
         written.range.min,
         written.range.max,
         target.display(),

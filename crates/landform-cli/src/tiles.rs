@@ -1,11 +1,10 @@
 //! `landform tiles`: a rectangle of tiles, each a pure function of the config and its
 //! coordinate, with a manifest so an engine's tiled-terrain import lines them up.
 
-use std::ops::Range;
 use std::path::Path;
 
 use anyhow::anyhow;
-use landform::erosion_tiles::ErosionTiles;
+use landform::join::erosion_tiles::ErosionTiles;
 use landform::scatter::{scatter, Ground, Instance, Species};
 use landform::{World, WorldConfig, WorldGrid};
 use landform_io::{
@@ -24,32 +23,6 @@ use crate::Failure;
 /// on how the output is cut.
 pub const EROSION_TILE: usize = 256;
 
-/// Parses `X0..X1,Z0..Z1` (end exclusive).
-///
-/// # Errors
-/// A message naming what is wrong.
-pub fn parse_range(s: &str) -> Result<(Range<i64>, Range<i64>), String> {
-    let (x, z) = s
-        .split_once(',')
-        .ok_or_else(|| format!("`{s}` is not `X0..X1,Z0..Z1`"))?;
-    let one = |t: &str| -> Result<Range<i64>, String> {
-        let (a, b) = t
-            .split_once("..")
-            .ok_or_else(|| format!("`{t}` is not `A..B`"))?;
-        let p = |v: &str| {
-            v.trim()
-                .parse::<i64>()
-                .map_err(|_| format!("`{v}` is not a whole number"))
-        };
-        let (a, b) = (p(a)?, p(b)?);
-        if a >= b {
-            return Err(format!("`{t}` is empty (the end is exclusive)"));
-        }
-        Ok(a..b)
-    };
-    Ok((one(x)?, one(z)?))
-}
-
 /// The ground of one eroded tile: heights from its grid (bilinear), weights from the world.
 struct TileGround<'a> {
     world: &'a World,
@@ -58,11 +31,12 @@ struct TileGround<'a> {
 
 impl TileGround<'_> {
     fn height(&self, x: f64, z: f64) -> f64 {
-        let g = &self.grid.region;
-        let (u, v) = ((x - g.origin[0]) / g.cell, (z - g.origin[1]) / g.cell);
+        let g = self.grid.region();
+        let (o, cell) = (g.origin(), g.cell());
+        let (u, v) = ((x - o[0]) / cell, (z - o[1]) / cell);
         let (c, r) = (
-            u.floor().clamp(0.0, (g.width - 2) as f64),
-            v.floor().clamp(0.0, (g.height - 2) as f64),
+            u.floor().clamp(0.0, (g.width() - 2) as f64),
+            v.floor().clamp(0.0, (g.height() - 2) as f64),
         );
         let (fu, fv) = ((u - c).clamp(0.0, 1.0), (v - r).clamp(0.0, 1.0));
         let (c, r) = (c as usize, r as usize);
@@ -79,7 +53,7 @@ impl Ground for TileGround<'_> {
     }
 
     fn slope_degrees(&self, x: f64, z: f64) -> f64 {
-        let d = self.grid.region.cell;
+        let d = self.grid.region().cell();
         let dx = (self.height(x + d, z) - self.height(x - d, z)) / (2.0 * d);
         let dz = (self.height(x, z + d) - self.height(x, z - d)) / (2.0 * d);
         (dx * dx + dz * dz).sqrt().atan().to_degrees()
@@ -168,10 +142,10 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             let dir = out.file(&format!("tile_{tx}_{tz}"));
             std::fs::create_dir_all(&dir)
                 .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
-            let q = quantize_heights(&grid.heights, range);
+            let q = quantize_heights(grid.heights(), range);
             write_png16(&dir.join("heightmap.png"), n + 1, n + 1, &q).map_err(Failure::other)?;
             write_r16(&dir.join("heightmap.r16"), &q).map_err(Failure::other)?;
-            write_splat_maps(&dir, &grid.weights, n + 1, n + 1).map_err(Failure::other)?;
+            write_splat_maps(&dir, grid.weights(), n + 1, n + 1).map_err(Failure::other)?;
             // Instances the tile owns: its half-open square of the world.
             let x = [first[0] as f64 * cell, (first[0] + n as i64) as f64 * cell];
             let z = [first[1] as f64 * cell, (first[1] + n as i64) as f64 * cell];

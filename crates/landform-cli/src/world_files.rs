@@ -42,7 +42,7 @@ pub fn write_erosion_files(
     maps: &landform::ErosionMaps,
     files: &mut Vec<(String, String)>,
 ) -> Result<(f32, f32), IoError> {
-    let (w, h) = (grid.region.width, grid.region.height);
+    let (w, h) = (grid.region().width(), grid.region().height());
     let mut maxima = [0.0f32; 2];
     for (k, (name, plane, what)) in [
         (
@@ -94,13 +94,13 @@ pub fn write_world_files(
     config: &WorldConfig,
     grid: &WorldGrid,
 ) -> Result<Written, IoError> {
-    let (w, h) = (grid.region.width, grid.region.height);
+    let (w, h) = (grid.region().width(), grid.region().height());
     let mut files = Vec::new();
     let mut note = |name: &str, what: &str| files.push((name.to_string(), what.to_string()));
 
     let (min, max) = grid.height_range();
     let range = HeightRange { min, max };
-    let q = quantize_heights(&grid.heights, range);
+    let q = quantize_heights(grid.heights(), range);
     write_png16(&out.file("heightmap.png"), w, h, &q)?;
     note(
         "heightmap.png",
@@ -114,7 +114,10 @@ pub fn write_world_files(
 
     for map in LayoutMap::ALL {
         let name = format!("{}.png", map.name());
-        let rgb = layout_ramp(&grid.layout[map.index()], LAYOUT_RAMP_COLOURS[map.index()]);
+        let rgb = layout_ramp(
+            &grid.layout()[map.index()],
+            LAYOUT_RAMP_COLOURS[map.index()],
+        );
         write_rgb8(&out.file(&name), w, h, rgb)?;
         note(&name, "layout map, black at 0 to its colour at 1");
     }
@@ -125,7 +128,7 @@ pub fn write_world_files(
 
     for (b, biome) in config.biomes.iter().enumerate() {
         let name = format!("weight_{}.png", file_stem(&biome.name));
-        let grey = grid.weights[b]
+        let grey = grid.weights()[b]
             .iter()
             .map(|&v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
             .collect();
@@ -143,7 +146,7 @@ pub fn write_world_files(
             splat_channel: Some(splat_channel(b)),
         })
         .collect();
-    for name in write_splat_maps(&out.file(""), &grid.weights, w, h)? {
+    for name in write_splat_maps(&out.file(""), grid.weights(), w, h)? {
         note(
             &name,
             "biome weights as RGBA channels; all splat channels of a pixel sum to 255",

@@ -381,13 +381,9 @@ fn tiles_reassemble_into_one_world_and_share_one_height_range() {
     let world = landform::World::new(&config).unwrap();
     let cell = config.cell;
     // Tiles x -1..1 and z 2..4 of 16 cells: lattice samples -16..=16 and 32..=64.
-    let region = landform::Region {
-        origin: [-16.0 * cell, 32.0 * cell],
-        cell,
-        width: 33,
-        height: 33,
-    };
-    let whole = landform_io::quantize_heights(&world.generate(&region).unwrap().heights, range);
+    let region =
+        landform::Region::new([-16.0 * cell, 32.0 * cell], cell, 33, 33).expect("valid region");
+    let whole = landform_io::quantize_heights(world.generate(&region).heights(), range);
     let mut lines_from_tiles = Vec::new();
     for tz in 2..4i64 {
         for tx in -1..1i64 {

@@ -11,6 +11,7 @@ mod heightmap;
 mod images;
 mod metadata;
 mod obj;
+pub mod options;
 mod output;
 mod preview;
 mod splat;

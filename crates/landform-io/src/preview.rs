@@ -37,8 +37,8 @@ pub fn biome_map(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
 /// shows true slopes at the grid's cell size.
 #[must_use]
 pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
-    let (w, h) = (grid.region.width, grid.region.height);
-    let cell = grid.region.cell as f32;
+    let (w, h) = (grid.region().width(), grid.region().height());
+    let cell = grid.region().cell() as f32;
     let light = {
         let l = [-1.0f32, std::f32::consts::SQRT_2, -1.0];
         let n = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
@@ -60,7 +60,7 @@ pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
             let i = r * w + c;
             let mut rgb = [0.0f32; 3];
             for (b, col) in colours.iter().enumerate() {
-                let wgt = grid.weights[b][i];
+                let wgt = grid.weights()[b][i];
                 for k in 0..3 {
                     rgb[k] += wgt * f32::from(col[k]);
                 }

@@ -112,12 +112,7 @@ fn meshes() -> Vec<(String, Mesh)> {
         ),
     ];
     for (size, cell, lod, winding, shading, skirts, color_mode) in cases {
-        let region = Region {
-            origin: [-1500.0, 800.0],
-            cell,
-            width: size,
-            height: size,
-        };
+        let region = Region::new([-1500.0, 800.0], cell, size, size).expect("valid region");
         let options = MeshOptions {
             lod,
             winding,

@@ -8,7 +8,8 @@ use std::time::{Duration, Instant};
 use anyhow::{anyhow, Context};
 use clap::Parser;
 use landform::mesh::ColorMode;
-use landform::{World, WorldConfig};
+use landform::World;
+use landform_io::options::{self, WorldSource};
 use landform_view::camera::Camera;
 use landform_view::renderer::{instance, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
@@ -36,7 +37,7 @@ struct Args {
     #[arg(long, value_parser = parse_camera, allow_hyphen_values = true)]
     camera: Option<[f64; 5]>,
     /// Vertex colours.
-    #[arg(long, default_value = "biome-blend", value_parser = parse_mode)]
+    #[arg(long, default_value = "biome-blend", value_parser = options::parse_color_mode)]
     color_mode: ColorMode,
     /// Fog density per metre.
     #[arg(long, default_value_t = 0.00035)]
@@ -61,73 +62,26 @@ struct Args {
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("`{s}` is not WxH"))?;
-    let p = |t: &str| {
-        t.parse::<u32>()
-            .ok()
-            .filter(|v| (1..=16384).contains(v))
-            .ok_or_else(|| format!("`{t}` is not a size from 1 to 16384"))
-    };
-    Ok((p(w)?, p(h)?))
+    let (w, h) = options::parse_size(s, 16384)?;
+    Ok((w as u32, h as u32))
 }
 
 fn parse_camera(s: &str) -> Result<[f64; 5], String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|t| {
-            t.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("`{t}` is not a number"))
-        })
-        .collect::<Result<_, _>>()?;
-    let arr: [f64; 5] = v
-        .try_into()
-        .map_err(|_| format!("`{s}` is not x,y,z,yaw,pitch"))?;
-    if arr.iter().all(|x| x.is_finite()) {
-        Ok(arr)
-    } else {
-        Err(format!("`{s}` has a value that is not finite"))
-    }
+    options::parse_numbers::<5>(s, "x,y,z,yaw,pitch")
 }
 
 fn parse_pair(s: &str) -> Result<(f32, f32), String> {
-    let (a, b) = s
-        .split_once(',')
-        .ok_or_else(|| format!("`{s}` is not A,B"))?;
-    let p = |t: &str| {
-        t.trim()
-            .parse::<f32>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{t}` is not a number"))
-    };
-    Ok((p(a)?, p(b)?))
-}
-
-fn parse_mode(s: &str) -> Result<ColorMode, String> {
-    ColorMode::from_name(s).ok_or_else(|| {
-        format!(
-            "`{s}` is not a colour mode (one of {})",
-            ColorMode::ALL.map(|m| m.name()).join(", ")
-        )
-    })
+    let [a, b] = options::parse_numbers::<2>(s, "A,B")?;
+    Ok((a as f32, b as f32))
 }
 
 fn load_world(args: &Args) -> anyhow::Result<World> {
-    let mut config = match &args.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("--config {}: cannot read", path.display()))?;
-            WorldConfig::from_toml_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?
-        }
-        None => WorldConfig::preset(args.preset.as_deref().unwrap_or("default"))
-            .map_err(|e| anyhow!("--preset: {e}"))?,
-    };
-    if let Some(seed) = args.seed {
-        config.seed = seed;
+    let config = WorldSource {
+        config: args.config.clone(),
+        preset: args.preset.clone(),
+        seed: args.seed,
     }
+    .load()?;
     World::new(&config).map_err(|e| anyhow!("config: {e}"))
 }
 

@@ -112,7 +112,9 @@ impl Streamer {
                         // A panic building one chunk must not take the viewer down: report it
                         // and go on with the next.
                         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                            world.chunk(job.coord, &job.options).map(|c| c.mesh)
+                            world
+                                .chunk(job.coord, &job.options)
+                                .map(|c| c.into_parts().1)
                         }));
                         let result = match result {
                             Ok(Ok(mesh)) => Ok(mesh),

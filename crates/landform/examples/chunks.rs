@@ -16,7 +16,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let world = World::new(&WorldConfig::preset("default")?)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let start = Instant::now();
-    pool.install(|| -> Result<(), landform::mesh::MeshError> {
+    pool.install(|| -> Result<(), landform::JoinError> {
         for k in 0..count {
             std::hint::black_box(world.chunk(ChunkCoord::new(k, 3), &MeshOptions::default())?);
         }

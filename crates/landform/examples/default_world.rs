@@ -14,15 +14,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(1024);
     let config = WorldConfig::preset("default")?;
     let world = World::new(&config)?;
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: config.cell,
-        width: size,
-        height: size,
-    };
+    let region = Region::new([0.0, 0.0], config.cell, size, size).expect("valid region");
     for _ in 0..5 {
         let start = Instant::now();
-        let grid = world.generate(&region)?;
+        let grid = world.generate(&region);
         let t = start.elapsed().as_secs_f64();
         let (lo, hi) = grid.height_range();
         println!(

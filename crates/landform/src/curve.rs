@@ -5,6 +5,8 @@
 //! gives a true plateau and a steep run exaggerates peaks without overshooting. Outside the keys
 //! the curve holds the end values.
 
+use crate::simd::{self, Kernel};
+
 /// A monotone cubic remap curve. Build one with [`Curve::new`]; the keys are validated there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
@@ -129,23 +131,14 @@ impl Curve {
     }
 
     /// Replaces each value `v` with `eval(v)` clamped to `[lo, hi]`, bit for bit; vectorised
-    /// with AVX2 where the CPU has it.
+    /// with the kernel [`Kernel::detect`] picks.
     pub fn remap_slice(&self, values: &mut [f32], lo: f32, hi: f32) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2; the body is the same IEEE operations per lane.
-                unsafe { self.remap_slice_avx2(values, lo, hi) };
-                return;
-            }
-        }
-        self.remap_slice_body(values, lo, hi);
+        self.remap_slice_with(Kernel::detect(), values, lo, hi);
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn remap_slice_avx2(&self, values: &mut [f32], lo: f32, hi: f32) {
-        self.remap_slice_body(values, lo, hi);
+    /// [`Self::remap_slice`] compiled for `kernel` (every kernel gives the same bits).
+    pub fn remap_slice_with(&self, kernel: Kernel, values: &mut [f32], lo: f32, hi: f32) {
+        simd::with_kernel(kernel, || self.remap_slice_body(values, lo, hi));
     }
 
     #[inline(always)]

@@ -1,99 +1,31 @@
 //! The world layout: elevation, temperature, humidity and erosion maps, each in [0, 1].
 //!
-//! This module owns the four layout maps and nothing about biomes: each map is an fBm with its
-//! own settings and an optional remap curve, seeded from the world seed and the map's name
-//! (`"layout/elevation"` and so on, see [`crate::seed::derive_seed`]).
+//! This module samples the four layout maps and knows nothing about biomes: each map is an fBm
+//! with its own settings and an optional remap curve, seeded from the world seed and the map's
+//! name (`"layout/elevation"` and so on, see [`crate::seed::derive_seed`]).
 
-use serde::{Deserialize, Serialize};
-
+use crate::config::{LayoutConfig, LayoutMap};
 use crate::curve::Curve;
-use crate::noise::{Fbm, NoiseSettings, RowScratch};
+use crate::noise::{Fbm, RowScratch};
 use crate::seed::derive_seed;
 
-/// One of the four layout maps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum LayoutMap {
-    /// Large-scale height.
-    Elevation,
-    /// Warm and cold regions.
-    Temperature,
-    /// Moisture.
-    Humidity,
-    /// How worn the ground is.
-    Erosion,
-}
-
-impl LayoutMap {
-    /// All four maps, in their storage order.
-    pub const ALL: [Self; 4] = [
-        Self::Elevation,
-        Self::Temperature,
-        Self::Humidity,
-        Self::Erosion,
-    ];
-
-    /// The map's lower-case name, as in configs and file names.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Elevation => "elevation",
-            Self::Temperature => "temperature",
-            Self::Humidity => "humidity",
-            Self::Erosion => "erosion",
-        }
-    }
-
-    /// Position in [`Self::ALL`] and in [`LayoutValues`].
-    #[must_use]
-    pub fn index(self) -> usize {
-        self as usize
-    }
-}
-
-/// Settings of one layout map.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(default, deny_unknown_fields)]
-pub struct LayoutMapConfig {
-    /// The map's fractal noise.
-    pub noise: NoiseSettings,
-    /// Optional remap curve as `[input, output]` keys, inputs strictly increasing, outputs in
-    /// [0, 1]. By default none (the identity).
-    pub curve: Option<Vec<[f64; 2]>>,
-}
-
-/// Settings of the four layout maps (`[layout.elevation]`, `[layout.temperature]`, ...).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(default, deny_unknown_fields)]
-pub struct LayoutConfig {
-    /// Elevation map.
-    pub elevation: LayoutMapConfig,
-    /// Temperature map.
-    pub temperature: LayoutMapConfig,
-    /// Humidity map.
-    pub humidity: LayoutMapConfig,
-    /// Erosion map.
-    pub erosion: LayoutMapConfig,
-}
-
-impl LayoutConfig {
-    /// The settings of `map`.
-    #[must_use]
-    pub fn map(&self, map: LayoutMap) -> &LayoutMapConfig {
-        match map {
-            LayoutMap::Elevation => &self.elevation,
-            LayoutMap::Temperature => &self.temperature,
-            LayoutMap::Humidity => &self.humidity,
-            LayoutMap::Erosion => &self.erosion,
-        }
-    }
-}
-
-/// The four layout values at one point, each in [0, 1].
+/// The four layout values at one point, each in [0, 1], in [`LayoutMap::ALL`] order.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct LayoutValues(pub [f32; 4]);
+pub struct LayoutValues([f32; 4]);
 
 impl LayoutValues {
+    /// Values in [`LayoutMap::ALL`] order, each clamped to [0, 1] (NaN becomes 0).
+    #[must_use]
+    pub fn new(values: [f32; 4]) -> Self {
+        Self(values.map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) }))
+    }
+
+    /// All four values, in [`LayoutMap::ALL`] order.
+    #[must_use]
+    pub fn values(&self) -> [f32; 4] {
+        self.0
+    }
+
     /// The value of `map`.
     #[must_use]
     pub fn get(&self, map: LayoutMap) -> f32 {

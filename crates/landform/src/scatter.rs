@@ -11,58 +11,14 @@
 //! any order, finds the same instances, and an instance belongs to the one chunk whose
 //! half-open square holds it.
 
-use serde::{Deserialize, Serialize};
-
+use crate::config::{BiomeConfig, SpeciesConfig};
 use crate::seed::{derive_seed, mix64};
-use crate::world::World;
-
-/// One species of plant or rock (`[[biome.species]]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SpeciesConfig {
-    /// Name, unique within its biome.
-    pub name: String,
-    /// Instances per hectare where its biome has full weight, at least 0. At most one instance
-    /// fits each `min_spacing`-sized cell, which caps the density. By default 10.
-    #[serde(default = "default_density")]
-    pub density: f64,
-    /// Least distance between two instances of the species, metres, above 0. By default 4 m.
-    #[serde(default = "default_spacing")]
-    pub min_spacing: f64,
-    /// Steepest ground it grows on, degrees in (0, 90]. By default 35.
-    #[serde(default = "default_slope")]
-    pub max_slope: f64,
-    /// Lowest and highest ground, metres. By default any.
-    #[serde(default = "default_altitude")]
-    pub altitude: [f64; 2],
-    /// Smallest and largest scale factor, above 0. By default `[0.8, 1.2]`.
-    #[serde(default = "default_scale")]
-    pub scale: [f64; 2],
-    /// Model file (OBJ) for the explorer, relative to the config. By default none.
-    #[serde(default)]
-    pub model: Option<String>,
-}
-
-fn default_density() -> f64 {
-    10.0
-}
-fn default_spacing() -> f64 {
-    4.0
-}
-fn default_slope() -> f64 {
-    35.0
-}
-fn default_altitude() -> [f64; 2] {
-    [-1e9, 1e9]
-}
-fn default_scale() -> [f64; 2] {
-    [0.8, 1.2]
-}
 
 /// One placed instance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Instance {
-    /// Index into [`World::species`].
+    /// Index into the species list the instances were scattered from
+    /// (`World::species`).
     pub species: u16,
     /// Position on the terrain surface, metres.
     pub position: [f64; 3],
@@ -97,7 +53,7 @@ struct Candidate {
 }
 
 impl Species {
-    pub(crate) fn prepare(world_seed: u64, biomes: &[crate::BiomeConfig]) -> Vec<Species> {
+    pub(crate) fn prepare(world_seed: u64, biomes: &[BiomeConfig]) -> Vec<Species> {
         let mut out = Vec::new();
         for (b, biome) in biomes.iter().enumerate() {
             for s in &biome.species {
@@ -143,20 +99,6 @@ pub trait Ground {
     fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32);
     /// Slope in degrees at `(x, z)`.
     fn slope_degrees(&self, x: f64, z: f64) -> f64;
-}
-
-impl Ground for World {
-    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
-        let s = self.sample(x, z);
-        (f64::from(s.height), s.weights[biome])
-    }
-
-    fn slope_degrees(&self, x: f64, z: f64) -> f64 {
-        let d = 0.5;
-        let dx = f64::from(self.height_at(x + d, z) - self.height_at(x - d, z)) / (2.0 * d);
-        let dz = f64::from(self.height_at(x, z + d) - self.height_at(x, z - d)) / (2.0 * d);
-        (dx * dx + dz * dz).sqrt().atan().to_degrees()
-    }
 }
 
 /// The instances of every species whose position lies in `[x0, x1) x [z0, z1)` (metres), on
@@ -224,18 +166,4 @@ pub fn scatter(
         }
     }
     out
-}
-
-impl World {
-    /// Every species of every biome, in config order.
-    #[must_use]
-    pub fn species(&self) -> Vec<Species> {
-        Species::prepare(self.config().seed, self.biomes())
-    }
-
-    /// The instances standing in `[x0, x1) x [z0, z1)` metres on the un-eroded world.
-    #[must_use]
-    pub fn scatter(&self, x: [f64; 2], z: [f64; 2]) -> Vec<Instance> {
-        scatter(&self.species(), self, x, z)
-    }
 }

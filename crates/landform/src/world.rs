@@ -2,15 +2,22 @@
 //!
 //! `World` owns the prepared samplers; [`World::sample`] is the definition of the world at a
 //! point, and [`World::generate`] fills a [`Region`] in parallel with exactly the same values.
+//! It is the layer that joins the algorithms below it (layout, biome weights, erosion, mesh,
+//! scatter) into one world; chunks and erosion tiles ([`crate::join`]) build on it.
 
 use rayon::prelude::*;
 
-use crate::biome::{BiomeConfig, BiomeWeights, MAX_BIOMES};
-use crate::config::{ConfigError, WorldConfig, MAX_COORDINATE};
+use crate::biome::BiomeWeights;
+use crate::config::{BiomeConfig, ConfigError, LayoutMap, WorldConfig, MAX_BIOMES};
 use crate::curve::Curve;
-use crate::layout::{Layout, LayoutMap, LayoutValues};
+use crate::erosion::{self, Climate, ErosionError, ErosionMaps};
+use crate::grid::{HeightField, Region, RegionError, WorldGrid};
+use crate::layout::{Layout, LayoutValues};
+use crate::mesh::{self, Mesh, MeshError, MeshOptions};
 use crate::noise::{Fbm, RowScratch};
+use crate::scatter::{self, Ground, Instance, Species};
 use crate::seed::derive_seed;
+use crate::simd::{self, Kernel};
 
 /// Everything the world says about one point.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,159 +28,6 @@ pub struct Sample {
     pub weights: Vec<f32>,
     /// The layout maps' values.
     pub layout: LayoutValues,
-}
-
-/// A rectangular grid of sample points: `width x height` samples, `cell` metres apart, the first
-/// at `origin` (`[x, z]`). Sample `(c, r)` lies at [`Region::x_at`]`(c)`, [`Region::z_at`]`(r)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Region {
-    /// World position of sample (0, 0), metres, `[x, z]`.
-    pub origin: [f64; 2],
-    /// Metres between neighbouring samples.
-    pub cell: f64,
-    /// Samples per row.
-    pub width: usize,
-    /// Rows.
-    pub height: usize,
-}
-
-impl Region {
-    /// The x of column `c`: `origin_x + c * cell`.
-    #[must_use]
-    #[inline]
-    pub fn x_at(&self, c: usize) -> f64 {
-        self.origin[0] + c as f64 * self.cell
-    }
-
-    /// The z of row `r`: `origin_z + r * cell`.
-    #[must_use]
-    #[inline]
-    pub fn z_at(&self, r: usize) -> f64 {
-        self.origin[1] + r as f64 * self.cell
-    }
-
-    /// Number of samples.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.width * self.height
-    }
-
-    /// Whether the region has no samples.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// Checks the region is usable: finite origin within range, positive cell, at least one
-    /// sample.
-    ///
-    /// # Errors
-    /// Names the first bad field.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        let bad = |field: &str, message: String| ConfigError::Invalid {
-            field: field.to_string(),
-            message,
-        };
-        if !(self.cell.is_finite() && self.cell > 0.0) {
-            return Err(bad("cell", format!("must be above 0, got {}", self.cell)));
-        }
-        if self.width == 0 || self.height == 0 {
-            return Err(bad(
-                "size",
-                format!("must be at least 1x1, got {}x{}", self.width, self.height),
-            ));
-        }
-        for (axis, o, n) in [
-            ("x", self.origin[0], self.width),
-            ("z", self.origin[1], self.height),
-        ] {
-            let far = o + n as f64 * self.cell;
-            if !o.is_finite() || o.abs() > MAX_COORDINATE || far.abs() > MAX_COORDINATE {
-                return Err(bad(
-                    &format!("origin.{axis}"),
-                    format!("the region must lie within ±{MAX_COORDINATE:e} m, got {o}"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
-/// A filled region: heights, weights and layout maps, each row-major `width x height`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WorldGrid {
-    /// The region the grid covers.
-    pub region: Region,
-    /// Heights in metres.
-    pub heights: Vec<f32>,
-    /// One plane per biome, in config order.
-    pub weights: Vec<Vec<f32>>,
-    /// One plane per layout map, in [`LayoutMap::ALL`] order.
-    pub layout: [Vec<f32>; 4],
-}
-
-impl WorldGrid {
-    /// The height at column `c`, row `r`.
-    #[must_use]
-    pub fn height(&self, c: usize, r: usize) -> f32 {
-        self.heights[r * self.region.width + c]
-    }
-
-    /// The smallest and largest height (0, 0 for an empty grid).
-    #[must_use]
-    pub fn height_range(&self) -> (f32, f32) {
-        self.heights
-            .iter()
-            .fold(None, |acc: Option<(f32, f32)>, &h| {
-                Some(acc.map_or((h, h), |(lo, hi)| (lo.min(h), hi.max(h))))
-            })
-            .unwrap_or((0.0, 0.0))
-    }
-
-    /// The sub-grid of `width x height` samples starting at column `c0`, row `r0`.
-    ///
-    /// # Panics
-    /// If the window does not lie inside the grid (a programming error).
-    #[must_use]
-    pub fn crop(&self, c0: usize, r0: usize, width: usize, height: usize) -> WorldGrid {
-        let w = self.region.width;
-        assert!(
-            c0 + width <= w && r0 + height <= self.region.height,
-            "crop inside the grid"
-        );
-        let cut = |plane: &[f32]| -> Vec<f32> {
-            (r0..r0 + height)
-                .flat_map(|r| plane[r * w + c0..r * w + c0 + width].iter().copied())
-                .collect()
-        };
-        WorldGrid {
-            region: Region {
-                origin: [self.region.x_at(c0), self.region.z_at(r0)],
-                cell: self.region.cell,
-                width,
-                height,
-            },
-            heights: cut(&self.heights),
-            weights: self.weights.iter().map(|p| cut(p)).collect(),
-            layout: self.layout.each_ref().map(|p| cut(p)),
-        }
-    }
-
-    /// The index of the biome with the largest weight at each sample (the first on ties).
-    #[must_use]
-    pub fn dominant_biomes(&self) -> Vec<u8> {
-        (0..self.heights.len())
-            .map(|i| {
-                let mut best = 0;
-                for b in 1..self.weights.len() {
-                    if self.weights[b][i] > self.weights[best][i] {
-                        best = b;
-                    }
-                }
-                best as u8
-            })
-            .collect()
-    }
 }
 
 #[derive(Debug, Clone)]
@@ -189,7 +43,7 @@ impl BiomeShape {
     fn shaped_row(&self, xs: &[f64], z: f64, out: &mut [f32], scratch: &mut RowScratch) {
         self.fbm.sample_row(xs, z, out, scratch);
         if let Some(c) = &self.curve {
-            c.remap_slice(out, f32::MIN, f32::MAX);
+            c.remap_slice_with(scratch.kernel(), out, f32::MIN, f32::MAX);
         }
     }
 
@@ -262,34 +116,16 @@ impl World {
     /// `elevation_base + elevation_height * e + Σ_b w_b (baseline_b + multiplier_b * curve_b(noise_b))`.
     fn blend_row(
         &self,
+        kernel: Kernel,
         elevation: &[f32],
         weights: &[&[f32]],
         noise: &[f32],
         acc: &mut [f64],
         out: &mut [f32],
     ) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2; the body is the same IEEE operations per element.
-                unsafe { self.blend_row_avx2(elevation, weights, noise, acc, out) };
-                return;
-            }
-        }
-        self.blend_row_body(elevation, weights, noise, acc, out);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn blend_row_avx2(
-        &self,
-        elevation: &[f32],
-        weights: &[&[f32]],
-        noise: &[f32],
-        acc: &mut [f64],
-        out: &mut [f32],
-    ) {
-        self.blend_row_body(elevation, weights, noise, acc, out);
+        simd::with_kernel(kernel, || {
+            self.blend_row_body(elevation, weights, noise, acc, out);
+        });
     }
 
     #[inline(always)]
@@ -327,6 +163,7 @@ impl World {
         let planes: Vec<&[f32]> = weights.chunks(1).collect();
         let mut out = [0.0f32];
         self.blend_row(
+            Kernel::detect(),
             &[layout.get(LayoutMap::Elevation)],
             &planes,
             &noise[..self.shapes.len()],
@@ -360,16 +197,17 @@ impl World {
     /// The mesh of `region` (generated with its one-sample apron for edge normals).
     ///
     /// # Errors
-    /// If the region is invalid or does not suit the options (see [`crate::mesh::build_mesh`]).
-    pub fn mesh(
-        &self,
-        region: &Region,
-        options: &crate::mesh::MeshOptions,
-    ) -> Result<crate::mesh::Mesh, crate::mesh::MeshError> {
-        region.validate()?;
-        let grid = self.generate(&crate::mesh::apron_region(region))?;
-        let colours: Vec<[u8; 3]> = self.biomes().iter().map(|b| b.color).collect();
-        crate::mesh::build_mesh(&grid, &colours, options)
+    /// If the apron reaches beyond the supported coordinates or the region does not suit the
+    /// options (see [`mesh::build_mesh`]).
+    pub fn mesh(&self, region: &Region, options: &MeshOptions) -> Result<Mesh, MeshError> {
+        let grid = self.generate(&region.grown(1)?);
+        mesh::build_mesh(&grid, &self.biome_colours(), options)
+    }
+
+    /// The biomes' colours, sRGB, in config order.
+    #[must_use]
+    pub fn biome_colours(&self) -> Vec<[u8; 3]> {
+        self.biomes().iter().map(|b| b.color).collect()
     }
 
     /// Erodes a generated grid in place with the config's `[erosion]` settings: rainfall follows
@@ -382,7 +220,7 @@ impl World {
         &self,
         grid: &mut WorldGrid,
         progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<crate::ErosionMaps, crate::erosion::ErosionError> {
+    ) -> Result<ErosionMaps, ErosionError> {
         self.erode_seeded(grid, derive_seed(self.config.seed, "erosion"), progress)
     }
 
@@ -395,47 +233,83 @@ impl World {
         grid: &mut WorldGrid,
         seed: u64,
         progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<crate::ErosionMaps, crate::erosion::ErosionError> {
+    ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
-        let region = grid.region;
-        let mut field = crate::HeightField::new(
-            region.width,
-            region.height,
-            region.cell,
-            std::mem::take(&mut grid.heights),
+        let region = *grid.region();
+        let mut field = HeightField::new(
+            region.width(),
+            region.height(),
+            region.cell(),
+            grid.heights().to_vec(),
         );
-        let climate = crate::erosion::Climate {
-            humidity: Some(&grid.layout[LayoutMap::Humidity.index()]),
+        let climate = Climate {
+            humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
             erodibility: Some(&erodibility),
         };
-        let result =
-            crate::erosion::erode(&mut field, &self.config.erosion, seed, &climate, progress);
-        grid.heights = field.into_data();
-        result
+        let maps = erosion::erode(&mut field, &self.config.erosion, seed, &climate, progress)?;
+        grid.heights_mut().copy_from_slice(field.data());
+        Ok(maps)
+    }
+
+    /// How easily each sample of `grid` wears: its biomes' `1 / hardness`, weight-blended.
+    #[must_use]
+    pub fn erodibility(&self, grid: &WorldGrid) -> Vec<f32> {
+        let mut out = vec![0.0f32; grid.heights().len()];
+        for (plane, biome) in grid.weights().iter().zip(self.biomes()) {
+            let factor = (1.0 / biome.hardness) as f32;
+            for (e, &w) in out.iter_mut().zip(plane) {
+                *e += w * factor;
+            }
+        }
+        out
+    }
+
+    /// Every species of every biome, in config order.
+    #[must_use]
+    pub fn species(&self) -> Vec<Species> {
+        Species::prepare(self.config().seed, self.biomes())
+    }
+
+    /// The instances standing in `[x0, x1) x [z0, z1)` metres on the un-eroded world.
+    #[must_use]
+    pub fn scatter(&self, x: [f64; 2], z: [f64; 2]) -> Vec<Instance> {
+        scatter::scatter(&self.species(), self, x, z)
     }
 
     /// Fills `region` on the rayon thread pool. Every value equals [`Self::sample`] at
     /// `(region.x_at(c), region.z_at(r))` bit for bit, whatever the region or thread count.
-    ///
-    /// # Errors
-    /// If the region is invalid (see [`Region::validate`]).
-    pub fn generate(&self, region: &Region) -> Result<WorldGrid, ConfigError> {
+    #[must_use]
+    pub fn generate(&self, region: &Region) -> WorldGrid {
         self.generate_with_progress(region, &|_| {})
     }
 
     /// [`Self::generate`], calling `progress(rows)` as rows finish (from worker threads).
-    ///
-    /// # Errors
-    /// If the region is invalid (see [`Region::validate`]).
+    #[must_use]
     pub fn generate_with_progress(
         &self,
         region: &Region,
         progress: &(dyn Fn(usize) + Sync),
-    ) -> Result<WorldGrid, ConfigError> {
-        region.validate()?;
-        let xs: Vec<f64> = (0..region.width).map(|c| region.x_at(c)).collect();
-        let zs: Vec<f64> = (0..region.height).map(|r| region.z_at(r)).collect();
-        Ok(self.generate_axes(*region, &xs, &zs, progress))
+    ) -> WorldGrid {
+        self.generate_region(region, Kernel::detect(), progress)
+    }
+
+    /// [`Self::generate`] with every SIMD kernel set to `kernel` (one the CPU lacks falls back
+    /// to the best it has): the same bits whatever the kernel; the tests and benchmarks compare
+    /// them.
+    #[must_use]
+    pub fn generate_with_kernel(&self, region: &Region, kernel: Kernel) -> WorldGrid {
+        self.generate_region(region, kernel, &|_| {})
+    }
+
+    fn generate_region(
+        &self,
+        region: &Region,
+        kernel: Kernel,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> WorldGrid {
+        let xs: Vec<f64> = (0..region.width()).map(|c| region.x_at(c)).collect();
+        let zs: Vec<f64> = (0..region.height()).map(|r| region.z_at(r)).collect();
+        self.generate_axes(*region, &xs, &zs, kernel, progress)
     }
 
     /// Fills the grid of world lattice samples `(first[0] + c, first[1] + r)`, each at
@@ -443,28 +317,22 @@ impl World {
     /// that a sample two of them share is computed from the very same coordinates.
     ///
     /// # Errors
-    /// If the region it covers is invalid (see [`Region::validate`]).
+    /// If the region it covers is invalid (see [`Region::lattice`]).
     pub fn generate_lattice(
         &self,
         first: [i64; 2],
         cell: f64,
         width: usize,
         height: usize,
-    ) -> Result<WorldGrid, ConfigError> {
-        let region = Region {
-            origin: [first[0] as f64 * cell, first[1] as f64 * cell],
-            cell,
-            width,
-            height,
-        };
-        region.validate()?;
+    ) -> Result<WorldGrid, RegionError> {
+        let region = Region::lattice(first, cell, width, height)?;
         let xs: Vec<f64> = (0..width as i64)
             .map(|c| (first[0] + c) as f64 * cell)
             .collect();
         let zs: Vec<f64> = (0..height as i64)
             .map(|r| (first[1] + r) as f64 * cell)
             .collect();
-        Ok(self.generate_axes(region, &xs, &zs, &|_| {}))
+        Ok(self.generate_axes(region, &xs, &zs, Kernel::detect(), &|_| {}))
     }
 
     /// The grid at every `(xs[c], zs[r])`; `region` is recorded as its description.
@@ -473,22 +341,17 @@ impl World {
         region: Region,
         xs: &[f64],
         zs: &[f64],
+        kernel: Kernel,
         progress: &(dyn Fn(usize) + Sync),
     ) -> WorldGrid {
-        let (w, n) = (xs.len(), xs.len() * zs.len());
-        let n_biomes = self.shapes.len();
-        let mut grid = WorldGrid {
-            region,
-            heights: vec![0.0; n],
-            weights: vec![vec![0.0; n]; n_biomes],
-            layout: std::array::from_fn(|_| vec![0.0; n]),
-        };
+        let w = xs.len();
+        let mut grid = WorldGrid::zeroed(region, self.shapes.len());
+        let (heights, weights, layout) = grid.planes_mut();
         // Hand each row of every plane to one task. Rows are independent, so any split of the
         // work over threads gives the same bytes.
-        let mut weight_rows: Vec<_> = grid.weights.iter_mut().map(|p| p.chunks_mut(w)).collect();
-        let mut layout_rows = grid.layout.each_mut().map(|p| p.chunks_mut(w));
-        let rows: Vec<RowTarget<'_>> = grid
-            .heights
+        let mut weight_rows: Vec<_> = weights.iter_mut().map(|p| p.chunks_mut(w)).collect();
+        let mut layout_rows = layout.each_mut().map(|p| p.chunks_mut(w));
+        let rows: Vec<RowTarget<'_>> = heights
             .chunks_mut(w)
             .zip(zs)
             .map(|(heights, &z)| RowTarget {
@@ -501,11 +364,13 @@ impl World {
                 layout: layout_rows.each_mut().map(|it| it.next().expect("row")),
             })
             .collect();
-        rows.into_par_iter()
-            .for_each_init(RowScratch::default, |scratch, mut row| {
+        rows.into_par_iter().for_each_init(
+            || RowScratch::new(kernel),
+            |scratch, mut row| {
                 self.fill_row(xs, &mut row, scratch);
                 progress(1);
-            });
+            },
+        );
         grid
     }
 
@@ -517,8 +382,13 @@ impl World {
         }
         let (mut sum, mut kept) = (vec![0.0; w], vec![0.0; w]);
         let maps = row.layout.each_ref().map(|p| &**p);
-        self.weights
-            .weights_row(maps, &mut row.weights, &mut sum, &mut kept);
+        self.weights.weights_row_with(
+            scratch.kernel(),
+            maps,
+            &mut row.weights,
+            &mut sum,
+            &mut kept,
+        );
         // Each biome's noise only over the runs of samples where its weight is not 0.
         let mut noise = vec![0.0f32; n_biomes * w];
         for (b, (wb, nb)) in row.weights.iter().zip(noise.chunks_mut(w)).enumerate() {
@@ -539,6 +409,7 @@ impl World {
         let weights: Vec<&[f32]> = row.weights.iter().map(|p| &**p).collect();
         let mut acc = vec![0.0f64; w];
         self.blend_row(
+            scratch.kernel(),
             row.layout[LayoutMap::Elevation.index()],
             &weights,
             &noise,
@@ -554,4 +425,18 @@ struct RowTarget<'a> {
     heights: &'a mut [f32],
     weights: Vec<&'a mut [f32]>,
     layout: [&'a mut [f32]; 4],
+}
+
+impl Ground for World {
+    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
+        let s = self.sample(x, z);
+        (f64::from(s.height), s.weights[biome])
+    }
+
+    fn slope_degrees(&self, x: f64, z: f64) -> f64 {
+        let d = 0.5;
+        let dx = f64::from(self.height_at(x + d, z) - self.height_at(x - d, z)) / (2.0 * d);
+        let dz = f64::from(self.height_at(x, z + d) - self.height_at(x, z - d)) / (2.0 * d);
+        (dx * dx + dz * dz).sqrt().atan().to_degrees()
+    }
 }

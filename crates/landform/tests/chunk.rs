@@ -15,16 +15,21 @@ fn world() -> World {
 
 fn chunk_bytes(c: &Chunk) -> Vec<u8> {
     let mut b = Vec::new();
-    for v in c.grid.heights.iter().chain(c.grid.weights.iter().flatten()) {
+    for v in c
+        .grid()
+        .heights()
+        .iter()
+        .chain(c.grid().weights().iter().flatten())
+    {
         b.extend_from_slice(&v.to_le_bytes());
     }
-    for v in c.mesh.vertices() {
+    for v in c.mesh().vertices() {
         for f in v.position.iter().chain(&v.normal).chain(&v.uv) {
             b.extend_from_slice(&f.to_le_bytes());
         }
         b.extend_from_slice(&v.color);
     }
-    for i in c.mesh.indices() {
+    for i in c.mesh().indices() {
         b.extend_from_slice(&i.to_le_bytes());
     }
     b
@@ -49,7 +54,7 @@ fn block(order: &[(i32, i32)], threads: usize) -> Vec<(ChunkCoord, u64)> {
                         },
                     )
                     .unwrap();
-                (c.coord, fnv1a64(&chunk_bytes(&c)))
+                (c.coord(), fnv1a64(&chunk_bytes(&c)))
             })
             .collect()
     });
@@ -79,26 +84,26 @@ fn neighbouring_chunks_share_their_edge_samples_and_normals() {
     let s = n + 1;
     for k in 0..s {
         assert_eq!(
-            a.grid.heights[k * s + n].to_bits(),
-            east.grid.heights[k * s].to_bits()
+            a.grid().heights()[k * s + n].to_bits(),
+            east.grid().heights()[k * s].to_bits()
         );
         assert_eq!(
-            a.grid.heights[n * s + k].to_bits(),
-            south.grid.heights[k].to_bits()
+            a.grid().heights()[n * s + k].to_bits(),
+            south.grid().heights()[k].to_bits()
         );
-        for b in 0..a.grid.weights.len() {
+        for b in 0..a.grid().weights().len() {
             assert_eq!(
-                a.grid.weights[b][k * s + n].to_bits(),
-                east.grid.weights[b][k * s].to_bits()
+                a.grid().weights()[b][k * s + n].to_bits(),
+                east.grid().weights()[b][k * s].to_bits()
             );
         }
         assert_eq!(
-            a.mesh.vertices()[k * s + n].normal,
-            east.mesh.vertices()[k * s].normal
+            a.mesh().vertices()[k * s + n].normal,
+            east.mesh().vertices()[k * s].normal
         );
         assert_eq!(
-            a.mesh.vertices()[n * s + k].normal,
-            south.mesh.vertices()[k].normal
+            a.mesh().vertices()[n * s + k].normal,
+            south.mesh().vertices()[k].normal
         );
     }
 }
@@ -108,14 +113,9 @@ fn chunks_reassemble_into_one_grid_of_the_same_area() {
     let w = world();
     let n = w.chunk_size();
     let cell = w.config().cell;
-    let big = w
-        .generate(&Region {
-            origin: [-(n as f64) * cell, 0.0],
-            cell,
-            width: 2 * n + 1,
-            height: n + 1,
-        })
-        .unwrap();
+    let big = w.generate(
+        &Region::new([-(n as f64) * cell, 0.0], cell, 2 * n + 1, n + 1).expect("valid region"),
+    );
     for (cx, off) in [(-1, 0), (0, n)] {
         let c = w
             .chunk(ChunkCoord::new(cx, 0), &MeshOptions::default())
@@ -123,7 +123,7 @@ fn chunks_reassemble_into_one_grid_of_the_same_area() {
         for r in 0..=n {
             for col in 0..=n {
                 assert_eq!(
-                    c.grid.heights[r * (n + 1) + col].to_bits(),
+                    c.grid().heights()[r * (n + 1) + col].to_bits(),
                     big.height(col + off, r).to_bits()
                 );
             }
@@ -208,7 +208,7 @@ fn scatter_spacing_holds_across_chunk_borders() {
 
 mod eroded {
     use super::*;
-    use landform::erosion_tiles::ErosionTiles;
+    use landform::join::erosion_tiles::ErosionTiles;
 
     fn small_world() -> World {
         let mut config = WorldConfig::preset("default").unwrap();
@@ -230,7 +230,7 @@ mod eroded {
                     let c = w
                         .eroded_chunk(ChunkCoord::new(x, z), &MeshOptions::default(), &tiles)
                         .unwrap();
-                    (c.coord, fnv1a64(&chunk_bytes(&c)))
+                    (c.coord(), fnv1a64(&chunk_bytes(&c)))
                 })
                 .collect()
         });
@@ -267,16 +267,17 @@ mod eroded {
         let plain = w.chunk(ChunkCoord::new(1, 0), &opts).unwrap();
         for k in 0..s {
             assert_eq!(
-                a.grid.heights[k * s + n].to_bits(),
-                b.grid.heights[k * s].to_bits()
+                a.grid().heights()[k * s + n].to_bits(),
+                b.grid().heights()[k * s].to_bits()
             );
             assert_eq!(
-                a.mesh.vertices()[k * s + n].normal,
-                b.mesh.vertices()[k * s].normal
+                a.mesh().vertices()[k * s + n].normal,
+                b.mesh().vertices()[k * s].normal
             );
         }
         assert_ne!(
-            a.grid.heights, plain.grid.heights,
+            a.grid().heights(),
+            plain.grid().heights(),
             "erosion changed the chunk"
         );
     }
@@ -295,7 +296,7 @@ mod eroded {
         let [x0, z0] = coord.first_sample(n as usize);
         let (tx, tz) = tiles.tile_of(x0, z0);
         let window = tiles.tile_window((tx, tz)).unwrap();
-        let (first, eroded) = (window.first, window.eroded);
+        let (first, eroded) = (window.first(), window.eroded());
         let win = tiles.window() as i64;
         let (tile, half) = (tiles.tile_size() as i64, tiles.fade() as i64 / 2);
         let (mut compared, mut worst) = (0, 0.0f32);
@@ -306,7 +307,7 @@ mod eroded {
                 if !(inside(i, tx) && inside(j, tz)) {
                     continue;
                 }
-                let got = chunk.grid.heights[(r * (n + 1) + c) as usize];
+                let got = chunk.grid().heights()[(r * (n + 1) + c) as usize];
                 let want = eroded[((j - first[1]) * win + (i - first[0])) as usize];
                 worst = worst.max((got - want).abs());
                 compared += 1;

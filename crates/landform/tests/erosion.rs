@@ -1,9 +1,10 @@
 //! Erosion's contract: deterministic on any thread count, mass-conserving, finite for every
 //! valid parameter, and physically sensible on constructed fields.
 
-use landform::erosion::{erode, Climate, ErosionConfig};
+use landform::erosion::{erode, Climate};
 use landform::noise::{Fbm, NoiseSettings};
 use landform::seed::fnv1a64;
+use landform::ErosionConfig;
 use landform::{ConfigError, HeightField, Region, World, WorldConfig};
 use proptest::prelude::*;
 
@@ -155,17 +156,12 @@ fn eroded_default_world_golden_hash() {
     let mut config = WorldConfig::preset("default").unwrap();
     config.erosion.thermal_iterations = 5;
     let world = World::new(&config).unwrap();
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: 8.0,
-        width: 160,
-        height: 144,
-    };
-    let mut grid = world.generate(&region).unwrap();
+    let region = Region::new([0.0, 0.0], 8.0, 160, 144).expect("valid region");
+    let mut grid = world.generate(&region);
     let maps = world.erode(&mut grid, &|_| {}).unwrap();
     let got = fnv1a64(
         &[
-            bits(&grid.heights),
+            bits(grid.heights()),
             bits(&maps.eroded),
             bits(&maps.deposited),
         ]

@@ -2,8 +2,8 @@
 //! shading, and each colour mode on a small constructed world.
 
 use landform::mesh::{
-    apron_region, build_mesh, ColorMode, HeightBands, Mesh, MeshOptions, Shading, Winding,
-    BAND_COLOURS, UNDECIDED_GREY,
+    build_mesh, ColorMode, HeightBands, Mesh, MeshOptions, Shading, Winding, BAND_COLOURS,
+    UNDECIDED_GREY,
 };
 use landform::{Region, World, WorldConfig, WorldGrid};
 
@@ -37,12 +37,7 @@ fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
 
 #[test]
 fn normals_are_unit_length_and_the_grid_is_complete() {
-    let region = Region {
-        origin: [300.0, -700.0],
-        cell: 8.0,
-        width: 65,
-        height: 33,
-    };
+    let region = Region::new([300.0, -700.0], 8.0, 65, 33).expect("valid region");
     for shading in [Shading::Smooth, Shading::Flat] {
         for skirts in [false, true] {
             let options = MeshOptions {
@@ -69,12 +64,7 @@ fn normals_are_unit_length_and_the_grid_is_complete() {
 
 #[test]
 fn ccw_faces_point_up_and_cw_faces_point_down() {
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: 4.0,
-        width: 17,
-        height: 17,
-    };
+    let region = Region::new([0.0, 0.0], 4.0, 17, 17).expect("valid region");
     for (winding, sign) in [(Winding::Ccw, 1.0), (Winding::Cw, -1.0)] {
         let mesh = world()
             .mesh(
@@ -96,12 +86,7 @@ fn ccw_faces_point_up_and_cw_faces_point_down() {
 
 #[test]
 fn flat_shading_gives_each_face_its_own_normal() {
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: 4.0,
-        width: 9,
-        height: 9,
-    };
+    let region = Region::new([0.0, 0.0], 4.0, 9, 9).expect("valid region");
     let mesh = world()
         .mesh(
             &region,
@@ -126,24 +111,9 @@ fn flat_shading_gives_each_face_its_own_normal() {
 fn adjacent_regions_share_positions_and_normals_along_their_edge() {
     let w = world();
     let cell = 4.0;
-    let a = Region {
-        origin: [1000.0, 2000.0],
-        cell,
-        width: 33,
-        height: 33,
-    };
-    let b = Region {
-        origin: [1000.0 + 32.0 * cell, 2000.0],
-        cell,
-        width: 33,
-        height: 33,
-    };
-    let below = Region {
-        origin: [1000.0, 2000.0 + 32.0 * cell],
-        cell,
-        width: 33,
-        height: 33,
-    };
+    let a = Region::new([1000.0, 2000.0], cell, 33, 33).expect("valid region");
+    let b = Region::new([1000.0 + 32.0 * cell, 2000.0], cell, 33, 33).expect("valid region");
+    let below = Region::new([1000.0, 2000.0 + 32.0 * cell], cell, 33, 33).expect("valid region");
     let options = MeshOptions::default();
     let (ma, mb, mc) = (
         w.mesh(&a, &options).unwrap(),
@@ -178,18 +148,8 @@ fn adjacent_regions_share_positions_and_normals_along_their_edge() {
 fn skirts_cover_the_gap_between_levels_of_detail() {
     let w = world();
     let cell = 8.0;
-    let fine = Region {
-        origin: [-3000.0, 500.0],
-        cell,
-        width: 65,
-        height: 65,
-    };
-    let coarse = Region {
-        origin: [-3000.0 + 64.0 * cell, 500.0],
-        cell,
-        width: 65,
-        height: 65,
-    };
+    let fine = Region::new([-3000.0, 500.0], cell, 65, 65).expect("valid region");
+    let coarse = Region::new([-3000.0 + 64.0 * cell, 500.0], cell, 65, 65).expect("valid region");
     let opts = |lod| MeshOptions {
         lod,
         skirts: true,
@@ -235,12 +195,7 @@ fn skirts_cover_the_gap_between_levels_of_detail() {
 
 #[test]
 fn lod_needs_cells_divisible_by_its_stride() {
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: 4.0,
-        width: 32,
-        height: 33,
-    };
+    let region = Region::new([0.0, 0.0], 4.0, 32, 33).expect("valid region");
     assert!(world()
         .mesh(
             &region,
@@ -268,17 +223,13 @@ fn constructed() -> (WorldGrid, [[u8; 3]; 2]) {
         }
     }
     let blue = red.iter().map(|w| 1.0 - w).collect();
-    let grid = WorldGrid {
-        region: Region {
-            origin: [0.0, 0.0],
-            cell: 1000.0,
-            width: aw,
-            height: ah,
-        },
+    let grid = WorldGrid::new(
+        Region::new([0.0, 0.0], 1000.0, aw, ah).expect("valid region"),
         heights,
-        weights: vec![red, blue],
-        layout: std::array::from_fn(|_| vec![0.5; aw * ah]),
-    };
+        vec![red, blue],
+        std::array::from_fn(|_| vec![0.5; aw * ah]),
+    )
+    .expect("planes match the region");
     (grid, [[255, 0, 0], [0, 0, 255]])
 }
 
@@ -363,13 +314,8 @@ fn each_colour_mode_shows_what_its_figure_describes() {
 }
 
 #[test]
-fn apron_region_adds_one_sample_each_side() {
-    let r = Region {
-        origin: [10.0, 20.0],
-        cell: 2.0,
-        width: 5,
-        height: 4,
-    };
-    let a = apron_region(&r);
-    assert_eq!((a.origin, a.width, a.height), ([8.0, 18.0], 7, 6));
+fn grown_region_adds_one_sample_each_side() {
+    let r = Region::new([10.0, 20.0], 2.0, 5, 4).expect("valid region");
+    let a = r.grown(1).expect("inside the range");
+    assert_eq!((a.origin(), a.width(), a.height()), ([8.0, 18.0], 7, 6));
 }

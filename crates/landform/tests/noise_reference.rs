@@ -1,8 +1,9 @@
 //! Improved noise against Ken Perlin's published Java reference, and the grid kernels against
 //! the point sampler.
 
-use landform::noise::{Fbm, ImprovedNoise, Kernel, NoiseSettings, RowScratch};
+use landform::noise::{Fbm, ImprovedNoise, NoiseSettings, RowScratch};
 use landform::seed::SplitMix64;
+use landform::simd::Kernel;
 
 /// Ken Perlin's `ImprovedNoise.java` (2002), transcribed line for line as an oracle. It is kept
 /// deliberately independent of the library: its own table, Java's `(int)` cast, its own `grad`.

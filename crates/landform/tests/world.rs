@@ -2,6 +2,7 @@
 //! weights sum to 1 and are continuous across biome borders, and the default world is stable.
 
 use landform::seed::{fnv1a64, SplitMix64};
+use landform::simd::Kernel;
 use landform::{Region, World, WorldConfig};
 
 fn default_world() -> World {
@@ -16,12 +17,12 @@ fn presets() -> Vec<World> {
 }
 
 fn grid_hash(world: &World, region: &Region) -> u64 {
-    let grid = world.generate(region).unwrap();
+    let grid = world.generate(region);
     let mut bytes = Vec::new();
-    for h in &grid.heights {
+    for h in grid.heights() {
         bytes.extend_from_slice(&h.to_bits().to_le_bytes());
     }
-    for plane in grid.weights.iter().chain(grid.layout.iter()) {
+    for plane in grid.weights().iter().chain(grid.layout().iter()) {
         for v in plane {
             bytes.extend_from_slice(&v.to_bits().to_le_bytes());
         }
@@ -34,36 +35,37 @@ fn grid_equals_point_sampling_bit_for_bit() {
     let mut rng = SplitMix64::new(11);
     for world in presets() {
         for _ in 0..6 {
-            let region = Region {
-                origin: [
+            let region = Region::new(
+                [
                     (rng.next_f64() - 0.5) * 40_000.0,
                     (rng.next_f64() - 0.5) * 40_000.0,
                 ],
-                cell: 0.5 + rng.next_f64() * 30.0,
-                width: 1 + rng.below(70) as usize,
-                height: 1 + rng.below(20) as usize,
-            };
-            let grid = world.generate(&region).unwrap();
-            for r in 0..region.height {
-                for c in 0..region.width {
-                    let i = r * region.width + c;
+                0.5 + rng.next_f64() * 30.0,
+                1 + rng.below(70) as usize,
+                1 + rng.below(20) as usize,
+            )
+            .expect("valid region");
+            let grid = world.generate(&region);
+            for r in 0..region.height() {
+                for c in 0..region.width() {
+                    let i = r * region.width() + c;
                     let s = world.sample(region.x_at(c), region.z_at(r));
                     assert_eq!(
                         s.height.to_bits(),
-                        grid.heights[i].to_bits(),
+                        grid.heights()[i].to_bits(),
                         "height at ({c}, {r}) of {region:?}: point {} grid {}",
                         s.height,
-                        grid.heights[i]
+                        grid.heights()[i]
                     );
                     assert_eq!(
                         s.height.to_bits(),
                         world.height_at(region.x_at(c), region.z_at(r)).to_bits()
                     );
                     for (b, w) in s.weights.iter().enumerate() {
-                        assert_eq!(w.to_bits(), grid.weights[b][i].to_bits(), "weight {b}");
+                        assert_eq!(w.to_bits(), grid.weights()[b][i].to_bits(), "weight {b}");
                     }
-                    for (m, v) in s.layout.0.iter().enumerate() {
-                        assert_eq!(v.to_bits(), grid.layout[m][i].to_bits(), "layout map {m}");
+                    for (m, v) in s.layout.values().iter().enumerate() {
+                        assert_eq!(v.to_bits(), grid.layout()[m][i].to_bits(), "layout map {m}");
                     }
                 }
             }
@@ -74,20 +76,11 @@ fn grid_equals_point_sampling_bit_for_bit() {
 #[test]
 fn overlapping_regions_agree_where_they_share_points() {
     let world = default_world();
-    let a = Region {
-        origin: [-512.0, 96.0],
-        cell: 4.0,
-        width: 96,
-        height: 40,
-    };
-    let b = Region {
-        origin: [-512.0 + 4.0 * 37.0, 96.0 + 4.0 * 11.0],
-        cell: 4.0,
-        width: 50,
-        height: 20,
-    };
-    let (ga, gb) = (world.generate(&a).unwrap(), world.generate(&b).unwrap());
-    for r in 0..b.height {
+    let a = Region::new([-512.0, 96.0], 4.0, 96, 40).expect("valid region");
+    let b =
+        Region::new([-512.0 + 4.0 * 37.0, 96.0 + 4.0 * 11.0], 4.0, 50, 20).expect("valid region");
+    let (ga, gb) = (world.generate(&a), world.generate(&b));
+    for r in 0..b.height() {
         for c in 0..50 {
             assert_eq!(
                 gb.height(c, r).to_bits(),
@@ -100,12 +93,7 @@ fn overlapping_regions_agree_where_they_share_points() {
 #[test]
 fn one_and_two_threads_give_the_same_bytes() {
     let world = default_world();
-    let region = Region {
-        origin: [1000.0, -3000.0],
-        cell: 4.0,
-        width: 300,
-        height: 200,
-    };
+    let region = Region::new([1000.0, -3000.0], 4.0, 300, 200).expect("valid region");
     let run = |threads| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -119,12 +107,7 @@ fn one_and_two_threads_give_the_same_bytes() {
 
 #[test]
 fn other_seeds_give_other_worlds() {
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: 8.0,
-        width: 64,
-        height: 64,
-    };
+    let region = Region::new([0.0, 0.0], 8.0, 64, 64).expect("valid region");
     let mut config = WorldConfig::preset("default").unwrap();
     let a = grid_hash(&World::new(&config).unwrap(), &region);
     config.seed += 1;
@@ -136,12 +119,7 @@ fn other_seeds_give_other_worlds() {
 /// it deliberately, with the reason in the commit message.
 #[test]
 fn default_world_golden_hash() {
-    let region = Region {
-        origin: [0.0, 0.0],
-        cell: 16.0,
-        width: 128,
-        height: 128,
-    };
+    let region = Region::new([0.0, 0.0], 16.0, 128, 128).expect("valid region");
     let got = grid_hash(&default_world(), &region);
     let expected = 0x75ee_9653_0ee9_a8eb_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
@@ -208,40 +186,74 @@ fn weights_and_heights_are_continuous_across_biome_borders() {
 
 #[test]
 fn regions_out_of_range_are_refused() {
-    let world = default_world();
     let bad = [
-        Region {
-            origin: [0.0, 0.0],
-            cell: 0.0,
-            width: 4,
-            height: 4,
-        },
-        Region {
-            origin: [0.0, 0.0],
-            cell: f64::NAN,
-            width: 4,
-            height: 4,
-        },
-        Region {
-            origin: [f64::INFINITY, 0.0],
-            cell: 1.0,
-            width: 4,
-            height: 4,
-        },
-        Region {
-            origin: [0.0, 2e9],
-            cell: 1.0,
-            width: 4,
-            height: 4,
-        },
-        Region {
-            origin: [0.0, 0.0],
-            cell: 1.0,
-            width: 0,
-            height: 4,
-        },
+        (Region::new([0.0, 0.0], 0.0, 4, 4), "cell"),
+        (Region::new([0.0, 0.0], f64::NAN, 4, 4), "cell"),
+        (Region::new([f64::INFINITY, 0.0], 1.0, 4, 4), "origin.x"),
+        (Region::new([0.0, 2e9], 1.0, 4, 4), "origin.z"),
+        (Region::new([0.0, 0.0], 1.0, 0, 4), "size"),
+        (Region::new([0.0, 0.0], 1e300, 4, 4), "size"),
+        (Region::new([0.0, 0.0], 3.2e7, 40, 4), "size"),
     ];
-    for region in bad {
-        assert!(world.generate(&region).is_err(), "{region:?} accepted");
+    for (region, field) in bad {
+        let err = region.expect_err("refused");
+        assert_eq!(err.field(), field, "{err}");
     }
+}
+
+/// Every SIMD path the CPU has (noise rows, curves, biome weights, the height blend) gives the
+/// portable path's bits, on worlds whose biomes use curves and both rule combinations.
+#[test]
+fn every_simd_kernel_gives_the_portable_bits() {
+    let kernels = Kernel::available();
+    assert_eq!(kernels[0], Kernel::Scalar);
+    for preset in ["default", "islands"] {
+        let world = World::new(&WorldConfig::preset(preset).unwrap()).unwrap();
+        let region = Region::new([-1500.5, 733.25], 7.5, 203, 37).expect("valid region");
+        let portable = world.generate_with_kernel(&region, Kernel::Scalar);
+        for &k in &kernels[1..] {
+            let got = world.generate_with_kernel(&region, k);
+            let same = portable
+                .heights()
+                .iter()
+                .chain(portable.weights().iter().flatten())
+                .zip(got.heights().iter().chain(got.weights().iter().flatten()))
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+            assert!(
+                same,
+                "{preset}: {} differs from the portable path",
+                k.name()
+            );
+            assert_eq!(
+                got.layout(),
+                portable.layout(),
+                "{preset}: layout, {}",
+                k.name()
+            );
+        }
+    }
+    let curve =
+        landform::curve::Curve::new(&[[0.0, 0.0], [0.3, 0.05], [0.7, 0.9], [1.0, 1.0]]).unwrap();
+    let inputs: Vec<f32> = (0..1003).map(|i| i as f32 / 900.0 - 0.05).collect();
+    let mut portable = inputs.clone();
+    curve.remap_slice_with(Kernel::Scalar, &mut portable, 0.0, 1.0);
+    for &k in &kernels[1..] {
+        let mut got = inputs.clone();
+        curve.remap_slice_with(k, &mut got, 0.0, 1.0);
+        assert_eq!(
+            got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            portable.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            "curve, {}",
+            k.name()
+        );
+    }
+}
+
+#[test]
+fn kernels_parse_their_names() {
+    for k in Kernel::available() {
+        assert_eq!(Kernel::from_name(k.name()), Some(k));
+    }
+    assert_eq!(Kernel::from_name("portable"), Some(Kernel::Scalar));
+    assert_eq!(Kernel::from_name("neon"), None);
 }

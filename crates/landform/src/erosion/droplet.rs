@@ -1,7 +1,7 @@
 //! One droplet at a time on a patch of the height field (Beyer 2015, with the two published
 //! traps fixed: downhill speeds a droplet up, and the square root's argument is clamped).
 
-use super::config::ErosionConfig;
+use crate::config::ErosionConfig;
 use crate::seed::SplitMix64;
 
 /// The erosion brush: cells within `radius` of a node, weighted by `radius - distance` and

@@ -15,15 +15,13 @@
 //! the four colours in turn. The result depends only on the config, the seed and the field, never
 //! on the thread count.
 
-mod config;
 mod droplet;
 mod thermal;
 
-pub use config::ErosionConfig;
-
 use rayon::prelude::*;
 
-use crate::field::HeightField;
+use crate::config::ErosionConfig;
+use crate::grid::HeightField;
 use crate::seed::{derive_seed, mix64, SplitMix64};
 use droplet::{run_droplets, Bounds, Brush, Params, Patch};
 

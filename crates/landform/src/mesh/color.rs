@@ -59,6 +59,20 @@ impl ColorMode {
     }
 }
 
+/// A name that is no colour mode.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not a colour mode (one of: {modes})", modes = ColorMode::ALL.map(ColorMode::name).join(", "))]
+pub struct UnknownColorMode(pub String);
+
+impl std::str::FromStr for ColorMode {
+    type Err = UnknownColorMode;
+
+    /// Parses the names [`ColorMode::name`] gives (`height-bands`, ..., `dominant-75`).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::from_name(s.trim()).ok_or_else(|| UnknownColorMode(s.escape_debug().to_string()))
+    }
+}
+
 /// Heights in metres where the bands of [`ColorMode::HeightBands`] change: below `water` is
 /// water, then sand, grass, rock, and snow above `rock`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

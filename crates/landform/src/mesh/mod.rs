@@ -7,12 +7,16 @@
 
 mod color;
 
-pub use color::{ColorMode, HeightBands, BAND_COLOURS, BLEND_HIGHLIGHT, UNDECIDED_GREY};
+pub use color::{
+    ColorMode, HeightBands, UnknownColorMode, BAND_COLOURS, BLEND_HIGHLIGHT, UNDECIDED_GREY,
+};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::world::{Region, WorldGrid};
+#[cfg(doc)]
+use crate::grid::Region;
+use crate::grid::{RegionError, WorldGrid};
 use color::VertexFacts;
 
 /// Which side of a triangle is its front.
@@ -104,7 +108,7 @@ pub enum MeshError {
     TooSmall(usize, usize),
     /// The region is invalid.
     #[error(transparent)]
-    Region(#[from] crate::ConfigError),
+    Region(#[from] RegionError),
     /// Over 2^32 vertices.
     #[error("{0} vertices do not fit 32-bit indices")]
     TooManyVertices(u64),
@@ -150,22 +154,8 @@ impl Mesh {
     }
 }
 
-/// The region with a one-sample apron on every side: what [`build_mesh`] needs for normals.
-#[must_use]
-pub fn apron_region(region: &Region) -> Region {
-    Region {
-        origin: [
-            region.origin[0] - region.cell,
-            region.origin[1] - region.cell,
-        ],
-        cell: region.cell,
-        width: region.width + 2,
-        height: region.height + 2,
-    }
-}
-
-/// Builds the mesh of the inside of `grid`, a grid generated over [`apron_region`] of the
-/// wanted region. `colours` are the biome colours in config order.
+/// Builds the mesh of the inside of `grid`, a grid generated over the wanted region
+/// grown by one sample ([`Region::grown`]`(1)`). `colours` are the biome colours in config order.
 ///
 /// # Errors
 /// If the grid is too small, or its cells are not a multiple of the LOD stride.
@@ -174,7 +164,8 @@ pub fn build_mesh(
     colours: &[[u8; 3]],
     options: &MeshOptions,
 ) -> Result<Mesh, MeshError> {
-    let (aw, ah) = (grid.region.width, grid.region.height);
+    let region = grid.region();
+    let (aw, ah) = (region.width(), region.height());
     if aw < 4 || ah < 4 {
         return Err(MeshError::TooSmall(aw, ah));
     }
@@ -189,24 +180,25 @@ pub fn build_mesh(
         });
     }
     let (cols, rows) = ((w - 1) / stride + 1, (h - 1) / stride + 1);
-    let cell = grid.region.cell;
-    let inner = |c: usize, r: usize| grid.heights[(r + 1) * aw + c + 1];
+    let cell = region.cell();
+    let heights = grid.heights();
+    let inner = |c: usize, r: usize| heights[(r + 1) * aw + c + 1];
     let mut vertices = vec![Vertex::default(); cols * rows];
     vertices
         .par_chunks_mut(cols)
         .enumerate()
         .for_each(|(j, row)| {
-            let mut weights = vec![0.0f32; grid.weights.len()];
+            let mut weights = vec![0.0f32; grid.weights().len()];
             for (i, v) in row.iter_mut().enumerate() {
                 let (c, r) = (i * stride, j * stride);
                 let (ac, ar) = (c + 1, r + 1);
-                let dx = (grid.heights[ar * aw + ac + 1] - grid.heights[ar * aw + ac - 1])
-                    / (2.0 * cell as f32);
-                let dz = (grid.heights[(ar + 1) * aw + ac] - grid.heights[(ar - 1) * aw + ac])
+                let dx =
+                    (heights[ar * aw + ac + 1] - heights[ar * aw + ac - 1]) / (2.0 * cell as f32);
+                let dz = (heights[(ar + 1) * aw + ac] - heights[(ar - 1) * aw + ac])
                     / (2.0 * cell as f32);
                 let len = (dx * dx + 1.0 + dz * dz).sqrt();
                 let normal = [-dx / len, 1.0 / len, -dz / len];
-                for (wv, plane) in weights.iter_mut().zip(&grid.weights) {
+                for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
                     *wv = plane[ar * aw + ac];
                 }
                 let height = inner(c, r);
@@ -254,11 +246,7 @@ pub fn build_mesh(
             }
         });
     let mut mesh = Mesh {
-        origin: [
-            grid.region.origin[0] + cell,
-            0.0,
-            grid.region.origin[1] + cell,
-        ],
+        origin: [region.origin()[0] + cell, 0.0, region.origin()[1] + cell],
         vertices,
         indices,
         skirt_depth: 0.0,
@@ -277,8 +265,9 @@ pub fn build_mesh(
 /// edge: the largest distance between the full-resolution edge samples and the polyline through
 /// every `2^l`-th of them, plus 10 cm.
 fn skirt_depth(grid: &WorldGrid, w: usize, h: usize) -> f32 {
-    let aw = grid.region.width;
-    let at = |c: usize, r: usize| grid.heights[(r + 1) * aw + c + 1];
+    let aw = grid.region().width();
+    let heights = grid.heights();
+    let at = |c: usize, r: usize| heights[(r + 1) * aw + c + 1];
     let edges: [Vec<f32>; 4] = [
         (0..w).map(|c| at(c, 0)).collect(),
         (0..w).map(|c| at(c, h - 1)).collect(),

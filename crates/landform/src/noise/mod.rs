@@ -9,4 +9,4 @@ mod row;
 
 pub use fbm::{Fbm, NoiseSettings};
 pub use improved::ImprovedNoise;
-pub use row::{Kernel, RowScratch};
+pub use row::RowScratch;

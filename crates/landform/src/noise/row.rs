@@ -7,57 +7,9 @@
 //! a gather. Every path performs the same f32 operations in the same order as
 //! [`ImprovedNoise::noise2`], without fused multiply-adds, so all of them agree bit for bit.
 
+use crate::simd::Kernel;
+
 use super::improved::{fade32, lerp32, split_coordinate, ImprovedNoise, GRAD_X, GRAD_Y};
-
-/// Which instruction set evaluates grid rows. All give identical bits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kernel {
-    /// Portable Rust, one sample at a time.
-    Scalar,
-    /// 8 lanes of AVX2 (x86-64).
-    Avx2,
-    /// 16 lanes of AVX-512F with DQ (x86-64).
-    Avx512,
-}
-
-impl Kernel {
-    /// The fastest kernel this CPU supports, detected at run time.
-    #[must_use]
-    pub fn detect() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-            {
-                return Self::Avx512;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                return Self::Avx2;
-            }
-        }
-        Self::Scalar
-    }
-
-    /// Every kernel this CPU can run, slowest first.
-    #[must_use]
-    pub fn available() -> Vec<Self> {
-        let best = Self::detect();
-        [Self::Scalar, Self::Avx2, Self::Avx512]
-            .into_iter()
-            .filter(|k| *k as u8 <= best as u8)
-            .collect()
-    }
-
-    /// A short lower-case name: `scalar`, `avx2` or `avx512`.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Scalar => "scalar",
-            Self::Avx2 => "avx2",
-            Self::Avx512 => "avx512",
-        }
-    }
-}
 
 /// Room left after the last lattice column so that a SIMD window load never reads past the end.
 const PAD: usize = 32;
@@ -204,24 +156,14 @@ impl Default for RowScratch {
 
 impl RowScratch {
     /// Scratch space that evaluates rows with `kernel`. A kernel the CPU lacks falls back to
-    /// [`Kernel::detect`].
+    /// the best it has.
     #[must_use]
     pub fn new(kernel: Kernel) -> Self {
-        let kernel = if Kernel::available().contains(&kernel) {
-            kernel
-        } else {
-            Kernel::detect()
-        };
-        #[cfg(target_arch = "x86_64")]
-        let vbmi = kernel == Kernel::Avx512
-            && std::arch::is_x86_feature_detected!("avx512bw")
-            && std::arch::is_x86_feature_detected!("avx512vbmi");
-        #[cfg(not(target_arch = "x86_64"))]
-        let vbmi = false;
+        let kernel = kernel.supported();
         Self {
             lattice: Lattice::default(),
             kernel,
-            vbmi,
+            vbmi: kernel.has_vbmi(),
         }
     }
 
@@ -291,7 +233,7 @@ pub(crate) fn accumulate_octave(
     match scratch.kernel {
         Kernel::Scalar => row.scalar(xs, acc),
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: `RowScratch::new` only keeps a SIMD kernel the CPU reports.
+        // SAFETY: `RowScratch::new` only keeps a SIMD kernel the CPU reports (`supported`).
         Kernel::Avx512 => unsafe { row.avx512(xs, acc) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.

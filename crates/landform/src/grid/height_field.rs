@@ -1,4 +1,4 @@
-//! A plain height field: row-major heights in metres on a square grid.
+//! A plain height field: row-major heights in metres on a square grid (what erosion works on).
 
 /// Heights in metres, row-major, `width x height` samples `cell` metres apart.
 #[derive(Debug, Clone, PartialEq)]

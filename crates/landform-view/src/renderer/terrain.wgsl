@@ -1,20 +1,7 @@
 // Terrain, water and sky for landform-view: Blinn-Phong from a directional sun, exponential fog
 // towards the horizon colour, a procedural sky with a sun disc.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    // xyz: camera position relative to the render origin; w: fog density per metre.
-    camera: vec4<f32>,
-    // xyz: unit direction towards the sun; w: specular strength.
-    sun: vec4<f32>,
-    zenith: vec4<f32>,
-    horizon: vec4<f32>,
-    // x: 1 for flat shading; y: water level relative to the render origin; z: ambient; w: unused.
-    params: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> g: Globals;
+// (Globals, `g`, `vs_sky`, `view_ray` and `sun_disc` come from prelude.wgsl.)
 
 struct Chunk {
     // xyz: the chunk mesh's origin relative to the render origin.
@@ -106,33 +93,17 @@ fn fs_water(in: VertexOut) -> @location(0) vec4<f32> {
     return vec4<f32>(fog(lit, in.world), 0.82);
 }
 
-// Sky: one triangle over the screen; each pixel's view ray picks the gradient and the sun disc.
-struct SkyOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) ndc: vec2<f32>,
-};
-
-@vertex
-fn vs_sky(@builtin(vertex_index) i: u32) -> SkyOut {
-    let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u)) * 2.0 - 1.0;
-    var out: SkyOut;
-    out.clip = vec4<f32>(p, 1.0, 1.0);
-    out.ndc = p;
-    return out;
-}
-
+// Sky: the gradient from horizon to zenith along the view ray, with the sun disc and its glow.
 @fragment
 fn fs_sky(in: SkyOut) -> @location(0) vec4<f32> {
-    let far = g.inv_view_proj * vec4<f32>(in.ndc, 1.0, 1.0);
-    let near = g.inv_view_proj * vec4<f32>(in.ndc, 0.0, 1.0);
-    let ray = normalize(far.xyz / far.w - near.xyz / near.w);
+    let ray = view_ray(in.ndc);
     let up = clamp(ray.y, 0.0, 1.0);
     var colour = mix(g.horizon.rgb, g.zenith.rgb, pow(up, 0.6));
     if (ray.y < 0.0) {
         colour = g.horizon.rgb * (1.0 + 0.4 * ray.y);
     }
     let sun = dot(ray, g.sun.xyz);
-    let disc = smoothstep(0.9995, 0.9998, sun);
+    let disc = sun_disc(ray);
     let glow = pow(max(sun, 0.0), 256.0) * 0.35;
     colour = colour + vec3<f32>(1.0, 0.9, 0.7) * (disc * 4.0 + glow);
     return vec4<f32>(colour, 1.0);

@@ -15,21 +15,40 @@
 use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use crate::erosion::ErosionError;
+use super::JoinError;
+use crate::grid::WorldGrid;
 use crate::seed::{derive_seed, mix64};
-use crate::world::{World, WorldGrid};
+use crate::world::World;
 
 type TileKey = (i64, i64);
 
-/// One erosion tile's window, eroded on its own.
+/// One erosion tile's window, eroded on its own: its un-eroded and eroded heights, each
+/// [`ErosionTiles::window`] squared, row-major.
 #[derive(Debug, Clone)]
 pub struct TileWindow {
+    first: [i64; 2],
+    base: Vec<f32>,
+    eroded: Vec<f32>,
+}
+
+impl TileWindow {
     /// The window's first lattice sample.
-    pub first: [i64; 2],
-    /// Un-eroded heights, `window()` squared, row-major.
-    pub base: Vec<f32>,
-    /// Eroded heights.
-    pub eroded: Vec<f32>,
+    #[must_use]
+    pub fn first(&self) -> [i64; 2] {
+        self.first
+    }
+
+    /// Un-eroded heights, metres.
+    #[must_use]
+    pub fn base(&self) -> &[f32] {
+        &self.base
+    }
+
+    /// Eroded heights, metres.
+    #[must_use]
+    pub fn eroded(&self) -> &[f32] {
+        &self.eroded
+    }
 }
 type TileDelta = Arc<Vec<f32>>;
 
@@ -46,7 +65,7 @@ pub struct ErosionTiles<'w> {
 
 #[derive(Debug, Default)]
 struct Cache {
-    tiles: HashMap<TileKey, Arc<OnceLock<Result<TileDelta, ErosionError>>>>,
+    tiles: HashMap<TileKey, Arc<OnceLock<Result<TileDelta, JoinError>>>>,
     order: VecDeque<TileKey>,
 }
 
@@ -88,7 +107,7 @@ impl<'w> ErosionTiles<'w> {
     }
 
     /// The erosion (eroded minus un-eroded height) over tile `key`'s window.
-    fn delta(&self, key: TileKey) -> Result<TileDelta, ErosionError> {
+    fn delta(&self, key: TileKey) -> Result<TileDelta, JoinError> {
         let slot = {
             let mut cache = self.cache.lock().expect("cache lock");
             if let Some(slot) = cache.tiles.get(&key) {
@@ -108,7 +127,7 @@ impl<'w> ErosionTiles<'w> {
         slot.get_or_init(|| self.erode_tile(key)).clone()
     }
 
-    fn erode_tile(&self, key: TileKey) -> Result<TileDelta, ErosionError> {
+    fn erode_tile(&self, key: TileKey) -> Result<TileDelta, JoinError> {
         let t = self.tile_window(key)?;
         Ok(Arc::new(
             t.eroded.iter().zip(&t.base).map(|(e, b)| e - b).collect(),
@@ -118,26 +137,21 @@ impl<'w> ErosionTiles<'w> {
     /// Tile `key`'s window eroded on its own, as a field larger than any chunk.
     ///
     /// # Errors
-    /// If the erosion settings are out of range.
-    pub fn tile_window(&self, (tx, tz): TileKey) -> Result<TileWindow, ErosionError> {
+    /// If the tile lies beyond the supported coordinates or the erosion settings are out of
+    /// range.
+    pub fn tile_window(&self, (tx, tz): TileKey) -> Result<TileWindow, JoinError> {
         let n = self.window();
         let first = [tx * self.tile - self.apron, tz * self.tile - self.apron];
         let config = self.world.config();
-        let mut grid = self
-            .world
-            .generate_lattice(first, config.cell, n, n)
-            .map_err(|e| ErosionError::Invalid {
-                field: "tile",
-                message: e.to_string(),
-            })?;
-        let base = grid.heights.clone();
+        let mut grid = self.world.generate_lattice(first, config.cell, n, n)?;
+        let base = grid.heights().to_vec();
         let seed =
             mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
         self.world.erode_seeded(&mut grid, seed, &|_| {})?;
         Ok(TileWindow {
             first,
             base,
-            eroded: grid.heights,
+            eroded: grid.heights().to_vec(),
         })
     }
 
@@ -170,12 +184,13 @@ impl<'w> ErosionTiles<'w> {
     ///
     /// # Errors
     /// If the erosion settings are out of range (a validated config's never are).
-    pub fn erode_grid(&self, grid: &mut WorldGrid, first: [i64; 2]) -> Result<(), ErosionError> {
-        let (w, h) = (grid.region.width as i64, grid.region.height as i64);
+    pub fn erode_grid(&self, grid: &mut WorldGrid, first: [i64; 2]) -> Result<(), JoinError> {
+        let (w, h) = (grid.region().width() as i64, grid.region().height() as i64);
         let half = self.fade / 2;
         let span =
             |a: i64, b: i64| (a - half).div_euclid(self.tile)..=(b + half).div_euclid(self.tile);
         let n = self.window() as i64;
+        let heights = grid.heights_mut();
         for tz in span(first[1], first[1] + h - 1) {
             for tx in span(first[0], first[0] + w - 1) {
                 let delta = self.delta((tx, tz))?;
@@ -192,28 +207,12 @@ impl<'w> ErosionTiles<'w> {
                         if wgt > 0.0 {
                             let (li, lj) = (i - origin[0], j - origin[1]);
                             debug_assert!((0..n).contains(&li) && (0..n).contains(&lj));
-                            grid.heights[(r * w + c) as usize] +=
-                                wgt * delta[(lj * n + li) as usize];
+                            heights[(r * w + c) as usize] += wgt * delta[(lj * n + li) as usize];
                         }
                     }
                 }
             }
         }
         Ok(())
-    }
-}
-
-impl World {
-    /// How easily each sample of `grid` wears: its biomes' `1 / hardness`, weight-blended.
-    #[must_use]
-    pub fn erodibility(&self, grid: &WorldGrid) -> Vec<f32> {
-        let mut out = vec![0.0f32; grid.heights.len()];
-        for (plane, biome) in grid.weights.iter().zip(self.biomes()) {
-            let factor = (1.0 / biome.hardness) as f32;
-            for (e, &w) in out.iter_mut().zip(plane) {
-                *e += w * factor;
-            }
-        }
-        out
     }
 }

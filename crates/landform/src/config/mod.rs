@@ -1,14 +1,22 @@
-//! The world config (TOML), its validation and the embedded presets.
+//! The world config (TOML): every serde struct, its validation and the embedded presets.
 //!
 //! Every field has a default and a unit in its doc comment; unknown keys are errors. A config is
-//! valid when [`WorldConfig::validate`] accepts it; every other module may then rely on it.
+//! valid when [`WorldConfig::validate`] accepts it; every layer above may then rely on it. This
+//! layer holds data and its checks only: no sampling, no algorithms.
+
+mod biome;
+mod erosion;
+mod layout;
+mod species;
+
+pub use biome::{BiomeConfig, BlendConfig, Combine, Rule, MAX_BIOMES};
+pub use erosion::ErosionConfig;
+pub use layout::{LayoutConfig, LayoutMap, LayoutMapConfig};
+pub use species::SpeciesConfig;
 
 use serde::{Deserialize, Serialize};
 
-use crate::biome::{BiomeConfig, BlendConfig, MAX_BIOMES};
 use crate::curve::Curve;
-use crate::erosion::{ErosionConfig, ErosionError};
-use crate::layout::{LayoutConfig, LayoutMap};
 use crate::noise::NoiseSettings;
 
 /// The largest |coordinate| in metres the noise keeps full precision for; origins and offsets
@@ -92,8 +100,8 @@ fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError 
 
 /// The embedded presets: name and TOML.
 pub const PRESETS: &[(&str, &str)] = &[
-    ("default", include_str!("../../../presets/default.toml")),
-    ("islands", include_str!("../../../presets/islands.toml")),
+    ("default", include_str!("../../../../presets/default.toml")),
+    ("islands", include_str!("../../../../presets/islands.toml")),
 ];
 
 impl WorldConfig {
@@ -186,12 +194,9 @@ impl WorldConfig {
         finite("elevation_base", self.elevation_base)?;
         finite("elevation_height", self.elevation_height)?;
         positive("blend.factor", self.blend.factor)?;
-        self.erosion.validate().map_err(|e| match e {
-            ErosionError::Invalid { field, message } => {
-                invalid(format!("erosion.{field}"), message)
-            }
-            other => invalid("erosion", other.to_string()),
-        })?;
+        self.erosion
+            .check()
+            .map_err(|(field, message)| invalid(format!("erosion.{field}"), message))?;
         let n = self.biomes.len();
         if n == 0 {
             return Err(invalid("biome", "at least one [[biome]] is required"));

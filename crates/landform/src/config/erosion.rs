@@ -79,7 +79,7 @@ impl Default for ErosionConfig {
 }
 
 /// One field out of range: its name under `erosion.` and what is wrong.
-pub(crate) type FieldError = (&'static str, String);
+type FieldError = (&'static str, String);
 
 fn range(
     name: &'static str,

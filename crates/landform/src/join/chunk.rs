@@ -3,24 +3,16 @@
 //!
 //! A chunk of `n` cells (the config's `chunk_size`, a power of two) has `n + 1` samples a side;
 //! chunk `(x, z)` starts at lattice sample `(x * n, z * n)`, so neighbours share their edge
-//! samples, computed from the very same coordinates ([`crate::World::generate_lattice`]).
+//! samples, computed from the very same coordinates ([`World::generate_lattice`]).
 //! Meshes take their normals from a one-sample apron, so they agree along shared edges too, and
 //! hang skirts against cracks between levels of detail.
 
-use crate::mesh::{build_mesh, Mesh, MeshError, MeshOptions};
-use crate::world::{World, WorldGrid};
-
-/// Why a chunk could not be made.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ChunkError {
-    /// The mesh (or the chunk's region) failed.
-    #[error(transparent)]
-    Mesh(#[from] MeshError),
-    /// Erosion failed.
-    #[error(transparent)]
-    Erosion(#[from] crate::erosion::ErosionError),
-}
+use super::erosion_tiles::ErosionTiles;
+use super::JoinError;
+use crate::grid::{RegionError, WorldGrid};
+use crate::mesh::{build_mesh, Mesh, MeshOptions};
+use crate::scatter::Instance;
+use crate::world::World;
 
 /// Which chunk: `x` runs east, `z` south.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -58,17 +50,46 @@ impl ChunkCoord {
     }
 }
 
-/// One chunk: its samples and its mesh.
+/// One chunk: its samples and its mesh, made together by [`World::chunk`] (or
+/// [`World::eroded_chunk`]) so that they always describe the same ground.
 #[derive(Debug, Clone)]
 pub struct Chunk {
+    coord: ChunkCoord,
+    lod: u32,
+    grid: WorldGrid,
+    mesh: Mesh,
+}
+
+impl Chunk {
     /// Which chunk.
-    pub coord: ChunkCoord,
+    #[must_use]
+    pub fn coord(&self) -> ChunkCoord {
+        self.coord
+    }
+
     /// Level of detail of the mesh.
-    pub lod: u32,
+    #[must_use]
+    pub fn lod(&self) -> u32 {
+        self.lod
+    }
+
     /// Heights, weights and layout of its `(n + 1) x (n + 1)` samples.
-    pub grid: WorldGrid,
+    #[must_use]
+    pub fn grid(&self) -> &WorldGrid {
+        &self.grid
+    }
+
     /// Its mesh, with skirts.
-    pub mesh: Mesh,
+    #[must_use]
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The grid and the mesh, consuming the chunk.
+    #[must_use]
+    pub fn into_parts(self) -> (WorldGrid, Mesh) {
+        (self.grid, self.mesh)
+    }
 }
 
 impl World {
@@ -82,10 +103,10 @@ impl World {
     ///
     /// # Errors
     /// If the chunk lies beyond the coordinate range the noise supports.
-    pub fn chunk_apron_grid(&self, coord: ChunkCoord) -> Result<WorldGrid, MeshError> {
+    pub fn chunk_apron_grid(&self, coord: ChunkCoord) -> Result<WorldGrid, RegionError> {
         let n = self.chunk_size();
         let [x0, z0] = coord.first_sample(n);
-        Ok(self.generate_lattice([x0 - 1, z0 - 1], self.config().cell, n + 3, n + 3)?)
+        self.generate_lattice([x0 - 1, z0 - 1], self.config().cell, n + 3, n + 3)
     }
 
     /// Chunk `coord` with a mesh at level of detail `lod` (every `2^lod`-th sample), coloured
@@ -93,7 +114,7 @@ impl World {
     ///
     /// # Errors
     /// If the chunk lies beyond the supported coordinates or `2^lod` exceeds the chunk size.
-    pub fn chunk(&self, coord: ChunkCoord, options: &MeshOptions) -> Result<Chunk, MeshError> {
+    pub fn chunk(&self, coord: ChunkCoord, options: &MeshOptions) -> Result<Chunk, JoinError> {
         let apron = self.chunk_apron_grid(coord)?;
         self.chunk_from_apron(coord, apron, options)
     }
@@ -113,7 +134,7 @@ impl World {
 
     /// The vegetation instances of chunk `coord` on the un-eroded world.
     #[must_use]
-    pub fn chunk_instances(&self, coord: ChunkCoord) -> Vec<crate::scatter::Instance> {
+    pub fn chunk_instances(&self, coord: ChunkCoord) -> Vec<Instance> {
         let (x, z) = self.chunk_bounds(coord);
         self.scatter(x, z)
     }
@@ -127,12 +148,12 @@ impl World {
         &self,
         coord: ChunkCoord,
         options: &MeshOptions,
-        tiles: &crate::erosion_tiles::ErosionTiles<'_>,
-    ) -> Result<Chunk, ChunkError> {
+        tiles: &ErosionTiles<'_>,
+    ) -> Result<Chunk, JoinError> {
         let mut apron = self.chunk_apron_grid(coord)?;
         let [x0, z0] = coord.first_sample(self.chunk_size());
         tiles.erode_grid(&mut apron, [x0 - 1, z0 - 1])?;
-        Ok(self.chunk_from_apron(coord, apron, options)?)
+        self.chunk_from_apron(coord, apron, options)
     }
 
     /// Chunk `coord` from its apron grid (possibly eroded), see [`World::chunk`].
@@ -144,9 +165,9 @@ impl World {
         coord: ChunkCoord,
         apron: WorldGrid,
         options: &MeshOptions,
-    ) -> Result<Chunk, MeshError> {
+    ) -> Result<Chunk, JoinError> {
         let n = self.chunk_size();
-        let colours: Vec<[u8; 3]> = self.biomes().iter().map(|b| b.color).collect();
+        let colours = self.biome_colours();
         let options = MeshOptions {
             skirts: true,
             ..options.clone()

@@ -1,0 +1,489 @@
+//! The renderer: one wgpu device, a sky pass, terrain chunks lit by Blinn-Phong with fog, and a
+//! water plane. It draws into any colour target: a window's surface or an offscreen texture for
+//! screenshots, so the tests check the very pipeline the window shows.
+//!
+//! The parts: [`pipelines`] (shader modules with the shared `prelude.wgsl`, one pipeline
+//! description, the depth target), [`gpu_mesh`] (vertex layout and upload), [`sky`] (the
+//! cubemap skybox) and [`readback`] (frames back to the CPU). This file holds the frame.
+
+mod gpu_mesh;
+mod pipelines;
+mod readback;
+mod sky;
+
+use std::sync::Mutex;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DVec3, Mat4, Vec3};
+use landform::mesh::Mesh;
+
+pub use gpu_mesh::{GpuMesh, GpuVertex};
+pub use sky::SKYBOX_FACES;
+
+use crate::camera::{Camera, Frustum};
+use pipelines::{DepthTarget, PipelineSpec};
+
+/// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// What a frame looks like, beyond the geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Look {
+    /// Fog density per metre (exponential fog: `1 - exp(-d * density)`).
+    pub fog_density: f32,
+    /// Sun azimuth in degrees (0 = north, 90 = east) and elevation above the horizon.
+    pub sun_azimuth: f32,
+    /// Sun elevation in degrees.
+    pub sun_elevation: f32,
+    /// Flat shading (a normal per face).
+    pub flat: bool,
+    /// Water level in metres; below it the water plane shows.
+    pub water_level: f64,
+    /// Sky colour overhead (linear RGB).
+    pub zenith: [f32; 3],
+    /// Sky colour at the horizon, also the fog colour (linear RGB).
+    pub horizon: [f32; 3],
+    /// Ambient light strength.
+    pub ambient: f32,
+    /// Far clipping distance in metres.
+    pub far: f32,
+}
+
+impl Default for Look {
+    fn default() -> Self {
+        Self {
+            fog_density: 0.00035,
+            sun_azimuth: 135.0,
+            sun_elevation: 35.0,
+            flat: false,
+            water_level: 6.0,
+            zenith: [0.12, 0.30, 0.75],
+            horizon: [0.62, 0.72, 0.85],
+            ambient: 0.35,
+            far: 20_000.0,
+        }
+    }
+}
+
+impl Look {
+    /// Unit vector towards the sun.
+    #[must_use]
+    pub fn sun_direction(&self) -> Vec3 {
+        let (az, el) = (
+            self.sun_azimuth.to_radians(),
+            self.sun_elevation.to_radians(),
+        );
+        Vec3::new(az.sin() * el.cos(), el.sin(), -az.cos() * el.cos()).normalize()
+    }
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    inv_view_proj: [[f32; 4]; 4],
+    camera: [f32; 4],
+    sun: [f32; 4],
+    zenith: [f32; 4],
+    horizon: [f32; 4],
+    params: [f32; 4],
+}
+
+/// Counts of the last frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Meshes drawn after frustum culling.
+    pub draw_calls: u32,
+    /// Triangles drawn.
+    pub triangles: u64,
+    /// Meshes culled.
+    pub culled: u32,
+}
+
+/// The device, pipelines and shared buffers.
+#[derive(Debug)]
+pub struct Renderer {
+    adapter: wgpu::Adapter,
+    format: wgpu::TextureFormat,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    globals: wgpu::Buffer,
+    globals_group: wgpu::BindGroup,
+    chunk_layout: wgpu::BindGroupLayout,
+    sky: wgpu::RenderPipeline,
+    terrain: wgpu::RenderPipeline,
+    water: wgpu::RenderPipeline,
+    /// The cubemap sky, when a skybox is loaded.
+    skybox: Option<sky::Skybox>,
+    /// The depth target of the last frame's size.
+    depth: Mutex<Option<DepthTarget>>,
+    globals_layout: wgpu::BindGroupLayout,
+    adapter_info: wgpu::AdapterInfo,
+}
+
+/// Why no renderer could be made.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter at all (no GPU and no software Vulkan or GL).
+    #[error("no graphics adapter found ({0}); on Linux without a GPU install Mesa's lavapipe (Debian: mesa-vulkan-drivers)")]
+    NoAdapter(String),
+    /// The adapter refused a device.
+    #[error("the graphics device could not be opened: {0}")]
+    Device(String),
+    /// Reading a frame back failed.
+    #[error("reading the frame back failed: {0}")]
+    Readback(String),
+}
+
+/// A wgpu instance for the backends `WGPU_BACKEND` names (all by default).
+#[must_use]
+pub fn instance() -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+    desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
+    wgpu::Instance::new(desc)
+}
+
+impl Renderer {
+    /// A renderer on the best adapter `instance` offers (a software one where there is no GPU),
+    /// able to present to `surface` if given.
+    ///
+    /// # Errors
+    /// If there is no adapter or it gives no device.
+    pub fn new(
+        instance: &wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, GpuError> {
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: surface,
+            apply_limit_buckets: false,
+        }))
+        .or_else(|_| {
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::LowPower,
+                force_fallback_adapter: true,
+                compatible_surface: surface,
+                apply_limit_buckets: false,
+            }))
+        })
+        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let adapter_info = adapter.get_info();
+        // Draw in the surface's preferred sRGB format when presenting, else in COLOR_FORMAT.
+        let format = surface.map_or(COLOR_FORMAT, |s| {
+            let formats = s.get_capabilities(&adapter).formats;
+            formats
+                .iter()
+                .copied()
+                .find(wgpu::TextureFormat::is_srgb)
+                .or_else(|| formats.first().copied())
+                .unwrap_or(COLOR_FORMAT)
+        });
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("landform-view"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::Device(e.to_string()))?;
+        let shader = pipelines::shader(&device, "terrain.wgsl", include_str!("terrain.wgsl"));
+        let uniform_entry = |visibility| wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[uniform_entry(wgpu::ShaderStages::VERTEX_FRAGMENT)],
+        });
+        let chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("chunk"),
+            entries: &[uniform_entry(wgpu::ShaderStages::VERTEX)],
+        });
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &globals_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let sky_layout = pipelines::layout(&device, "sky", &[Some(&globals_layout)]);
+        let terrain_layout = pipelines::layout(
+            &device,
+            "terrain",
+            &[Some(&globals_layout), Some(&chunk_layout)],
+        );
+        let spec = |label, layout, vs, fs| PipelineSpec {
+            label,
+            layout,
+            shader: &shader,
+            vs,
+            fs,
+            buffers: &[],
+            depth_write: false,
+            depth_compare: wgpu::CompareFunction::Always,
+            blend: None,
+            format,
+        };
+        let sky = pipelines::pipeline(&device, &spec("sky", &sky_layout, "vs_sky", "fs_sky"));
+        let terrain = pipelines::pipeline(
+            &device,
+            &PipelineSpec {
+                buffers: &[Some(GpuVertex::LAYOUT)],
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
+                ..spec("terrain", &terrain_layout, "vs_terrain", "fs_terrain")
+            },
+        );
+        let water = pipelines::pipeline(
+            &device,
+            &PipelineSpec {
+                depth_compare: wgpu::CompareFunction::Less,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                ..spec("water", &sky_layout, "vs_water", "fs_water")
+            },
+        );
+        Ok(Self {
+            adapter,
+            format,
+            device,
+            queue,
+            globals,
+            globals_group,
+            chunk_layout,
+            sky,
+            terrain,
+            water,
+            skybox: None,
+            depth: Mutex::new(None),
+            globals_layout,
+            adapter_info,
+        })
+    }
+
+    /// The colour format frames are drawn in.
+    #[must_use]
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// The surface configuration for a window of `width x height` pixels.
+    #[must_use]
+    pub fn surface_config(
+        &self,
+        surface: &wgpu::Surface<'_>,
+        width: u32,
+        height: u32,
+    ) -> Option<wgpu::SurfaceConfiguration> {
+        let mut config = surface.get_default_config(&self.adapter, width.max(1), height.max(1))?;
+        config.format = self.format;
+        config.present_mode = wgpu::PresentMode::AutoVsync;
+        Some(config)
+    }
+
+    /// The adapter in use.
+    #[must_use]
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.adapter_info
+    }
+
+    /// The device.
+    #[must_use]
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue.
+    #[must_use]
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// Uploads a mesh.
+    #[must_use]
+    pub fn upload(&self, mesh: &Mesh) -> GpuMesh {
+        GpuMesh::upload(&self.device, &self.chunk_layout, mesh)
+    }
+
+    /// Loads a six-image skybox from `dir`: `px nx py ny pz nz` or `right left top bottom front
+    /// back`, each `.png` or `.jpg`, all square and the same size. It replaces the procedural sky.
+    ///
+    /// # Errors
+    /// A message naming the face that is missing, unreadable or of the wrong size.
+    pub fn load_skybox(&mut self, dir: &std::path::Path) -> Result<(), String> {
+        self.skybox = Some(sky::load_skybox(
+            &self.device,
+            &self.queue,
+            &self.globals_layout,
+            self.format,
+            dir,
+        )?);
+        Ok(())
+    }
+
+    /// Draws one frame of `meshes` seen by `camera` into `target` (of `size`, in [`Self::format`]).
+    pub fn render<'m>(
+        &self,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        camera: &Camera,
+        look: &Look,
+        meshes: impl IntoIterator<Item = &'m GpuMesh>,
+    ) -> FrameStats {
+        // Render relative to the camera's position rounded to 1 km: f32 stays precise.
+        let origin = (camera.position / 1000.0).round() * 1000.0;
+        let aspect = size.0 as f32 / size.1.max(1) as f32;
+        let view_proj = camera.view_proj(origin, aspect, look.far);
+        let sun = look.sun_direction();
+        let eye = (camera.position - origin).as_vec3();
+        let globals = Globals {
+            view_proj: view_proj.to_cols_array_2d(),
+            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
+            camera: [eye.x, eye.y, eye.z, look.fog_density],
+            sun: [sun.x, sun.y, sun.z, 0.25],
+            zenith: [look.zenith[0], look.zenith[1], look.zenith[2], 1.0],
+            horizon: [look.horizon[0], look.horizon[1], look.horizon[2], 1.0],
+            params: [
+                if look.flat { 1.0 } else { 0.0 },
+                (look.water_level - origin.y) as f32,
+                look.ambient,
+                0.0,
+            ],
+        };
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        let frustum = Frustum::from_matrix(view_proj);
+        let mut stats = FrameStats::default();
+        let visible: Vec<&GpuMesh> = meshes
+            .into_iter()
+            .filter(|m| {
+                let shift = (m.origin - origin).as_vec3();
+                let inside = frustum.intersects(m.bounds.0 + shift, m.bounds.1 + shift);
+                if inside {
+                    self.queue.write_buffer(
+                        &m.offset,
+                        0,
+                        bytemuck::bytes_of(&[shift.x, shift.y, shift.z, 0.0]),
+                    );
+                } else {
+                    stats.culled += 1;
+                }
+                inside
+            })
+            .collect();
+        let mut depth = self
+            .depth
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if depth.as_ref().is_none_or(|d| d.size != size) {
+            *depth = Some(DepthTarget::new(&self.device, size));
+        }
+        let depth_view = &depth.as_ref().expect("made above").view;
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.globals_group, &[]);
+            match &self.skybox {
+                Some(skybox) => {
+                    pass.set_pipeline(&skybox.pipeline);
+                    pass.set_bind_group(1, &skybox.group, &[]);
+                }
+                None => pass.set_pipeline(&self.sky),
+            }
+            pass.draw(0..3, 0..1);
+            pass.set_pipeline(&self.terrain);
+            for m in &visible {
+                pass.set_bind_group(1, &m.bind_group, &[]);
+                pass.set_vertex_buffer(0, m.vertices.slice(..));
+                pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..m.index_count, 0, 0..1);
+                stats.draw_calls += 1;
+                stats.triangles += u64::from(m.triangles());
+            }
+            pass.set_pipeline(&self.water);
+            pass.draw(0..6, 0..1);
+        }
+        self.queue.submit([encoder.finish()]);
+        stats
+    }
+
+    /// Renders offscreen and reads the picture back as tightly packed sRGB RGBA8.
+    ///
+    /// # Errors
+    /// If mapping the readback buffer fails.
+    pub fn render_to_image<'m>(
+        &self,
+        size: (u32, u32),
+        camera: &Camera,
+        look: &Look,
+        meshes: impl IntoIterator<Item = &'m GpuMesh>,
+    ) -> Result<(Vec<u8>, FrameStats), GpuError> {
+        let (w, h) = (size.0.max(1), size.1.max(1));
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("screenshot"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        let stats = self.render(&view, (w, h), camera, look, meshes);
+        let pixels = readback::read_rgba8(&self.device, &self.queue, &texture, (w, h))?;
+        Ok((pixels, stats))
+    }
+}
+
+/// Projects a world point to pixel coordinates (for tests and the HUD).
+#[must_use]
+pub fn project(camera: &Camera, size: (u32, u32), far: f32, point: DVec3) -> Option<(f32, f32)> {
+    let origin = (camera.position / 1000.0).round() * 1000.0;
+    let m: Mat4 = camera.view_proj(origin, size.0 as f32 / size.1 as f32, far);
+    let clip = m * (point - origin).as_vec3().extend(1.0);
+    (clip.w > 0.0).then(|| {
+        let ndc = clip.truncate() / clip.w;
+        (
+            (ndc.x + 1.0) * 0.5 * size.0 as f32,
+            (1.0 - ndc.y) * 0.5 * size.1 as f32,
+        )
+    })
+}

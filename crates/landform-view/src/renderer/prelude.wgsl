@@ -1,0 +1,44 @@
+// Shared by every shader of landform-view (prepended to each at build time): the per-frame
+// globals, the full-screen sky triangle and the view ray through a pixel.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    inv_view_proj: mat4x4<f32>,
+    // xyz: camera position relative to the render origin; w: fog density per metre.
+    camera: vec4<f32>,
+    // xyz: unit direction towards the sun; w: specular strength.
+    sun: vec4<f32>,
+    zenith: vec4<f32>,
+    horizon: vec4<f32>,
+    // x: 1 for flat shading; y: water level relative to the render origin; z: ambient; w: unused.
+    params: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> g: Globals;
+
+// Sky: one triangle over the screen; each pixel's view ray picks its colour.
+struct SkyOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) ndc: vec2<f32>,
+};
+
+@vertex
+fn vs_sky(@builtin(vertex_index) i: u32) -> SkyOut {
+    let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u)) * 2.0 - 1.0;
+    var out: SkyOut;
+    out.clip = vec4<f32>(p, 1.0, 1.0);
+    out.ndc = p;
+    return out;
+}
+
+// The unit view ray through a pixel at normalised device coordinates `ndc`.
+fn view_ray(ndc: vec2<f32>) -> vec3<f32> {
+    let far = g.inv_view_proj * vec4<f32>(ndc, 1.0, 1.0);
+    let near = g.inv_view_proj * vec4<f32>(ndc, 0.0, 1.0);
+    return normalize(far.xyz / far.w - near.xyz / near.w);
+}
+
+// The sun's disc along `ray`: 1 inside, 0 outside, soft at the rim.
+fn sun_disc(ray: vec3<f32>) -> f32 {
+    return smoothstep(0.9995, 0.9998, dot(ray, g.sun.xyz));
+}

@@ -1,0 +1,14 @@
+//! Grids of samples: where they lie ([`Region`]) and what they hold ([`WorldGrid`],
+//! [`HeightField`]).
+//!
+//! Every type here keeps its invariants behind private fields and checked constructors: a
+//! `Region` is always usable, a `WorldGrid`'s planes always match its region, so the algorithms
+//! above index them without checking again. A bad region is always a [`RegionError`].
+
+mod height_field;
+mod region;
+mod world_grid;
+
+pub use height_field::HeightField;
+pub use region::{Region, RegionError, MAX_COORDINATE};
+pub use world_grid::{PlaneSizeError, WorldGrid};

@@ -1,0 +1,184 @@
+//! A filled region: heights, biome weights and layout maps.
+
+use super::region::Region;
+
+/// A filled region: heights, weights and layout maps, each row-major `width x height`.
+///
+/// Every plane has exactly one value per sample of the region (checked by [`WorldGrid::new`]),
+/// so code that walks the planes by the region's size never reads out of bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldGrid {
+    region: Region,
+    heights: Vec<f32>,
+    weights: Vec<Vec<f32>>,
+    layout: [Vec<f32>; 4],
+}
+
+/// Why planes do not make a grid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("plane `{plane}` has {got} values, the region has {expected} samples")]
+pub struct PlaneSizeError {
+    /// Which plane.
+    pub plane: String,
+    /// Values it has.
+    pub got: usize,
+    /// Samples the region has.
+    pub expected: usize,
+}
+
+impl WorldGrid {
+    /// A grid of `region` from its planes: heights in metres, one weight plane per biome and the
+    /// four layout planes in [`crate::config::LayoutMap::ALL`] order.
+    ///
+    /// # Errors
+    /// If a plane's length is not the region's sample count.
+    pub fn new(
+        region: Region,
+        heights: Vec<f32>,
+        weights: Vec<Vec<f32>>,
+        layout: [Vec<f32>; 4],
+    ) -> Result<Self, PlaneSizeError> {
+        let expected = region.len();
+        let check = |plane: String, got: usize| {
+            if got == expected {
+                Ok(())
+            } else {
+                Err(PlaneSizeError {
+                    plane,
+                    got,
+                    expected,
+                })
+            }
+        };
+        check("heights".into(), heights.len())?;
+        for (b, p) in weights.iter().enumerate() {
+            check(format!("weights[{b}]"), p.len())?;
+        }
+        for (m, p) in layout.iter().enumerate() {
+            check(format!("layout[{m}]"), p.len())?;
+        }
+        Ok(Self {
+            region,
+            heights,
+            weights,
+            layout,
+        })
+    }
+
+    /// A grid of `region` with every plane zero, for `biomes` biomes.
+    #[must_use]
+    pub fn zeroed(region: Region, biomes: usize) -> Self {
+        let n = region.len();
+        Self {
+            region,
+            heights: vec![0.0; n],
+            weights: vec![vec![0.0; n]; biomes],
+            layout: std::array::from_fn(|_| vec![0.0; n]),
+        }
+    }
+
+    /// The region the grid covers.
+    #[must_use]
+    pub fn region(&self) -> &Region {
+        &self.region
+    }
+
+    /// Heights in metres.
+    #[must_use]
+    pub fn heights(&self) -> &[f32] {
+        &self.heights
+    }
+
+    /// Heights in metres, to change in place (erosion); the length stays the region's.
+    #[must_use]
+    pub fn heights_mut(&mut self) -> &mut [f32] {
+        &mut self.heights
+    }
+
+    /// One weight plane per biome, in config order.
+    #[must_use]
+    pub fn weights(&self) -> &[Vec<f32>] {
+        &self.weights
+    }
+
+    /// The weight plane of biome `b`.
+    #[must_use]
+    pub fn weight(&self, b: usize) -> &[f32] {
+        &self.weights[b]
+    }
+
+    /// One plane per layout map, in [`crate::config::LayoutMap::ALL`] order.
+    #[must_use]
+    pub fn layout(&self) -> &[Vec<f32>; 4] {
+        &self.layout
+    }
+
+    /// Every plane to fill at once: heights, weights, layout (the world's row writer).
+    pub(crate) fn planes_mut(&mut self) -> (&mut [f32], &mut [Vec<f32>], &mut [Vec<f32>; 4]) {
+        (&mut self.heights, &mut self.weights, &mut self.layout)
+    }
+
+    /// The height at column `c`, row `r`.
+    #[must_use]
+    pub fn height(&self, c: usize, r: usize) -> f32 {
+        self.heights[r * self.region.width() + c]
+    }
+
+    /// The smallest and largest height.
+    #[must_use]
+    pub fn height_range(&self) -> (f32, f32) {
+        self.heights
+            .iter()
+            .fold(None, |acc: Option<(f32, f32)>, &h| {
+                Some(acc.map_or((h, h), |(lo, hi)| (lo.min(h), hi.max(h))))
+            })
+            .unwrap_or((0.0, 0.0))
+    }
+
+    /// The sub-grid of `width x height` samples starting at column `c0`, row `r0`.
+    ///
+    /// # Panics
+    /// If the window does not lie inside the grid or is empty (a programming error).
+    #[must_use]
+    pub fn crop(&self, c0: usize, r0: usize, width: usize, height: usize) -> WorldGrid {
+        let w = self.region.width();
+        assert!(
+            width > 0 && height > 0 && c0 + width <= w && r0 + height <= self.region.height(),
+            "crop inside the grid"
+        );
+        let cut = |plane: &[f32]| -> Vec<f32> {
+            (r0..r0 + height)
+                .flat_map(|r| plane[r * w + c0..r * w + c0 + width].iter().copied())
+                .collect()
+        };
+        let region = Region::new(
+            [self.region.x_at(c0), self.region.z_at(r0)],
+            self.region.cell(),
+            width,
+            height,
+        )
+        .expect("a window of a valid region is valid");
+        WorldGrid {
+            region,
+            heights: cut(&self.heights),
+            weights: self.weights.iter().map(|p| cut(p)).collect(),
+            layout: self.layout.each_ref().map(|p| cut(p)),
+        }
+    }
+
+    /// The index of the biome with the largest weight at each sample (the first on ties).
+    #[must_use]
+    pub fn dominant_biomes(&self) -> Vec<u8> {
+        (0..self.heights.len())
+            .map(|i| {
+                let mut best = 0;
+                for b in 1..self.weights.len() {
+                    if self.weights[b][i] > self.weights[best][i] {
+                        best = b;
+                    }
+                }
+                best as u8
+            })
+            .collect()
+    }
+}

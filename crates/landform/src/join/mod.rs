@@ -1,0 +1,30 @@
+//! The joining layer: pieces of an endless world that can be made on their own, in any order,
+//! on any thread, and join their neighbours exactly: chunks with meshes and instances
+//! ([`chunk`]), and erosion on fixed overlapping tiles cross-faded into a seamless eroded world
+//! ([`erosion_tiles`]). Everything here is built from [`crate::world::World`] and the grids
+//! below it; nothing below imports from here.
+
+pub mod chunk;
+pub mod erosion_tiles;
+
+pub use chunk::{Chunk, ChunkCoord};
+pub use erosion_tiles::{ErosionTiles, TileWindow};
+
+use crate::erosion::ErosionError;
+use crate::grid::RegionError;
+use crate::mesh::MeshError;
+
+/// Why a chunk or an erosion tile could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum JoinError {
+    /// The chunk or tile lies beyond the coordinates the noise supports.
+    #[error(transparent)]
+    Region(#[from] RegionError),
+    /// The mesh failed (a level of detail coarser than the chunk).
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// Erosion failed.
+    #[error(transparent)]
+    Erosion(#[from] ErosionError),
+}
