@@ -1,7 +1,7 @@
 //! The one place where Landform chooses an instruction set.
 //!
 //! Every kernel with a SIMD path asks this module which [`Kernel`] to use and runs through
-//! [`with_kernel`] (plain loops the compiler vectorises, compiled once more with AVX2) or matches
+//! `with_kernel` (plain loops the compiler vectorises, compiled once more with AVX2) or matches
 //! on the kernel for hand-written intrinsics (the noise rows). All paths perform the same IEEE
 //! operations in the same order, without fused multiply-adds, so every path gives the same bits;
 //! the tests compare each available path with the portable one.

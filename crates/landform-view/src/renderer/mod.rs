@@ -2,9 +2,9 @@
 //! water plane. It draws into any colour target: a window's surface or an offscreen texture for
 //! screenshots, so the tests check the very pipeline the window shows.
 //!
-//! The parts: [`pipelines`] (shader modules with the shared `prelude.wgsl`, one pipeline
-//! description, the depth target), [`gpu_mesh`] (vertex layout and upload), [`sky`] (the
-//! cubemap skybox) and [`readback`] (frames back to the CPU). This file holds the frame.
+//! The parts: `pipelines` (shader modules with the shared `prelude.wgsl`, one pipeline
+//! description, the depth target), `gpu_mesh` (vertex layout and upload), `sky` (the
+//! cubemap skybox) and `readback` (frames back to the CPU). This file holds the frame.
 
 mod gpu_mesh;
 mod pipelines;

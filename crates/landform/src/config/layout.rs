@@ -39,7 +39,7 @@ impl LayoutMap {
         }
     }
 
-    /// Position in [`Self::ALL`] and in [`LayoutValues`].
+    /// Position in [`Self::ALL`] and in [`crate::layout::LayoutValues`].
     #[must_use]
     pub fn index(self) -> usize {
         self as usize
