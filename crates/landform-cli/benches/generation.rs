@@ -1,16 +1,18 @@
 //! Criterion benchmarks, side by side in one run: Landform's fBm grid against the `noise` and
 //! `libnoise` crates (issue: 8 octaves, 1024x1024, one thread), and the default world per point
-//! on all cores. `cargo bench -p landform-cli`; `landform bench` prints the same comparison as a
-//! table of ratios.
+//! on all cores. `landform bench` prints the same comparison as a
+//! table of ratios. The peers are built in by the `peers` feature, which this bench requires:
+//! `cargo bench -p landform-cli --features peers`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use landform::simd::Kernel;
 use landform::{World, WorldConfig};
 use landform_cli::bench::{
-    baseline_erosion, build_mesh, default_world_grid, erosion_field, landform_erosion,
-    landform_grid, libnoise_grid, mesh_grid, noise_rs_grid,
+    baseline_erosion, bench_settings, build_mesh, default_world_grid, erosion_field,
+    landform_erosion, landform_grid, mesh_grid,
 };
 use landform_cli::erosion_baseline::LagueErosion;
+use landform_cli::peers::{libnoise_grid, noise_rs_grid};
 use std::hint::black_box;
 
 const SIZE: usize = 1024;
@@ -20,10 +22,10 @@ fn fbm_grid(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements((SIZE * SIZE) as u64));
     group.bench_function("noise_fbm_perlin", |b| {
-        b.iter(|| black_box(noise_rs_grid(SIZE)))
+        b.iter(|| black_box(noise_rs_grid(SIZE, &bench_settings())))
     });
     group.bench_function("libnoise_improved_fbm", |b| {
-        b.iter(|| black_box(libnoise_grid(SIZE)))
+        b.iter(|| black_box(libnoise_grid(SIZE, &bench_settings())))
     });
     for kernel in Kernel::available() {
         group.bench_function(format!("landform_{}", kernel.name()), |b| {

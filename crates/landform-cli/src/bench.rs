@@ -1,5 +1,6 @@
 //! `landform bench` and the kernels the criterion benchmarks share: Landform's fBm grid against
-//! the `noise` and `libnoise` crates on the same grid, and the default world per point.
+//! the `noise` and `libnoise` crates on the same grid (with the `peers` feature, see
+//! `peers.rs`), and the default world per point.
 //!
 //! The grid: `size x size` points one unit apart, fBm of 8 octaves, persistence 0.5,
 //! lacunarity 2, first-octave frequency 1/256 per unit (so the 8th octave has half a lattice
@@ -38,41 +39,6 @@ pub fn landform_grid(size: usize, kernel: Kernel) -> f64 {
     for r in 0..size {
         fbm.sample_row(&xs, r as f64, &mut row, &mut scratch);
         sum += row.iter().map(|&v| f64::from(v)).sum::<f64>();
-    }
-    sum
-}
-
-/// The `noise` crate's `Fbm<Perlin>` over the same grid.
-#[must_use]
-pub fn noise_rs_grid(size: usize) -> f64 {
-    use noise::{MultiFractal, NoiseFn};
-    let s = bench_settings();
-    let fbm = noise::Fbm::<noise::Perlin>::new(1)
-        .set_octaves(s.octaves as usize)
-        .set_frequency(1.0 / s.scale)
-        .set_lacunarity(s.lacunarity)
-        .set_persistence(s.persistence);
-    let mut sum = 0.0;
-    for r in 0..size {
-        for c in 0..size {
-            sum += fbm.get([c as f64, r as f64]);
-        }
-    }
-    sum
-}
-
-/// The `libnoise` crate's improved-Perlin fBm over the same grid.
-#[must_use]
-pub fn libnoise_grid(size: usize) -> f64 {
-    use libnoise::prelude::*;
-    let s = bench_settings();
-    let fbm =
-        Source::<2>::improved_perlin(1).fbm(s.octaves, 1.0 / s.scale, s.lacunarity, s.persistence);
-    let mut sum = 0.0;
-    for r in 0..size {
-        for c in 0..size {
-            sum += fbm.sample([c as f64, r as f64]);
-        }
     }
     sum
 }
@@ -243,25 +209,38 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     );
     println!("{:<28} {:>12} {:>10}", "contender", "Msamples/s", "ratio");
     let mut rows: Vec<(String, f64)> = Vec::new();
-    let t = median_seconds(args.repeat, || {
-        std::hint::black_box(noise_rs_grid(n));
-    });
-    rows.push(("noise 0.9 Fbm<Perlin>".into(), samples / t / 1e6));
-    let t = median_seconds(args.repeat, || {
-        std::hint::black_box(libnoise_grid(n));
-    });
-    rows.push(("libnoise 1.2 improved fBm".into(), samples / t / 1e6));
+    #[cfg(feature = "peers")]
+    {
+        let t = median_seconds(args.repeat, || {
+            std::hint::black_box(crate::peers::noise_rs_grid(n, &bench_settings()));
+        });
+        rows.push(("noise 0.9 Fbm<Perlin>".into(), samples / t / 1e6));
+        let t = median_seconds(args.repeat, || {
+            std::hint::black_box(crate::peers::libnoise_grid(n, &bench_settings()));
+        });
+        rows.push(("libnoise 1.2 improved fBm".into(), samples / t / 1e6));
+    }
+    let base_name = if cfg!(feature = "peers") {
+        "libnoise"
+    } else {
+        "landform (scalar)"
+    };
     for kernel in Kernel::available() {
         let t = median_seconds(args.repeat, || {
             std::hint::black_box(landform_grid(n, kernel));
         });
         rows.push((format!("landform ({})", kernel.name()), samples / t / 1e6));
     }
-    let base = rows[1].1;
+    let base = rows[if cfg!(feature = "peers") { 1 } else { 0 }].1;
     for (name, rate) in &rows {
         println!("{name:<28} {rate:>12.1} {:>9.2}x", rate / base);
     }
-    println!("(ratio: against libnoise)");
+    println!("(ratio: against {base_name})");
+    if !cfg!(feature = "peers") {
+        println!(
+            "(the peer libraries are not built in: `cargo run --release --features peers -- bench`)"
+        );
+    }
 
     let world = World::new(&WorldConfig::preset("default").map_err(Failure::other)?)
         .map_err(Failure::other)?;

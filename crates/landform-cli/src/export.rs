@@ -7,14 +7,14 @@ use anyhow::anyhow;
 use landform::mesh::{build_mesh, MeshOptions, Shading, Winding};
 use landform::World;
 use landform_io::{
-    quantize_heights, splat_channel, write_glb, write_obj, write_png16, write_r16,
-    write_splat_maps, HeightRange, OutputDir,
+    quantize_heights, write_glb, write_obj, write_png16, write_r16, write_splat_maps, BiomeInfo,
+    HeightRange, OutputDir,
 };
 use serde_json::json;
 
 use crate::args::{ExportArgs, Format};
 use crate::generate::progress_bar;
-use crate::world_files::{config_digest, file_stem};
+use crate::world_files::config_digest;
 use crate::Failure;
 
 /// Runs `landform export`.
@@ -156,14 +156,9 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
         "cell": region.cell(),
         "origin": region.origin(),
         "eroded": args.world_erosion,
-        "height_range": { "min": range.min, "max": range.max },
+        "height_range": range,
         "height_step": range.step(),
-        "biomes": config.biomes.iter().enumerate().map(|(b, biome)| json!({
-            "name": biome.name,
-            "file_stem": file_stem(&biome.name),
-            "color": biome.color,
-            "splat_channel": wants(Format::Splat).then(|| splat_channel(b)),
-        })).collect::<Vec<_>>(),
+        "biomes": BiomeInfo::list(&config, wants(Format::Splat)),
         "mesh": mesh_info,
         "files": files,
         "seconds": started.elapsed().as_secs_f64(),

@@ -1,11 +1,15 @@
 //! The `landform` command's internals: argument types, the commands, and the benchmark kernels
 //! that `landform bench` and the criterion benchmarks share.
 
+#![forbid(unsafe_code)]
+
 pub mod args;
 pub mod bench;
 pub mod erosion_baseline;
 pub mod export;
 pub mod generate;
+#[cfg(feature = "peers")]
+pub mod peers;
 pub mod tiles;
 pub mod world_files;
 

@@ -8,15 +8,14 @@ use landform::join::erosion_tiles::ErosionTiles;
 use landform::scatter::{scatter, Ground, Instance, Species};
 use landform::{World, WorldConfig, WorldGrid};
 use landform_io::{
-    quantize_heights, splat_channel, write_png16, write_r16, write_splat_maps, HeightRange,
-    OutputDir,
+    quantize_heights, write_png16, write_r16, write_splat_maps, BiomeInfo, HeightRange, OutputDir,
 };
 use rayon::prelude::*;
 use serde_json::json;
 
 use crate::args::TilesArgs;
 use crate::generate::progress_bar;
-use crate::world_files::{config_digest, file_stem};
+use crate::world_files::config_digest;
 use crate::Failure;
 
 /// Erosion tiles are this many cells whatever `--tile-size` is, so eroded heights do not depend
@@ -179,7 +178,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         "metres_per_pixel": cell,
         "tile_metres": n as f64 * cell,
         "tile_origin": "tile (x, z) starts at world metres (x * tile_metres, z * tile_metres); neighbours share their edge samples",
-        "height_range": { "min": range.min, "max": range.max },
+        "height_range": range,
         "height_step": range.step(),
         "eroded": args.erosion,
         "erosion_tile_cells": args.erosion.then_some(EROSION_TILE),
@@ -188,12 +187,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             "splat": "tile_{x}_{z}/splat.png: biome weights as RGBA, channels sum to 255",
             "instances": "tile_{x}_{z}/instances.csv: species,x,y,z,yaw,scale in world metres and radians",
         },
-        "biomes": config.biomes.iter().enumerate().map(|(b, biome)| json!({
-            "name": biome.name,
-            "file_stem": file_stem(&biome.name),
-            "color": biome.color,
-            "splat_channel": splat_channel(b),
-        })).collect::<Vec<_>>(),
+        "biomes": BiomeInfo::list(&config, true),
         "species": species.iter().map(|s| json!({"name": s.name, "model": s.config.model})).collect::<Vec<_>>(),
     });
     std::fs::write(

@@ -2,25 +2,11 @@
 
 use landform::{LayoutMap, WorldConfig, WorldGrid};
 use landform_io::{
-    biome_map, layout_ramp, quantize_heights, relief, splat_channel, write_gray8, write_png16,
+    biome_map, file_stem, layout_ramp, quantize_heights, relief, write_gray8, write_png16,
     write_r16, write_rgb8, write_splat_maps, BiomeInfo, HeightRange, IoError, OutputDir,
     LAYOUT_RAMP_COLOURS,
 };
 use sha2::{Digest, Sha256};
-
-/// A biome name made safe for a file name: lower case ASCII letters, digits, `-` and `_`.
-#[must_use]
-pub fn file_stem(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect()
-}
 
 /// SHA-256 of the config's canonical TOML, in hex.
 #[must_use]
@@ -136,16 +122,7 @@ pub fn write_world_files(
         note(&name, "8-bit weight of one biome, 255 = 1");
     }
 
-    let biomes: Vec<BiomeInfo> = config
-        .biomes
-        .iter()
-        .enumerate()
-        .map(|(b, biome)| BiomeInfo {
-            name: biome.name.clone(),
-            color: biome.color,
-            splat_channel: Some(splat_channel(b)),
-        })
-        .collect();
+    let biomes = BiomeInfo::list(config, true);
     for name in write_splat_maps(&out.file(""), grid.weights(), w, h)? {
         note(
             &name,

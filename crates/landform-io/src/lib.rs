@@ -5,6 +5,8 @@
 //! [`landform::WorldGrid`] and writes them. Outputs go to a staging folder beside the target
 //! ([`OutputDir`]) and appear only once complete.
 
+#![forbid(unsafe_code)]
+
 mod error;
 mod glb;
 mod heightmap;
@@ -20,7 +22,7 @@ pub use error::IoError;
 pub use glb::{glb_size, gltf_json, write_glb};
 pub use heightmap::{quantize_heights, write_png16, write_r16, HeightRange};
 pub use images::{write_gray8, write_rgb8, write_rgba8};
-pub use metadata::{BiomeInfo, ErosionInfo, StageTime, WorldMetadata};
+pub use metadata::{file_stem, BiomeInfo, ErosionInfo, StageTime, WorldMetadata};
 pub use obj::write_obj;
 pub use output::OutputDir;
 pub use preview::{biome_map, layout_ramp, relief, LAYOUT_RAMP_COLOURS};

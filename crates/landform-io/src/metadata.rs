@@ -1,20 +1,57 @@
-//! `world.json`: what a generated world's files mean.
+//! The JSON metadata of every output: `world.json` (generate), and the biome and height
+//! descriptions that `terrain.json` (export) and `manifest.json` (tiles) share with it.
 
 use std::path::Path;
 
+use landform::WorldConfig;
 use serde::Serialize;
 
-use crate::{HeightRange, IoError};
+use crate::{splat_channel, HeightRange, IoError};
 
-/// One biome as the metadata lists it.
-#[derive(Debug, Clone, Serialize)]
+/// One biome as every metadata file lists it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct BiomeInfo {
     /// Name.
     pub name: String,
+    /// The name as it appears in file names (`weight_<file_stem>.png`).
+    pub file_stem: String,
     /// sRGB colour.
     pub color: [u8; 3],
-    /// The splat image and channel holding its weight, e.g. `"splat.png:R"`.
+    /// The splat image and channel holding its weight, e.g. `"splat.png:R"`; none where no
+    /// splat maps were written.
     pub splat_channel: Option<String>,
+}
+
+impl BiomeInfo {
+    /// The biomes of `config` in config order; `splat` says whether splat maps were written.
+    #[must_use]
+    pub fn list(config: &WorldConfig, splat: bool) -> Vec<Self> {
+        config
+            .biomes
+            .iter()
+            .enumerate()
+            .map(|(b, biome)| Self {
+                name: biome.name.clone(),
+                file_stem: file_stem(&biome.name),
+                color: biome.color,
+                splat_channel: splat.then(|| splat_channel(b)),
+            })
+            .collect()
+    }
+}
+
+/// A biome name made safe for a file name: lower case ASCII letters, digits, `-` and `_`.
+#[must_use]
+pub fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 /// Seconds a pipeline stage took.

@@ -4,6 +4,8 @@
 //! The same [`renderer::Renderer`] draws into a window or offscreen for screenshots, which is
 //! how the tests check the pictures.
 
+#![forbid(unsafe_code)]
+
 pub mod app;
 pub mod camera;
 pub mod renderer;

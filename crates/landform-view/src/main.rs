@@ -1,5 +1,7 @@
 //! `landform-view`: explore a Landform world, or render a screenshot headless.
 
+#![forbid(unsafe_code)]
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;

@@ -8,18 +8,16 @@ use std::time::{Duration, Instant};
 use landform::mesh::ColorMode;
 use landform::{World, WorldConfig};
 use landform_view::camera::Camera;
-use landform_view::renderer::{instance, project, Look, Renderer};
+use landform_view::renderer::{instance_with, project, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
 
 const SIZE: (u32, u32) = (160, 90);
 
 fn renderer() -> Option<Renderer> {
-    // Pictures are compared across runs: pin the backend (Vulkan and GL differ in a few pixels).
-    if std::env::var_os("WGPU_BACKEND").is_none() {
-        // SAFETY: set before any thread of this test binary reads the environment for wgpu.
-        unsafe { std::env::set_var("WGPU_BACKEND", "vulkan") };
-    }
-    match Renderer::new(&instance(), None) {
+    // Pictures are compared across runs: pin the backend (Vulkan and GL differ in a few pixels)
+    // unless WGPU_BACKEND names one.
+    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+    match Renderer::new(&instance_with(backends), None) {
         Ok(r) => Some(r),
         Err(e) if std::env::var("LANDFORM_REQUIRE_GPU").as_deref() == Ok("1") => {
             panic!("a graphics adapter is required: {e}")

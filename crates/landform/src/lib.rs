@@ -61,3 +61,8 @@ pub use join::{Chunk, ChunkCoord, ErosionTiles, JoinError};
 pub use layout::LayoutValues;
 pub use noise::NoiseSettings;
 pub use world::{Sample, World};
+
+/// The README's code blocks, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeDoctests;

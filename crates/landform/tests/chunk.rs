@@ -4,62 +4,21 @@
 
 use landform::mesh::MeshOptions;
 use landform::scatter::Instance;
-use landform::seed::fnv1a64;
-use landform::{Chunk, ChunkCoord, Region, World, WorldConfig};
+use landform::{ChunkCoord, ErosionConfig, Region, World};
+
+use crate::util::{chunk_hashes, chunk_world};
 
 fn world() -> World {
-    let mut config = WorldConfig::preset("default").unwrap();
-    config.chunk_size = 32;
-    World::new(&config).unwrap()
-}
-
-fn chunk_bytes(c: &Chunk) -> Vec<u8> {
-    let mut b = Vec::new();
-    for v in c
-        .grid()
-        .heights()
-        .iter()
-        .chain(c.grid().weights().iter().flatten())
-    {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    for v in c.mesh().vertices() {
-        for f in v.position.iter().chain(&v.normal).chain(&v.uv) {
-            b.extend_from_slice(&f.to_le_bytes());
-        }
-        b.extend_from_slice(&v.color);
-    }
-    for i in c.mesh().indices() {
-        b.extend_from_slice(&i.to_le_bytes());
-    }
-    b
+    chunk_world(32, ErosionConfig::default().thermal_iterations)
 }
 
 fn block(order: &[(i32, i32)], threads: usize) -> Vec<(ChunkCoord, u64)> {
     let w = world();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let mut out: Vec<(ChunkCoord, u64)> = pool.install(|| {
-        order
-            .iter()
-            .map(|&(x, z)| {
-                let c = w
-                    .chunk(
-                        ChunkCoord::new(x, z),
-                        &MeshOptions {
-                            lod: 1,
-                            ..Default::default()
-                        },
-                    )
-                    .unwrap();
-                (c.coord(), fnv1a64(&chunk_bytes(&c)))
-            })
-            .collect()
-    });
-    out.sort();
-    out
+    let options = MeshOptions {
+        lod: 1,
+        ..Default::default()
+    };
+    chunk_hashes(order, threads, |c| w.chunk(c, &options).unwrap())
 }
 
 #[test]
@@ -211,31 +170,14 @@ mod eroded {
     use landform::join::erosion_tiles::ErosionTiles;
 
     fn small_world() -> World {
-        let mut config = WorldConfig::preset("default").unwrap();
-        config.chunk_size = 32;
-        config.erosion.thermal_iterations = 3;
-        World::new(&config).unwrap()
+        chunk_world(32, 3)
     }
 
     fn eroded_block(w: &World, order: &[(i32, i32)], threads: usize) -> Vec<(ChunkCoord, u64)> {
         let tiles = ErosionTiles::new(w, 64, 16);
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let mut out: Vec<(ChunkCoord, u64)> = pool.install(|| {
-            order
-                .iter()
-                .map(|&(x, z)| {
-                    let c = w
-                        .eroded_chunk(ChunkCoord::new(x, z), &MeshOptions::default(), &tiles)
-                        .unwrap();
-                    (c.coord(), fnv1a64(&chunk_bytes(&c)))
-                })
-                .collect()
-        });
-        out.sort();
-        out
+        chunk_hashes(order, threads, |c| {
+            w.eroded_chunk(c, &MeshOptions::default(), &tiles).unwrap()
+        })
     }
 
     #[test]

@@ -5,11 +5,9 @@ use landform::mesh::{
     build_mesh, ColorMode, HeightBands, Mesh, MeshOptions, Shading, Winding, BAND_COLOURS,
     UNDECIDED_GREY,
 };
-use landform::{Region, World, WorldConfig, WorldGrid};
+use landform::{Region, WorldGrid};
 
-fn world() -> World {
-    World::new(&WorldConfig::preset("default").unwrap()).unwrap()
-}
+use crate::util::default_world as world;
 
 fn world_positions(mesh: &Mesh) -> Vec<[f64; 3]> {
     let o = mesh.origin();

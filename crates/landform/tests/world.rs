@@ -5,14 +5,12 @@ use landform::seed::{fnv1a64, SplitMix64};
 use landform::simd::Kernel;
 use landform::{Region, World, WorldConfig};
 
-fn default_world() -> World {
-    World::new(&WorldConfig::preset("default").unwrap()).unwrap()
-}
+use crate::util::{default_world, preset_world};
 
 fn presets() -> Vec<World> {
     landform::config::PRESETS
         .iter()
-        .map(|(name, _)| World::new(&WorldConfig::preset(name).unwrap()).unwrap())
+        .map(|(name, _)| preset_world(name))
         .collect()
 }
 
@@ -208,7 +206,7 @@ fn every_simd_kernel_gives_the_portable_bits() {
     let kernels = Kernel::available();
     assert_eq!(kernels[0], Kernel::Scalar);
     for preset in ["default", "islands"] {
-        let world = World::new(&WorldConfig::preset(preset).unwrap()).unwrap();
+        let world = preset_world(preset);
         let region = Region::new([-1500.5, 733.25], 7.5, 203, 37).expect("valid region");
         let portable = world.generate_with_kernel(&region, Kernel::Scalar);
         for &k in &kernels[1..] {

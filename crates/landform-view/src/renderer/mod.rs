@@ -138,8 +138,14 @@ pub enum GpuError {
 /// A wgpu instance for the backends `WGPU_BACKEND` names (all by default).
 #[must_use]
 pub fn instance() -> wgpu::Instance {
+    instance_with(wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all()))
+}
+
+/// A wgpu instance for `backends` (the tests pin Vulkan: Vulkan and GL differ in a few pixels).
+#[must_use]
+pub fn instance_with(backends: wgpu::Backends) -> wgpu::Instance {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
+    desc.backends = backends;
     wgpu::Instance::new(desc)
 }
 

@@ -1,0 +1,12 @@
+//! The library's integration tests: one test binary (quicker to build and link than one per
+//! file), one module per subject, helpers in `util`.
+
+mod util;
+
+mod chunk;
+mod config_errors;
+mod erosion;
+mod layers;
+mod mesh;
+mod noise_reference;
+mod world;
