@@ -128,7 +128,7 @@ pub fn build_mesh(grid: &landform::WorldGrid, colours: &[[u8; 3]]) -> landform::
 fn chunks(repeat: usize) {
     use landform::join::erosion_tiles::ErosionTiles;
     use landform::mesh::MeshOptions;
-    use landform::ChunkCoord;
+    use landform::{Chunk, ChunkCoord};
     use rayon::prelude::*;
     let config = WorldConfig::preset("default").expect("embedded preset");
     let world = World::new(&config).expect("valid preset");
@@ -141,7 +141,9 @@ fn chunks(repeat: usize) {
     let t_chunk = median_seconds(repeat.max(5) * 4, || {
         k += 1;
         one.install(|| {
-            std::hint::black_box(world.chunk(ChunkCoord::new(k, 3), &options).expect("chunk"))
+            std::hint::black_box(
+                Chunk::new(&world, ChunkCoord::new(k, 3), &options).expect("chunk"),
+            )
         });
     });
     println!(
@@ -158,7 +160,7 @@ fn chunks(repeat: usize) {
         .collect();
     let start = Instant::now();
     coords.par_iter().for_each(|&c| {
-        std::hint::black_box(world.eroded_chunk(c, &options, &tiles).expect("chunk"));
+        std::hint::black_box(Chunk::eroded(&world, c, &options, &tiles).expect("chunk"));
     });
     let t_tiled = start.elapsed().as_secs_f64();
     let n = world.chunk_size() * side as usize + 1;

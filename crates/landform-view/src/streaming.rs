@@ -9,7 +9,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use landform::mesh::{ColorMode, Mesh, MeshOptions, Shading};
-use landform::{ChunkCoord, World};
+use landform::{Chunk, ChunkCoord, World};
 
 use crate::camera::Camera;
 use crate::renderer::{GpuMesh, Renderer};
@@ -112,9 +112,7 @@ impl Streamer {
                         // A panic building one chunk must not take the viewer down: report it
                         // and go on with the next.
                         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                            world
-                                .chunk(job.coord, &job.options)
-                                .map(|c| c.into_parts().1)
+                            Chunk::new(&world, job.coord, &job.options).map(|c| c.into_parts().1)
                         }));
                         let result = match result {
                             Ok(Ok(mesh)) => Ok(mesh),

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use landform::mesh::MeshOptions;
-use landform::{ChunkCoord, World, WorldConfig};
+use landform::{Chunk, ChunkCoord, World, WorldConfig};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let count: i32 = std::env::args()
@@ -18,7 +18,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     pool.install(|| -> Result<(), landform::JoinError> {
         for k in 0..count {
-            std::hint::black_box(world.chunk(ChunkCoord::new(k, 3), &MeshOptions::default())?);
+            std::hint::black_box(Chunk::new(
+                &world,
+                ChunkCoord::new(k, 3),
+                &MeshOptions::default(),
+            )?);
         }
         Ok(())
     })?;

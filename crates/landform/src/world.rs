@@ -204,6 +204,12 @@ impl World {
         mesh::build_mesh(&grid, &self.biome_colours(), options)
     }
 
+    /// Cells a chunk side of this world's endless form (the config's `chunk_size`).
+    #[must_use]
+    pub fn chunk_size(&self) -> usize {
+        self.config.chunk_size as usize
+    }
+
     /// The biomes' colours, sRGB, in config order.
     #[must_use]
     pub fn biome_colours(&self) -> Vec<[u8; 3]> {

@@ -4,7 +4,7 @@
 
 use landform::mesh::MeshOptions;
 use landform::scatter::Instance;
-use landform::{ChunkCoord, ErosionConfig, Region, World};
+use landform::{Chunk, ChunkCoord, ErosionConfig, Region, World};
 
 use crate::util::{chunk_hashes, chunk_world};
 
@@ -18,7 +18,7 @@ fn block(order: &[(i32, i32)], threads: usize) -> Vec<(ChunkCoord, u64)> {
         lod: 1,
         ..Default::default()
     };
-    chunk_hashes(order, threads, |c| w.chunk(c, &options).unwrap())
+    chunk_hashes(order, threads, |c| Chunk::new(&w, c, &options).unwrap())
 }
 
 #[test]
@@ -37,9 +37,9 @@ fn neighbouring_chunks_share_their_edge_samples_and_normals() {
     let w = world();
     let n = w.chunk_size();
     let opts = MeshOptions::default();
-    let a = w.chunk(ChunkCoord::new(-3, 7), &opts).unwrap();
-    let east = w.chunk(ChunkCoord::new(-2, 7), &opts).unwrap();
-    let south = w.chunk(ChunkCoord::new(-3, 8), &opts).unwrap();
+    let a = Chunk::new(&w, ChunkCoord::new(-3, 7), &opts).unwrap();
+    let east = Chunk::new(&w, ChunkCoord::new(-2, 7), &opts).unwrap();
+    let south = Chunk::new(&w, ChunkCoord::new(-3, 8), &opts).unwrap();
     let s = n + 1;
     for k in 0..s {
         assert_eq!(
@@ -76,9 +76,7 @@ fn chunks_reassemble_into_one_grid_of_the_same_area() {
         &Region::new([-(n as f64) * cell, 0.0], cell, 2 * n + 1, n + 1).expect("valid region"),
     );
     for (cx, off) in [(-1, 0), (0, n)] {
-        let c = w
-            .chunk(ChunkCoord::new(cx, 0), &MeshOptions::default())
-            .unwrap();
+        let c = Chunk::new(&w, ChunkCoord::new(cx, 0), &MeshOptions::default()).unwrap();
         for r in 0..=n {
             for col in 0..=n {
                 assert_eq!(
@@ -112,13 +110,13 @@ fn instances_do_not_depend_on_how_the_world_is_cut() {
     let mut per_chunk = Vec::new();
     for z in [1, 0] {
         for x in [0, -1] {
-            per_chunk.extend(w.chunk_instances(ChunkCoord::new(x, z)));
+            per_chunk.extend(ChunkCoord::new(x, z).instances(&w));
         }
     }
-    let (x0, _) = w.chunk_bounds(ChunkCoord::new(-1, 0));
-    let (x1, _) = w.chunk_bounds(ChunkCoord::new(0, 1));
-    let (_, z0) = w.chunk_bounds(ChunkCoord::new(-1, 0));
-    let (_, z1) = w.chunk_bounds(ChunkCoord::new(0, 1));
+    let (x0, _) = ChunkCoord::new(-1, 0).bounds(&w);
+    let (x1, _) = ChunkCoord::new(0, 1).bounds(&w);
+    let (_, z0) = ChunkCoord::new(-1, 0).bounds(&w);
+    let (_, z1) = ChunkCoord::new(0, 1).bounds(&w);
     let whole = w.scatter([x0[0], x1[1]], [z0[0], z1[1]]);
     assert!(!whole.is_empty());
     assert_eq!(
@@ -137,7 +135,7 @@ fn scatter_spacing_holds_across_chunk_borders() {
     let mut all = Vec::new();
     for z in 0..2 {
         for x in 0..2 {
-            all.extend(w.chunk_instances(ChunkCoord::new(x + 4, z - 1)));
+            all.extend(ChunkCoord::new(x + 4, z - 1).instances(&w));
         }
     }
     let mut pairs = 0u64;
@@ -176,7 +174,7 @@ mod eroded {
     fn eroded_block(w: &World, order: &[(i32, i32)], threads: usize) -> Vec<(ChunkCoord, u64)> {
         let tiles = ErosionTiles::new(w, 64, 16);
         chunk_hashes(order, threads, |c| {
-            w.eroded_chunk(c, &MeshOptions::default(), &tiles).unwrap()
+            Chunk::eroded(w, c, &MeshOptions::default(), &tiles).unwrap()
         })
     }
 
@@ -200,13 +198,9 @@ mod eroded {
         let n = w.chunk_size();
         let s = n + 1;
         // Chunks 1 and 2 straddle the edge between erosion tiles 0 and 1 (64 cells).
-        let a = w
-            .eroded_chunk(ChunkCoord::new(1, 0), &opts, &tiles)
-            .unwrap();
-        let b = w
-            .eroded_chunk(ChunkCoord::new(2, 0), &opts, &tiles)
-            .unwrap();
-        let plain = w.chunk(ChunkCoord::new(1, 0), &opts).unwrap();
+        let a = Chunk::eroded(&w, ChunkCoord::new(1, 0), &opts, &tiles).unwrap();
+        let b = Chunk::eroded(&w, ChunkCoord::new(2, 0), &opts, &tiles).unwrap();
+        let plain = Chunk::new(&w, ChunkCoord::new(1, 0), &opts).unwrap();
         for k in 0..s {
             assert_eq!(
                 a.grid().heights()[k * s + n].to_bits(),
@@ -232,9 +226,7 @@ mod eroded {
         let tiles = ErosionTiles::new(&w, 64, 16);
         let n = w.chunk_size() as i64;
         let coord = ChunkCoord::new(2, 1);
-        let chunk = w
-            .eroded_chunk(coord, &MeshOptions::default(), &tiles)
-            .unwrap();
+        let chunk = Chunk::eroded(&w, coord, &MeshOptions::default(), &tiles).unwrap();
         let [x0, z0] = coord.first_sample(n as usize);
         let (tx, tz) = tiles.tile_of(x0, z0);
         let window = tiles.tile_window((tx, tz)).unwrap();

@@ -50,8 +50,8 @@ impl ChunkCoord {
     }
 }
 
-/// One chunk: its samples and its mesh, made together by [`World::chunk`] (or
-/// [`World::eroded_chunk`]) so that they always describe the same ground.
+/// One chunk: its samples and its mesh, made together by [`Chunk::new`] (or
+/// [`Chunk::eroded`]) so that they always describe the same ground.
 #[derive(Debug, Clone)]
 pub struct Chunk {
     coord: ChunkCoord,
@@ -92,88 +92,83 @@ impl Chunk {
     }
 }
 
-impl World {
-    /// Cells a chunk side (the config's `chunk_size`).
-    #[must_use]
-    pub fn chunk_size(&self) -> usize {
-        self.config().chunk_size as usize
-    }
-
-    /// The samples of chunk `coord` with a one-sample apron: `(n + 3) x (n + 3)`.
+impl ChunkCoord {
+    /// The samples of this chunk of `world` with a one-sample apron: `(n + 3) x (n + 3)`.
     ///
     /// # Errors
     /// If the chunk lies beyond the coordinate range the noise supports.
-    pub fn chunk_apron_grid(&self, coord: ChunkCoord) -> Result<WorldGrid, RegionError> {
-        let n = self.chunk_size();
-        let [x0, z0] = coord.first_sample(n);
-        self.generate_lattice([x0 - 1, z0 - 1], self.config().cell, n + 3, n + 3)
+    pub fn apron_grid(self, world: &World) -> Result<WorldGrid, RegionError> {
+        let n = world.chunk_size();
+        let [x0, z0] = self.first_sample(n);
+        world.generate_lattice([x0 - 1, z0 - 1], world.config().cell, n + 3, n + 3)
     }
 
-    /// Chunk `coord` with a mesh at level of detail `lod` (every `2^lod`-th sample), coloured
-    /// by `options.color_mode`. Skirts are always on.
-    ///
-    /// # Errors
-    /// If the chunk lies beyond the supported coordinates or `2^lod` exceeds the chunk size.
-    pub fn chunk(&self, coord: ChunkCoord, options: &MeshOptions) -> Result<Chunk, JoinError> {
-        let apron = self.chunk_apron_grid(coord)?;
-        self.chunk_from_apron(coord, apron, options)
-    }
-
-    /// The square `[x0, x1) x [z0, z1)` metres that chunk `coord` owns: instances and tiles
+    /// The square `[x0, x1) x [z0, z1)` metres this chunk of `world` owns: instances and tiles
     /// belong to exactly one chunk.
     #[must_use]
-    pub fn chunk_bounds(&self, coord: ChunkCoord) -> ([f64; 2], [f64; 2]) {
-        let n = self.chunk_size() as i64;
-        let cell = self.config().cell;
-        let [x0, z0] = coord.first_sample(n as usize);
+    pub fn bounds(self, world: &World) -> ([f64; 2], [f64; 2]) {
+        let n = world.chunk_size() as i64;
+        let cell = world.config().cell;
+        let [x0, z0] = self.first_sample(n as usize);
         (
             [x0 as f64 * cell, (x0 + n) as f64 * cell],
             [z0 as f64 * cell, (z0 + n) as f64 * cell],
         )
     }
 
-    /// The vegetation instances of chunk `coord` on the un-eroded world.
+    /// The vegetation instances of this chunk on the un-eroded `world`.
     #[must_use]
-    pub fn chunk_instances(&self, coord: ChunkCoord) -> Vec<Instance> {
-        let (x, z) = self.chunk_bounds(coord);
-        self.scatter(x, z)
+    pub fn instances(self, world: &World) -> Vec<Instance> {
+        let (x, z) = self.bounds(world);
+        world.scatter(x, z)
     }
+}
 
-    /// Chunk `coord` of the eroded world: its samples (and apron) get the cross-faded erosion of
-    /// `tiles`, so eroded chunks join exactly too.
+impl Chunk {
+    /// Chunk `coord` of `world` with a mesh at level of detail `options.lod` (every
+    /// `2^lod`-th sample), coloured by `options.color_mode`. Skirts are always on.
     ///
     /// # Errors
-    /// As [`World::chunk`], or if erosion fails.
-    pub fn eroded_chunk(
-        &self,
+    /// If the chunk lies beyond the supported coordinates or `2^lod` exceeds the chunk size.
+    pub fn new(world: &World, coord: ChunkCoord, options: &MeshOptions) -> Result<Self, JoinError> {
+        let apron = coord.apron_grid(world)?;
+        Self::from_apron(world, coord, apron, options)
+    }
+
+    /// Chunk `coord` of the eroded `world`: its samples (and apron) get the cross-faded erosion
+    /// of `tiles`, so eroded chunks join exactly too.
+    ///
+    /// # Errors
+    /// As [`Chunk::new`], or if erosion fails.
+    pub fn eroded(
+        world: &World,
         coord: ChunkCoord,
         options: &MeshOptions,
         tiles: &ErosionTiles<'_>,
-    ) -> Result<Chunk, JoinError> {
-        let mut apron = self.chunk_apron_grid(coord)?;
-        let [x0, z0] = coord.first_sample(self.chunk_size());
+    ) -> Result<Self, JoinError> {
+        let mut apron = coord.apron_grid(world)?;
+        let [x0, z0] = coord.first_sample(world.chunk_size());
         tiles.erode_grid(&mut apron, [x0 - 1, z0 - 1])?;
-        self.chunk_from_apron(coord, apron, options)
+        Self::from_apron(world, coord, apron, options)
     }
 
-    /// Chunk `coord` from its apron grid (possibly eroded), see [`World::chunk`].
+    /// Chunk `coord` of `world` from its apron grid (possibly eroded), see [`Chunk::new`].
     ///
     /// # Errors
     /// If `2^lod` exceeds the chunk size.
-    pub fn chunk_from_apron(
-        &self,
+    pub fn from_apron(
+        world: &World,
         coord: ChunkCoord,
         apron: WorldGrid,
         options: &MeshOptions,
-    ) -> Result<Chunk, JoinError> {
-        let n = self.chunk_size();
-        let colours = self.biome_colours();
+    ) -> Result<Self, JoinError> {
+        let n = world.chunk_size();
         let options = MeshOptions {
             skirts: true,
             ..options.clone()
         };
-        let mesh = build_mesh(&apron, &colours, &options)?;
-        Ok(Chunk {
+        let mesh = build_mesh(&apron, &world.biome_colours(), &options)?;
+        Ok(Self {
             coord,
             lod: options.lod,
             grid: apron.crop(1, 1, n + 1, n + 1),
