@@ -5,6 +5,7 @@
 //! gives a true plateau and a steep run exaggerates peaks without overshooting. Outside the keys
 //! the curve holds the end values.
 
+use crate::limits::{MAX_CURVE_VALUE, MIN_CURVE_STEP};
 use crate::simd::{self, Kernel};
 
 /// A monotone cubic remap curve. Build one with [`Curve::new`]; the keys are validated there.
@@ -35,9 +36,16 @@ pub enum CurveError {
         /// Index of the key.
         index: usize,
     },
-    /// Key inputs must strictly increase.
+    /// A key's input or output lies beyond ±[`MAX_CURVE_VALUE`].
+    #[error("key {index} has a value beyond ±{MAX_CURVE_VALUE:e}")]
+    OutOfRange {
+        /// Index of the key.
+        index: usize,
+    },
+    /// Key inputs must increase by at least [`MIN_CURVE_STEP`] (in f32, as evaluated).
     #[error(
-        "key inputs must increase strictly, but key {index} ({x}) is not above the one before it"
+        "key inputs must increase by at least {MIN_CURVE_STEP:e}, but key {index} ({x}) is not \
+         that far above the one before it"
     )]
     NotIncreasing {
         /// Index of the offending key.
@@ -60,7 +68,13 @@ impl Curve {
             if !k[0].is_finite() || !k[1].is_finite() {
                 return Err(CurveError::NotFinite { index });
             }
-            if index > 0 && k[0] <= keys[index - 1][0] {
+            if k[0].abs() > MAX_CURVE_VALUE || k[1].abs() > MAX_CURVE_VALUE {
+                return Err(CurveError::OutOfRange { index });
+            }
+            // The curve runs in f32: keys distinct in f64 may be one in f32.
+            if index > 0
+                && f64::from(k[0] as f32) - f64::from(keys[index - 1][0] as f32) < MIN_CURVE_STEP
+            {
                 return Err(CurveError::NotIncreasing { index, x: k[0] });
             }
         }

@@ -3,8 +3,9 @@
 //! The crate is built in layers; each module imports only from the layers above it in this
 //! list (a test, `tests/layers.rs`, holds the rule):
 //!
-//! 1. Foundations: [`seed`] (stable seed derivation), [`simd`] (the one SIMD dispatch point),
-//!    [`curve`] (monotone remap curves), [`noise`] (improved Perlin noise and fBm).
+//! 1. Foundations: [`limits`] (every range a config or region must lie in), [`seed`] (stable
+//!    seed derivation), [`simd`] (the one SIMD dispatch point), then [`curve`] (monotone remap
+//!    curves) and [`noise`] (improved Perlin noise and fBm).
 //! 2. [`config`]: every serde struct of a world config and its validation.
 //! 3. [`grid`]: where samples lie ([`Region`]) and what they hold ([`WorldGrid`],
 //!    [`HeightField`]), with checked constructors.
@@ -34,6 +35,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod limits;
 pub mod seed;
 pub mod simd;
 

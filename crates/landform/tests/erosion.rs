@@ -169,7 +169,9 @@ fn eroded_default_world_golden_hash() {
         .flat_map(|v| v.to_le_bytes())
         .collect::<Vec<_>>(),
     );
-    let expected = 0x48ae_7bd9_347f_b184_u64;
+    // Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the ground they run
+    // on to and stopped depositing above their own surface (issue 12: runaway heights).
+    let expected = 0xb80b_8fa7_2e14_5785_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
 }
 
@@ -249,7 +251,7 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
         ),
     )
         .prop_map(|(a, b, c)| ErosionConfig {
-            droplets_per_cell: 0.3,
+            droplets_per_cell: [0.3, 3.0, 30.0][(a.0 * 2.99) as usize],
             droplets: None,
             inertia: a.0,
             capacity: a.1,
@@ -275,11 +277,39 @@ proptest! {
     #[test]
     fn every_valid_parameter_set_keeps_heights_finite(config in any_config(), relief in 1.0f32..2000.0) {
         config.validate().unwrap();
-        let mut field = noisy_field(70, 66, 3.0, relief);
-        let humidity = vec![0.7f32; 70 * 66];
+        let mut field = noisy_field(40, 36, 3.0, relief);
+        let (lo, hi) = field.data().iter().fold((f32::MAX, f32::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+        let humidity = vec![0.7f32; 40 * 36];
         let climate = Climate { humidity: Some(&humidity), erodibility: None };
         let maps = erode(&mut field, &config, 5, &climate, &|_| {}).unwrap();
-        prop_assert!(field.data().iter().all(|h| h.is_finite()));
         prop_assert!(maps.eroded.iter().chain(&maps.deposited).all(|v| v.is_finite()));
+        // Erosion only moves material: no height leaves the field's range (to rounding).
+        let slack = 1e-3 * (hi - lo).max(1.0);
+        for &h in field.data() {
+            prop_assert!(h.is_finite() && h >= lo - slack && h <= hi + slack, "{h} outside {lo}..{hi}");
+        }
+    }
+}
+
+/// Issue 12 (5, 6): thousands of droplets a cell on a small map once indexed past the field's
+/// last column and dug hundreds of metres below the world; now they stay on the map and within
+/// the un-eroded heights.
+#[test]
+fn heavy_rain_stays_on_the_map_and_within_the_world() {
+    for (size, droplets_per_cell) in [(32, 10_000.0), (96, 100.0), (96, 10.0)] {
+        let mut config = WorldConfig::preset("default").unwrap();
+        config.erosion.droplets_per_cell = droplets_per_cell;
+        config.erosion.thermal_iterations = 0;
+        let world = World::new(&config).unwrap();
+        let region = Region::new([0.0, 0.0], config.cell, size, size).expect("valid region");
+        let mut grid = world.generate(&region);
+        let (lo, hi) = grid.height_range();
+        world.erode(&mut grid, &|_| {}).unwrap();
+        let (elo, ehi) = grid.height_range();
+        let slack = 1e-3 * (hi - lo);
+        assert!(
+            elo >= lo - slack && ehi <= hi + slack,
+            "{droplets_per_cell}/cell at {size}: {elo}..{ehi} outside {lo}..{hi}"
+        );
     }
 }

@@ -190,8 +190,10 @@ fn regions_out_of_range_are_refused() {
         (Region::new([f64::INFINITY, 0.0], 1.0, 4, 4), "origin.x"),
         (Region::new([0.0, 2e9], 1.0, 4, 4), "origin.z"),
         (Region::new([0.0, 0.0], 1.0, 0, 4), "size"),
-        (Region::new([0.0, 0.0], 1e300, 4, 4), "size"),
-        (Region::new([0.0, 0.0], 3.2e7, 40, 4), "size"),
+        (Region::new([0.0, 0.0], 1e300, 4, 4), "cell"),
+        (Region::new([0.0, 0.0], 3.2e7, 40, 4), "cell"),
+        (Region::new([0.0, 0.0], 1e-300, 33, 33), "cell"),
+        (Region::new([9.9e8, 0.0], 1e5, 1000, 4), "size"),
     ];
     for (region, field) in bad {
         let err = region.expect_err("refused");

@@ -7,7 +7,9 @@
 mod biome;
 mod erosion;
 mod layout;
+
 mod species;
+mod validate;
 
 pub use biome::{BiomeConfig, BlendConfig, Combine, Rule, MAX_BIOMES};
 pub use erosion::ErosionConfig;
@@ -17,11 +19,8 @@ pub use species::SpeciesConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::curve::Curve;
-use crate::noise::NoiseSettings;
 
-/// The largest |coordinate| in metres the noise keeps full precision for; origins and offsets
-/// beyond it are refused.
-pub const MAX_COORDINATE: f64 = 1e9;
+pub use crate::limits::MAX_COORDINATE;
 
 /// A complete world description.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -91,7 +90,7 @@ pub enum ConfigError {
     UnknownPreset(String),
 }
 
-fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
     ConfigError::Invalid {
         field: field.into(),
         message: message.into(),
@@ -111,15 +110,45 @@ impl WorldConfig {
     /// [`ConfigError::Parse`] with line and column for syntax and schema errors,
     /// [`ConfigError::Invalid`] naming the field for values out of range.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
-        let config: Self = toml::from_str(text).map_err(|e| {
+        if text.len() > crate::limits::MAX_CONFIG_BYTES {
+            return Err(invalid(
+                "config",
+                format!(
+                    "{} bytes, over the {}-byte limit for a config",
+                    text.len(),
+                    crate::limits::MAX_CONFIG_BYTES
+                ),
+            ));
+        }
+        // Count the biome tables before parsing, so a file of millions of them costs nothing.
+        let tables = text
+            .lines()
+            .filter(|l| l.trim_start().starts_with("[[biome]]"))
+            .count();
+        if tables > MAX_BIOMES {
+            return Err(invalid(
+                "biome",
+                format!("at most {MAX_BIOMES} biomes are supported, got {tables}"),
+            ));
+        }
+        let parse_error = |e: toml::de::Error, path: Option<String>| {
             let (line, column) = e
                 .span()
                 .map_or((1, 1), |span| line_column(text, span.start));
+            let message = e.message().trim().escape_debug().to_string();
             ConfigError::Parse {
-                message: e.message().trim().to_string(),
+                message: match path.filter(|p| !p.is_empty() && p != ".") {
+                    Some(p) => format!("{p}: {message}"),
+                    None => message,
+                },
                 line,
                 column,
             }
+        };
+        let de = toml::Deserializer::parse(text).map_err(|e| parse_error(e, None))?;
+        let config: Self = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            parse_error(e.into_inner(), Some(path))
         })?;
         config.validate()?;
         Ok(config)
@@ -176,130 +205,12 @@ impl WorldConfig {
         toml::to_string(self).expect("a config always serialises")
     }
 
-    /// Checks every range the pipeline relies on.
+    /// Checks every range the pipeline relies on (see [`crate::limits`]).
     ///
     /// # Errors
     /// The first field found out of range, by its dotted path.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("cell", self.cell)?;
-        if !(self.chunk_size.is_power_of_two() && (8..=1024).contains(&self.chunk_size)) {
-            return Err(invalid(
-                "chunk_size",
-                format!(
-                    "must be a power of two from 8 to 1024, got {}",
-                    self.chunk_size
-                ),
-            ));
-        }
-        finite("elevation_base", self.elevation_base)?;
-        finite("elevation_height", self.elevation_height)?;
-        positive("blend.factor", self.blend.factor)?;
-        self.erosion
-            .check()
-            .map_err(|(field, message)| invalid(format!("erosion.{field}"), message))?;
-        let n = self.biomes.len();
-        if n == 0 {
-            return Err(invalid("biome", "at least one [[biome]] is required"));
-        }
-        if n > MAX_BIOMES {
-            return Err(invalid(
-                "biome",
-                format!("at most {MAX_BIOMES} biomes are supported, got {n}"),
-            ));
-        }
-        let mw = self.blend.min_weight;
-        finite("blend.min_weight", mw)?;
-        if !(0.0..1.0 / n as f64).contains(&mw) {
-            return Err(invalid(
-                "blend.min_weight",
-                format!(
-                    "must be at least 0 and below 1 / biome count = {:.4}, got {mw}",
-                    1.0 / n as f64
-                ),
-            ));
-        }
-        for map in LayoutMap::ALL {
-            let c = self.layout.map(map);
-            let field = format!("layout.{}", map.name());
-            noise(&format!("{field}.noise"), &c.noise)?;
-            if let Some(keys) = &c.curve {
-                curve(&format!("{field}.curve"), keys, Some((0.0, 1.0)))?;
-            }
-        }
-        for (i, b) in self.biomes.iter().enumerate() {
-            let field = format!("biome[{i}]");
-            if b.name.trim().is_empty() {
-                return Err(invalid(format!("{field}.name"), "must not be empty"));
-            }
-            if let Some(j) = self.biomes[..i].iter().position(|o| o.name == b.name) {
-                return Err(invalid(
-                    format!("{field}.name"),
-                    format!("duplicate biome name `{}` (also biome[{j}])", b.name),
-                ));
-            }
-            noise(&format!("{field}.noise"), &b.noise)?;
-            finite(&format!("{field}.height_multiplier"), b.height_multiplier)?;
-            finite(&format!("{field}.baseline"), b.baseline)?;
-            positive(&format!("{field}.hardness"), b.hardness)?;
-            if let Some(keys) = &b.curve {
-                curve(&format!("{field}.curve"), keys, None)?;
-            }
-            for (k, sp) in b.species.iter().enumerate() {
-                let sf = format!("{field}.species[{k}]");
-                if sp.name.trim().is_empty() {
-                    return Err(invalid(format!("{sf}.name"), "must not be empty"));
-                }
-                if b.species[..k].iter().any(|o| o.name == sp.name) {
-                    return Err(invalid(
-                        format!("{sf}.name"),
-                        format!("duplicate species `{}`", sp.name),
-                    ));
-                }
-                finite(&format!("{sf}.density"), sp.density)?;
-                if sp.density < 0.0 {
-                    return Err(invalid(
-                        format!("{sf}.density"),
-                        format!("must be at least 0, got {}", sp.density),
-                    ));
-                }
-                positive(&format!("{sf}.min_spacing"), sp.min_spacing)?;
-                positive(&format!("{sf}.max_slope"), sp.max_slope)?;
-                if sp.max_slope > 90.0 {
-                    return Err(invalid(
-                        format!("{sf}.max_slope"),
-                        format!("must be at most 90 degrees, got {}", sp.max_slope),
-                    ));
-                }
-                for (name, [lo, hi], pos) in
-                    [("altitude", sp.altitude, false), ("scale", sp.scale, true)]
-                {
-                    finite(&format!("{sf}.{name}"), lo)?;
-                    finite(&format!("{sf}.{name}"), hi)?;
-                    if lo > hi || (pos && lo <= 0.0) {
-                        return Err(invalid(
-                            format!("{sf}.{name}"),
-                            format!(
-                                "needs {}min <= max, got [{lo}, {hi}]",
-                                if pos { "0 < " } else { "" }
-                            ),
-                        ));
-                    }
-                }
-            }
-            for (k, r) in b.rules.iter().enumerate() {
-                let rf = format!("{field}.rule[{k}]");
-                finite(&format!("{rf}.min"), r.min)?;
-                finite(&format!("{rf}.max"), r.max)?;
-                if r.min > r.max {
-                    return Err(invalid(
-                        format!("{rf}.min"),
-                        format!("min ({}) must not exceed max ({})", r.min, r.max),
-                    ));
-                }
-                positive(&format!("{rf}.softness"), r.softness)?;
-            }
-        }
-        Ok(())
+        validate::world(self)
     }
 }
 
@@ -308,66 +219,4 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
-}
-
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(field, format!("must be a finite number, got {v}")))
-    }
-}
-
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    finite(field, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, format!("must be above 0, got {v}")))
-    }
-}
-
-fn noise(field: &str, n: &NoiseSettings) -> Result<(), ConfigError> {
-    if !(1..=16).contains(&n.octaves) {
-        return Err(invalid(
-            format!("{field}.octaves"),
-            format!("must be 1 to 16, got {}", n.octaves),
-        ));
-    }
-    positive(&format!("{field}.persistence"), n.persistence)?;
-    positive(&format!("{field}.scale"), n.scale)?;
-    finite(&format!("{field}.lacunarity"), n.lacunarity)?;
-    if n.lacunarity < 1.0 {
-        return Err(invalid(
-            format!("{field}.lacunarity"),
-            format!("must be at least 1, got {}", n.lacunarity),
-        ));
-    }
-    for (axis, v) in ["x", "z"].iter().zip(n.offset) {
-        finite(&format!("{field}.offset.{axis}"), v)?;
-        if v.abs() > MAX_COORDINATE {
-            return Err(invalid(
-                format!("{field}.offset.{axis}"),
-                format!("must be within ±{MAX_COORDINATE:e} m, got {v}"),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn curve(field: &str, keys: &[[f64; 2]], outputs: Option<(f64, f64)>) -> Result<(), ConfigError> {
-    Curve::new(keys).map_err(|e| invalid(field, e.to_string()))?;
-    if let Some((lo, hi)) = outputs {
-        if let Some((i, k)) = keys
-            .iter()
-            .enumerate()
-            .find(|(_, k)| !(lo..=hi).contains(&k[1]))
-        {
-            return Err(invalid(
-                format!("{field}[{i}]"),
-                format!("output {} must lie in [{lo}, {hi}]", k[1]),
-            ));
-        }
-    }
-    Ok(())
 }

@@ -13,8 +13,6 @@ pub(crate) struct Brush {
     radius: i32,
     /// Per row `dz`: the first `dx` and the weights from there on.
     rows: Vec<(i32, i32, Vec<f32>)>,
-    /// The f32 sum of all weights (1 to rounding): what an interior node gives per unit eroded.
-    total: f32,
 }
 
 impl Brush {
@@ -41,12 +39,7 @@ impl Brush {
             .into_iter()
             .map(|(dz, dx0, w)| (dz, dx0, w.iter().map(|v| (v / sum) as f32).collect()))
             .collect::<Vec<(i32, i32, Vec<f32>)>>();
-        let total = rows.iter().flat_map(|r| r.2.iter()).sum();
-        Self {
-            radius: r,
-            rows,
-            total,
-        }
+        Self { radius: r, rows }
     }
 }
 
@@ -95,7 +88,8 @@ pub(crate) struct Patch {
     pub heights: Vec<f32>,
     pub hardness: Vec<f32>,
     pub flow: Vec<u32>,
-    /// Metres of sediment carried off the field's edge.
+    /// Metres of sediment carried off the field's edge, or still suspended in droplets that
+    /// died where it could not settle without rising above the ground around.
     pub lost: f64,
 }
 
@@ -122,40 +116,51 @@ impl Patch {
         (north + (south - north) * v, gx, gz)
     }
 
-    /// Adds `amount` metres at the four corners of node `(c, r)`, weighted bilinearly.
+    /// Adds up to `amount` metres at the four corners of node `(c, r)`, weighted bilinearly,
+    /// raising no corner above `level` (the droplet's surface there) unless it already was:
+    /// sediment fills hollows and never builds a spike. Returns what was laid down.
     #[inline(always)]
-    fn deposit(&mut self, c: usize, r: usize, u: f32, v: f32, amount: f32) {
+    fn deposit(&mut self, c: usize, r: usize, u: f32, v: f32, amount: f32, level: f32) -> f32 {
         let i = self.index(c, r);
         let w = self.width;
+        let mut laid = 0.0;
         for (k, weight) in [
             (i, (1.0 - u) * (1.0 - v)),
             (i + 1, u * (1.0 - v)),
             (i + w, (1.0 - u) * v),
             (i + w + 1, u * v),
         ] {
-            self.heights[k] += amount * weight;
+            let room = (level - self.heights[k]).max(0.0);
+            let add = (amount * weight).min(room);
+            self.heights[k] += add;
+            laid += add;
         }
+        laid
     }
 
-    /// Removes up to `amount` metres through the brush around node `(c, r)`; returns what was
+    /// Removes up to `amount` metres through the brush around node `(c, r)`, lowering no cell
+    /// below `floor` (where the droplet goes next): a droplet cannot dig a hole deeper than the
+    /// ground it runs on to, so heights stay within the field's range. Returns what was
     /// removed (the droplet's new sediment).
     #[inline(always)]
-    fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32) -> f32 {
+    fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32, floor: f32) -> f32 {
         let (ci, ri) = (c as i32, r as i32);
         let inside = ci >= brush.radius
             && ri >= brush.radius
             && ci + brush.radius < self.width as i32
             && ri + brush.radius < self.height as i32;
         if inside {
+            let mut taken = 0.0f32;
             for (dz, dx0, weights) in &brush.rows {
                 let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
                 let heights = &mut self.heights[start..start + weights.len()];
-                // No running sum in the loop, so it vectorises; the total is known.
                 for (h, &w) in heights.iter_mut().zip(weights) {
-                    *h -= amount * w;
+                    let take = (amount * w).min((*h - floor).max(0.0));
+                    *h -= take;
+                    taken += take;
                 }
             }
-            amount * brush.total
+            taken
         } else {
             let on = |x: i32, z: i32| {
                 x >= 0 && z >= 0 && x < self.width as i32 && z < self.height as i32
@@ -173,8 +178,9 @@ impl Patch {
                 for (k, &w) in weights.iter().enumerate() {
                     let (x, z) = (ci + dx0 + k as i32, ri + dz);
                     if on(x, z) {
-                        let take = amount * (w / kept);
-                        self.heights[z as usize * self.width + x as usize] -= take;
+                        let h = &mut self.heights[z as usize * self.width + x as usize];
+                        let take = (amount * (w / kept)).min((*h - floor).max(0.0));
+                        *h -= take;
                         taken += take;
                     }
                 }
@@ -247,8 +253,13 @@ impl Droplet {
         rng: &mut SplitMix64,
     ) -> bool {
         if self.steps == p.max_lifetime {
-            let (c, r) = (self.x as usize, self.z as usize);
-            patch.deposit(c, r, self.x - c as f32, self.z - r as f32, self.sediment);
+            // What it carries settles where it stopped, filling the hollow up to its surface;
+            // sediment that would stand above the ground around stays suspended (counted lost).
+            let (c, r) = cell_of(self.x, self.z);
+            let (u, v) = (self.x - c as f32, self.z - r as f32);
+            let (h, _, _) = patch.height_gradient(c, r, u, v);
+            let laid = patch.deposit(c, r, u, v, self.sediment, h);
+            patch.lost += f64::from(self.sediment - laid);
             return false;
         }
         self.steps += 1;
@@ -295,11 +306,12 @@ impl Droplet {
             } else {
                 (self.sediment - capacity) * p.deposit_speed
             };
-            self.sediment -= amount;
-            patch.deposit(c, r, u, v, amount);
+            // Uphill, fill the hollow behind up to the ground ahead; otherwise up to here.
+            let level = if dh > 0.0 { new_h } else { h };
+            self.sediment -= patch.deposit(c, r, u, v, amount, level);
         } else {
             let amount = ((capacity - self.sediment) * p.erode_speed * patch.hardness[i]).min(-dh);
-            self.sediment += patch.erode(brush, c, r, amount);
+            self.sediment += patch.erode(brush, c, r, amount, new_h);
         }
         // Downhill (slope > 0) speeds the droplet up; the clamp keeps the root real uphill.
         self.speed = (self.speed * self.speed + slope * p.gravity)
@@ -402,7 +414,8 @@ mod tests {
     fn brush_weights_sum_to_one() {
         for r in 1..=8 {
             let b = Brush::new(r);
-            assert!((b.total - 1.0).abs() < 1e-5, "radius {r}: {}", b.total);
+            let total: f32 = b.rows.iter().flat_map(|row| row.2.iter()).sum();
+            assert!((total - 1.0).abs() < 1e-5, "radius {r}: {total}");
         }
     }
 }

@@ -48,7 +48,7 @@ pub struct ErosionStats {
     pub eroded: f64,
     /// Volume by which cells that ended higher were raised.
     pub deposited: f64,
-    /// Volume of sediment carried off the field's edge.
+    /// Volume of sediment carried off the field's edge or left suspended where droplets died.
     pub lost: f64,
 }
 
@@ -274,7 +274,11 @@ fn hydraulic(
                     let mut droplets = (first..last).map(|_| {
                         let gx = tile.origin.0 as f64 + placed.next_f64() * tile.size.0 as f64;
                         let gz = tile.origin.1 as f64 + placed.next_f64() * tile.size.1 as f64;
-                        let start = ((gx - c0 as f64) as f32, (gz - r0 as f64) as f32);
+                        // Rounding to f32 may land on the field's far edge: keep inside it.
+                        let start = (
+                            ((gx - c0 as f64) as f32).min(bounds.max_x.next_down()),
+                            ((gz - r0 as f64) as f32).min(bounds.max_z.next_down()),
+                        );
                         let water = match humidity {
                             Some(hum) => {
                                 let hv = hum[gz as usize * w + gx as usize];

@@ -10,5 +10,5 @@ mod region;
 mod world_grid;
 
 pub use height_field::HeightField;
-pub use region::{Region, RegionError, MAX_COORDINATE};
+pub use region::{Region, RegionError};
 pub use world_grid::{PlaneSizeError, WorldGrid};

@@ -1,15 +1,13 @@
 //! A rectangle of sample points on a square grid.
 
-/// The largest |coordinate| in metres the noise keeps full precision for; regions, origins and
-/// noise offsets beyond it are refused.
-pub const MAX_COORDINATE: f64 = 1e9;
+use crate::limits::{CELL_RANGE, MAX_COORDINATE};
 
 /// Why a region cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum RegionError {
-    /// The cell size is not a finite number above 0.
-    #[error("cell: must be a finite number of metres above 0, got {0}")]
+    /// The cell size is not a finite number of metres in [`CELL_RANGE`].
+    #[error("cell: must lie in [{lo}, {hi}] m, got {0}", lo = CELL_RANGE.0, hi = CELL_RANGE.1)]
     Cell(f64),
     /// The region has no samples.
     #[error("size: must be at least 1x1, got {width}x{height}")]
@@ -64,7 +62,7 @@ impl RegionError {
 /// at `origin` (`[x, z]`). Sample `(c, r)` lies at [`Region::x_at`]`(c)`, [`Region::z_at`]`(r)`.
 ///
 /// Made only by [`Region::new`] (or [`Region::lattice`]), so every region is usable: a finite
-/// positive cell, at least one sample, and every sample within ±[`MAX_COORDINATE`].
+/// cell in [`CELL_RANGE`], at least one sample, and every sample within ±[`MAX_COORDINATE`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Region {
     origin: [f64; 2],
@@ -85,7 +83,7 @@ impl Region {
         width: usize,
         height: usize,
     ) -> Result<Self, RegionError> {
-        if !(cell.is_finite() && cell > 0.0) {
+        if !(cell.is_finite() && (CELL_RANGE.0..=CELL_RANGE.1).contains(&cell)) {
             return Err(RegionError::Cell(cell));
         }
         if width == 0 || height == 0 {
