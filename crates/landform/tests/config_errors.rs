@@ -150,3 +150,128 @@ fn layout_curve_outputs_must_stay_in_unit_interval() {
 fn no_biomes_is_an_error() {
     assert_eq!(invalid_field("seed = 3\n"), "biome");
 }
+
+/// Issue 12 (7-11): values that are finite in f64 but overflow or vanish in the f32 pipeline
+/// are refused where the arithmetic needs them, naming the field.
+#[test]
+fn values_that_would_overflow_f32_name_their_field() {
+    let cases = [
+        (
+            "height_multiplier = 520.0",
+            "height_multiplier = 1e308",
+            "biome[0].height_multiplier",
+        ),
+        ("baseline = 20.0", "baseline = 1e308", "biome[0].baseline"),
+        (
+            "elevation_height = 120.0",
+            "elevation_height = 1e308",
+            "elevation_height",
+        ),
+        (
+            "elevation_base = 0.0",
+            "elevation_base = -1e308",
+            "elevation_base",
+        ),
+        (
+            "height_multiplier = 520.0",
+            "height_multiplier = 99950.0",
+            "biome",
+        ),
+        (
+            "[0.85, 0.92], [1.0, 1.0]]",
+            "[0.85, 0.92], [1.0, 1e308]]",
+            "biome[0].curve",
+        ),
+        (
+            "[[0.0, 0.0], [0.42, 0.02],",
+            "[[0.0, 0.0], [1e-320, 0.02],",
+            "biome[0].curve",
+        ),
+        (
+            "[[0.0, 0.0], [0.42, 0.02],",
+            "[[-1e308, 0.0], [0.42, 0.02],",
+            "biome[0].curve",
+        ),
+        (
+            "octaves = 7, persistence = 0.48",
+            "octaves = 8, persistence = 1e6",
+            "biome[0].noise.persistence",
+        ),
+        (
+            "octaves = 7, persistence = 0.48, lacunarity = 2.0",
+            "octaves = 16, persistence = 0.48, lacunarity = 1e30",
+            "biome[0].noise.lacunarity",
+        ),
+        (
+            "octaves = 7, persistence = 0.48, lacunarity = 2.0",
+            "octaves = 16, persistence = 0.48, lacunarity = 15.0",
+            "biome[0].noise.lacunarity",
+        ),
+        ("scale = 900.0", "scale = 1e-320", "biome[0].noise.scale"),
+        (
+            "min_weight = 0.04",
+            "min_weight = 0.2499999",
+            "blend.min_weight",
+        ),
+        (
+            "scale = [0.7, 1.3]",
+            "scale = [1e39, 1e39]",
+            "biome[0].species[0].scale",
+        ),
+        (
+            "min_spacing = 7.0",
+            "min_spacing = 0.01",
+            "biome[0].species[0].min_spacing",
+        ),
+        (
+            "min_spacing = 7.0",
+            "min_spacing = 1e-30",
+            "biome[0].species[0].min_spacing",
+        ),
+        ("hardness = 1.4", "hardness = 1e-300", "biome[0].hardness"),
+        (
+            "{ map = \"elevation\", min = 0.55, max = 1.0, softness = 0.15 },\n  { map = \"temperature\", min = 0.0, max = 0.45",
+            "{ map = \"elevation\", min = 0.55, max = 1.0, softness = 1e-300 },\n  { map = \"temperature\", min = 0.0, max = 0.45",
+            "biome[0].rule[0].softness",
+        ),
+        ("factor = 2.0", "factor = 1e300", "blend.factor"),
+        ("cell = 4.0", "cell = 1e300", "cell"),
+        ("cell = 4.0", "cell = 1e-300", "cell"),
+    ];
+    for (from, to, field) in cases {
+        match WorldConfig::from_toml_str(&edited(from, to)) {
+            Err(ConfigError::Invalid { field: got, .. }) => assert_eq!(got, field, "{to}"),
+            other => panic!("{to}: expected an error on {field}, got {other:?}"),
+        }
+    }
+}
+
+/// Issue 12 (19): a wrong type names the field's path as well as its line and column.
+#[test]
+fn a_wrong_type_names_the_field_path() {
+    let (message, line, _) = parse_error(&edited(
+        "octaves = 7, persistence = 0.48",
+        "octaves = \"many\", persistence = 0.48",
+    ));
+    assert!(message.starts_with("biome[0].noise.octaves:"), "{message}");
+    assert!(line > 1);
+}
+
+/// Issue 12 (17, 21, 22): huge configs are refused before parsing, and names that would break a
+/// message or a file name are refused by field.
+#[test]
+fn huge_configs_and_unprintable_names_are_refused() {
+    let many = "[[biome]]\nname = \"b\"\n".repeat(40);
+    assert_eq!(invalid_field(&many), "biome");
+    let huge = format!("seed = 1\n# {}\n", "x".repeat(2 << 20));
+    assert_eq!(invalid_field(&huge), "config");
+    assert_eq!(
+        invalid_field(&edited("name = \"desert\"", "name = \"des\\nert\"")),
+        "biome[1].name"
+    );
+    let long = format!("name = \"{}\"", "d".repeat(300));
+    assert_eq!(
+        invalid_field(&edited("name = \"desert\"", &long)),
+        "biome[1].name"
+    );
+}

@@ -6,6 +6,7 @@ mod util;
 mod chunk;
 mod config_errors;
 mod erosion;
+mod fuzz;
 mod layers;
 mod mesh;
 mod noise_reference;

@@ -264,7 +264,12 @@ fn within(field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), C
         };
         Err(invalid(
             field,
-            format!("must lie in [{lo}, {hi}]{unit}, got {v}"),
+            format!(
+                "must lie in [{}, {}]{unit}, got {}",
+                number(lo),
+                number(hi),
+                number(v)
+            ),
         ))
     }
 }
@@ -274,11 +279,23 @@ fn above_zero_to(field: &str, v: f64, hi: f64) -> Result<(), ConfigError> {
     if v.is_finite() && v > 0.0 && v <= hi {
         Ok(())
     } else {
-        Err(invalid(field, format!("must lie in (0, {hi}], got {v}")))
+        Err(invalid(
+            field,
+            format!("must lie in (0, {}], got {}", number(hi), number(v)),
+        ))
     }
 }
 
 /// A height term in metres.
 fn height(field: &str, v: f64) -> Result<(), ConfigError> {
     within(field, v, (-MAX_HEIGHT, MAX_HEIGHT), "m")
+}
+
+/// A number as a message shows it: scientific where plain digits would run long.
+pub(super) fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
