@@ -75,15 +75,38 @@ pub struct WorldArgs {
     pub force: bool,
 }
 
+/// Where a command writes.
+#[derive(Debug, Args, Clone)]
+pub struct OutputArgs {
+    /// Output folder; written beside itself and moved into place when complete. An existing
+    /// folder is replaced only if it is empty or Landform wrote it.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace `--out` even if it holds files Landform did not write (they are deleted).
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+impl OutputArgs {
+    /// Starts the output folder.
+    ///
+    /// # Errors
+    /// Exit code 2 if `--out` is a file or a folder of someone else's files, 1 if the system
+    /// refuses.
+    pub fn create(&self) -> Result<landform_io::OutputDir, Failure> {
+        landform_io::OutputDir::create(&self.out, self.overwrite).map_err(Failure::io)
+    }
+}
+
 /// `landform generate`
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
     /// The world and region.
     #[command(flatten)]
     pub world: WorldArgs,
-    /// Output folder; written beside itself and moved into place when complete.
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    /// Where to write.
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// Erode the world (the config's `[erosion]` settings) and write its masks and flow map.
     #[arg(long)]
     pub erosion: bool,
@@ -118,9 +141,9 @@ pub struct ExportArgs {
     /// Erode the region first (the config's `[erosion]` settings).
     #[arg(long = "erosion")]
     pub world_erosion: bool,
-    /// Output folder; written beside itself and moved into place when complete.
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    /// Where to write.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// `landform tiles`
@@ -139,9 +162,9 @@ pub struct TilesArgs {
     /// Erode the world (seamless erosion tiles; the config's `[erosion]` settings).
     #[arg(long)]
     pub erosion: bool,
-    /// Output folder; written beside itself and moved into place when complete.
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    /// Where to write.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// `landform bench`
@@ -204,6 +227,9 @@ pub fn parse_range(s: &str) -> Result<(Range<i64>, Range<i64>), String> {
         if a >= b {
             return Err(format!("`{t}` is empty (the end is exclusive)"));
         }
+        if b.checked_sub(a).is_none() {
+            return Err(format!("`{t}` holds more tiles than can be counted"));
+        }
         Ok(a..b)
     };
     Ok((one(x)?, one(z)?))
@@ -215,9 +241,6 @@ pub fn parse_range(s: &str) -> Result<(Range<i64>, Range<i64>), String> {
 pub fn bytes_per_sample(biomes: usize) -> usize {
     4 + 4 * biomes + 16 + 2 * 2 + 3 * 3 + biomes + 4 * biomes.div_ceil(4)
 }
-
-/// The refusal limit for `--force`-less runs.
-pub const MEMORY_LIMIT: u64 = 2 << 30;
 
 impl WorldArgs {
     /// Loads the config (file or preset) and applies the overrides.
@@ -255,14 +278,7 @@ impl WorldArgs {
         let estimate = (width as u64)
             .saturating_mul(height as u64)
             .saturating_mul(per_sample as u64);
-        if estimate > MEMORY_LIMIT && !self.force {
-            return Err(Failure::input(anyhow!(
-                "--size {width}x{height} needs about {:.1} GiB of memory, over the {} GiB limit; \
-                 pass --force to go ahead, or use a smaller size",
-                estimate as f64 / f64::from(1u32 << 30),
-                MEMORY_LIMIT >> 30
-            )));
-        }
+        crate::budget::check_memory(&format!("--size {width}x{height}"), estimate, self.force)?;
         Ok(region)
     }
 }

@@ -8,7 +8,7 @@ use landform::mesh::{build_mesh, MeshOptions, Shading, Winding};
 use landform::World;
 use landform_io::{
     quantize_heights, write_glb, write_obj, write_png16, write_r16, write_splat_maps, BiomeInfo,
-    HeightRange, OutputDir,
+    HeightRange,
 };
 use serde_json::json;
 
@@ -23,6 +23,36 @@ use crate::Failure;
 /// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
 pub fn run(args: &ExportArgs) -> Result<(), Failure> {
     let config = args.world.config()?;
+    let wants = |f: Format| args.format.contains(&f) || args.format.contains(&Format::All);
+    let stride = 1usize << args.lod.min(20);
+    let (width, height) = args.world.size;
+    if args.winding_cw && wants(Format::Glb) {
+        return Err(Failure::io(landform_io::IoError::Clockwise));
+    }
+    if wants(Format::Glb) {
+        // Vertices and indices of the mesh the options give, before any of it is built.
+        let (cols, rows) = (
+            (width.saturating_sub(1) / stride + 1) as u64,
+            (height.saturating_sub(1) / stride + 1) as u64,
+        );
+        let triangles =
+            2 * (cols - 1) * (rows - 1) + if args.skirts { 4 * (cols + rows) } else { 0 };
+        let vertices = if args.flat {
+            3 * triangles
+        } else {
+            cols * rows + if args.skirts { 2 * (cols + rows) } else { 0 }
+        };
+        let bytes = landform_io::glb_bytes(vertices, 3 * triangles);
+        if bytes > landform_io::MAX_GLB_BYTES {
+            return Err(Failure::input(anyhow!(
+                "--size {}x{}: the GLB would take about {:.2} GiB, over glTF's 4 GiB limit; use a \
+                 coarser --lod, a smaller --size, or --format obj",
+                width,
+                height,
+                bytes as f64 / f64::from(1u32 << 30)
+            )));
+        }
+    }
     let region = args
         .world
         .region_with(&config, export_bytes_per_sample(args, config.biomes.len()))?;
@@ -43,8 +73,6 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
         skirts: args.skirts,
         ..MeshOptions::default()
     };
-    let stride = 1usize << args.lod.min(20);
-    let wants = |f: Format| args.format.contains(&f) || args.format.contains(&Format::All);
     let meshing = wants(Format::Glb) || wants(Format::Obj);
     if meshing && ((region.width() - 1) % stride != 0 || (region.height() - 1) % stride != 0) {
         return Err(Failure::input(anyhow!(
@@ -55,7 +83,7 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
             (region.width() - 1).div_ceil(stride) * stride + 1
         )));
     }
-    let out = OutputDir::create(&args.out).map_err(Failure::other)?;
+    let out = args.output.create()?;
     let started = Instant::now();
 
     // Generate with a one-sample apron: the mesh's edge normals need it, and erosion then
@@ -97,7 +125,7 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
         let mesh =
             build_mesh(&grid, &colours, &options).map_err(|e| Failure::input(anyhow!("{e}")))?;
         if wants(Format::Glb) {
-            write_glb(&out.file("terrain.glb"), &mesh, "terrain").map_err(Failure::other)?;
+            write_glb(&out.file("terrain.glb"), &mesh, "terrain").map_err(Failure::io)?;
             files.push(("terrain.glb".into(), "glTF 2.0 binary mesh".into()));
         }
         if wants(Format::Obj) {
@@ -166,7 +194,7 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(&meta).expect("metadata serialises") + "\n";
     std::fs::write(out.file("terrain.json"), text)
         .map_err(|e| Failure::other(anyhow!("terrain.json: {e}")))?;
-    let target = out.commit().map_err(Failure::other)?;
+    let target = out.commit().map_err(Failure::io)?;
     eprintln!(
         "exported {}x{} samples to {} in {:.2} s",
         w,
@@ -178,8 +206,8 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
 }
 
 /// Memory an export needs per sample at its peak, while the mesh is built: the grid's heights
-/// and weights (f32) and the mesh (36-byte vertices and six u32 indices a quad; six vertices a
-/// triangle when flat). The heightmaps and splat maps come after the mesh is freed and need
+/// and weights (f32) and the mesh (36-byte vertices and six u32 indices a quad; three vertices
+/// a triangle when flat). The heightmaps and splat maps come after the mesh is freed and need
 /// less.
 #[must_use]
 pub fn export_bytes_per_sample(args: &ExportArgs, biomes: usize) -> usize {

@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use landform::World;
-use landform_io::{ErosionInfo, OutputDir, StageTime, WorldMetadata};
+use landform_io::{ErosionInfo, StageTime, WorldMetadata};
 
 use crate::args::GenerateArgs;
 use crate::world_files::{config_digest, write_erosion_files, write_world_files};
@@ -36,7 +36,15 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let config = args.world.config()?;
     let region = args.world.region(&config)?;
     let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
-    let out = OutputDir::create(&args.out).map_err(Failure::other)?;
+    if args.erosion {
+        crate::budget::check_erosion_steps(
+            &config.erosion,
+            region.len() as u64,
+            crate::budget::EROSION_STEP_BUDGET,
+            args.world.force,
+        )?;
+    }
+    let out = args.output.create()?;
 
     let started = Instant::now();
     let bar = progress_bar(region.height() as u64, "rows");
@@ -108,13 +116,13 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let total_seconds: f64 = meta.timings.iter().map(|t| t.seconds).sum();
     meta.write(&out.file("world.json"))
         .map_err(Failure::other)?;
-    let target = out.commit().map_err(Failure::other)?;
+    let target = out.commit().map_err(Failure::io)?;
     eprintln!(
         "wrote {}x{} samples ({:.0} m x {:.0} m, heights {:.1} to {:.1} m) to {} in {:.2} s",
         region.width(),
         region.height(),
-        region.width() as f64 * region.cell(),
-        region.height() as f64 * region.cell(),
+        (region.width() - 1) as f64 * region.cell(),
+        (region.height() - 1) as f64 * region.cell(),
         written.range.min,
         written.range.max,
         target.display(),

@@ -5,6 +5,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod budget;
 pub mod erosion_baseline;
 pub mod export;
 pub mod generate;
@@ -28,6 +29,16 @@ impl Failure {
         Self {
             code: 2,
             error: error.into(),
+        }
+    }
+
+    /// A file error: exit code 2 where the user's input is at fault (an output folder of
+    /// someone else's files, a mesh too large for its format), else 1.
+    pub fn io(error: landform_io::IoError) -> Self {
+        if error.is_input() {
+            Self::input(error)
+        } else {
+            Self::other(error)
         }
     }
 

@@ -46,12 +46,45 @@ fn write_out(out: &mut impl Write, text: &str) {
     }
 }
 
+/// `text` on one line: control characters (a newline in a value) shown as escapes.
+fn one_line(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect()
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // One line of error however odd the value, then clap's usage hint.
+            let text = e.render().to_string();
+            let (message, rest) = text.split_once("\n\nUsage:").unwrap_or((&text, ""));
+            let message = one_line(message.trim_end());
+            if rest.is_empty() {
+                eprintln!("{message}");
+            } else {
+                eprint!("{message}\n\nUsage:{rest}");
+            }
+            return ExitCode::from(2);
+        }
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {:#}", f.error);
+            eprintln!("error: {}", one_line(&format!("{:#}", f.error)));
             ExitCode::from(f.code)
         }
     }

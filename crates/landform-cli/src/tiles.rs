@@ -5,10 +5,11 @@ use std::path::Path;
 
 use anyhow::anyhow;
 use landform::join::erosion_tiles::ErosionTiles;
+use landform::limits::MAX_COORDINATE;
 use landform::scatter::{scatter, Ground, Instance, Species};
 use landform::{World, WorldConfig, WorldGrid};
 use landform_io::{
-    quantize_heights, write_png16, write_r16, write_splat_maps, BiomeInfo, HeightRange, OutputDir,
+    quantize_heights, write_png16, write_r16, write_splat_maps, BiomeInfo, HeightRange,
 };
 use rayon::prelude::*;
 use serde_json::json;
@@ -21,6 +22,9 @@ use crate::Failure;
 /// Erosion tiles are this many cells whatever `--tile-size` is, so eroded heights do not depend
 /// on how the output is cut.
 pub const EROSION_TILE: usize = 256;
+
+/// The most tiles one run writes without `--force`.
+pub const MAX_TILES: u64 = 1 << 20;
 
 /// The ground of one eroded tile: heights from its grid (bilinear), weights from the world.
 struct TileGround<'a> {
@@ -87,6 +91,55 @@ fn write_instances(
     out.flush()
 }
 
+/// What every tile of one run shares.
+struct TileJob<'a> {
+    world: &'a World,
+    tiles: Option<&'a ErosionTiles<'a>>,
+    species: &'a [Species],
+    out: &'a landform_io::OutputDir,
+    range: HeightRange,
+    n: usize,
+}
+
+/// Writes tile `(tx, tz)`: heightmaps, splat map and instances.
+fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64) -> Result<(), Failure> {
+    let (n, cell) = (job.n, job.world.config().cell);
+    let first = [tx * n as i64, tz * n as i64];
+    let mut grid = job
+        .world
+        .generate_lattice(first, cell, n + 1, n + 1)
+        .map_err(|e| Failure::input(anyhow!("tile {tx},{tz}: {e}")))?;
+    if let Some(t) = job.tiles {
+        t.erode_grid(&mut grid, first)
+            .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    }
+    let dir = job.out.file(&format!("tile_{tx}_{tz}"));
+    std::fs::create_dir_all(&dir).map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
+    let q = quantize_heights(grid.heights(), job.range);
+    write_png16(&dir.join("heightmap.png"), n + 1, n + 1, &q).map_err(Failure::other)?;
+    write_r16(&dir.join("heightmap.r16"), &q).map_err(Failure::other)?;
+    write_splat_maps(&dir, grid.weights(), n + 1, n + 1).map_err(Failure::other)?;
+    // Instances the tile owns: its half-open square of the world.
+    let x = [first[0] as f64 * cell, (first[0] + n as i64) as f64 * cell];
+    let z = [first[1] as f64 * cell, (first[1] + n as i64) as f64 * cell];
+    let instances = if job.tiles.is_some() {
+        scatter(
+            job.species,
+            &TileGround {
+                world: job.world,
+                grid: &grid,
+            },
+            x,
+            z,
+        )
+    } else {
+        scatter(job.species, job.world, x, z)
+    };
+    write_instances(&dir.join("instances.csv"), job.species, &instances)
+        .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
+    Ok(())
+}
+
 /// Runs `landform tiles`.
 ///
 /// # Errors
@@ -101,17 +154,64 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             "--tile-size must be 2 to 8192 cells, got {n}"
         )));
     }
-    let count = (xs.end - xs.start) as u64 * (zs.end - zs.start) as u64;
-    let per_tile =
-        ((n + 1) * (n + 1) * (crate::args::bytes_per_sample(config.biomes.len()) + 8)) as u64;
-    let threads = rayon::current_num_threads() as u64;
-    if per_tile * threads > crate::args::MEMORY_LIMIT && !args.world.force {
+    let cell = config.cell;
+    // Every tile's metres must lie in the world's coordinate range (in f64: no i64 can wrap).
+    for (axis, r) in [("x", &xs), ("z", &zs)] {
+        for t in [r.start, r.end] {
+            let metres = t as f64 * n as f64 * cell;
+            if metres.abs() > MAX_COORDINATE {
+                return Err(Failure::input(anyhow!(
+                    "--range: tile {axis} = {t} lies at {metres:e} m, beyond the world's ±{MAX_COORDINATE:e} m \
+                     ({n}-cell tiles of {cell} m)"
+                )));
+            }
+        }
+    }
+    let (width, height) = ((xs.end - xs.start) as u64, (zs.end - zs.start) as u64);
+    let count = width.saturating_mul(height);
+    if count > MAX_TILES && !args.world.force {
         return Err(Failure::input(anyhow!(
-            "--tile-size {n}: {threads} tiles at once need about {:.1} GiB, over the 2 GiB limit; pass --force or use smaller tiles",
-            (per_tile * threads) as f64 / f64::from(1u32 << 30)
+            "--range: {count} tiles, over the limit of {MAX_TILES} a run; split the range over \
+             several runs (or machines), or pass --force"
         )));
     }
-    let cell = config.cell;
+    let threads = rayon::current_num_threads() as u64;
+    let samples = ((n + 1) * (n + 1)) as u64;
+    // Per tile at work: its grid and files, and the scatter's candidate cells of the species
+    // with the smallest spacing (64 bytes a candidate).
+    let spacing = config
+        .biomes
+        .iter()
+        .flat_map(|b| &b.species)
+        .map(|s| s.min_spacing)
+        .fold(f64::INFINITY, f64::min);
+    let candidates = ((n as f64 * cell / spacing + 3.0).powi(2)).min(1e18) as u64;
+    let mut per_tile = samples
+        .saturating_mul((crate::args::bytes_per_sample(config.biomes.len()) + 8) as u64)
+        .saturating_add(candidates.saturating_mul(64));
+    let mut shared = 0u64;
+    if args.erosion {
+        let probe = ErosionTiles::new(&world, EROSION_TILE, 1);
+        let window = (probe.window() * probe.window()) as u64;
+        crate::budget::check_erosion_steps(
+            &config.erosion,
+            window,
+            crate::budget::TILE_STEP_BUDGET,
+            args.world.force,
+        )?;
+        // A worker erodes one window at a time (the grid and the erosion's own planes); the
+        // cache keeps deltas of a few windows per thread.
+        per_tile = per_tile.saturating_add(
+            window.saturating_mul((crate::args::bytes_per_sample(config.biomes.len()) + 16) as u64),
+        );
+        shared = (4 * threads + 8).saturating_mul(window).saturating_mul(4);
+    }
+    crate::budget::check_memory(
+        &format!("--tile-size {n} on {threads} threads"),
+        per_tile.saturating_mul(threads).saturating_add(shared),
+        args.world.force,
+    )?;
+
     let (lo, hi) = config.height_bounds();
     let range = HeightRange {
         min: lo as f32,
@@ -121,48 +221,37 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     let tiles = args
         .erosion
         .then(|| ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8));
-    let out = OutputDir::create(&args.out).map_err(Failure::other)?;
-    let coords: Vec<(i64, i64)> = zs
-        .clone()
-        .flat_map(|z| xs.clone().map(move |x| (x, z)))
-        .collect();
+    let out = args.output.create()?;
     let bar = progress_bar(count, "tiles");
-    coords
-        .par_iter()
-        .try_for_each(|&(tx, tz)| -> Result<(), Failure> {
-            let first = [tx * n as i64, tz * n as i64];
-            let mut grid = world
-                .generate_lattice(first, cell, n + 1, n + 1)
-                .map_err(|e| Failure::input(anyhow!("tile {tx},{tz}: {e}")))?;
-            if let Some(t) = &tiles {
-                t.erode_grid(&mut grid, first)
-                    .map_err(|e| Failure::input(anyhow!("{e}")))?;
-            }
-            let dir = out.file(&format!("tile_{tx}_{tz}"));
-            std::fs::create_dir_all(&dir)
-                .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
-            let q = quantize_heights(grid.heights(), range);
-            write_png16(&dir.join("heightmap.png"), n + 1, n + 1, &q).map_err(Failure::other)?;
-            write_r16(&dir.join("heightmap.r16"), &q).map_err(Failure::other)?;
-            write_splat_maps(&dir, grid.weights(), n + 1, n + 1).map_err(Failure::other)?;
-            // Instances the tile owns: its half-open square of the world.
-            let x = [first[0] as f64 * cell, (first[0] + n as i64) as f64 * cell];
-            let z = [first[1] as f64 * cell, (first[1] + n as i64) as f64 * cell];
-            let instances = if tiles.is_some() {
-                scatter(
-                    &species,
-                    &TileGround {
+    (0..count)
+        .into_par_iter()
+        .map(|k| (xs.start + (k % width) as i64, zs.start + (k / width) as i64))
+        .try_for_each(|(tx, tz)| -> Result<(), Failure> {
+            // A panic in one tile ends the run with an error, the staging folder removed.
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                write_tile(
+                    &TileJob {
                         world: &world,
-                        grid: &grid,
+                        tiles: tiles.as_ref(),
+                        species: &species,
+                        out: &out,
+                        range,
+                        n,
                     },
-                    x,
-                    z,
+                    tx,
+                    tz,
                 )
-            } else {
-                scatter(&species, &world, x, z)
-            };
-            write_instances(&dir.join("instances.csv"), &species, &instances)
-                .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
+            }))
+            .unwrap_or_else(|panic| {
+                let what = panic
+                    .downcast_ref::<String>()
+                    .map(String::as_str)
+                    .or_else(|| panic.downcast_ref::<&str>().copied())
+                    .unwrap_or("unknown");
+                Err(Failure::other(anyhow!(
+                    "tile {tx},{tz}: internal error: {what}"
+                )))
+            })?;
             bar.inc(1);
             Ok(())
         })?;
@@ -195,7 +284,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         serde_json::to_string_pretty(&manifest).expect("json") + "\n",
     )
     .map_err(|e| Failure::other(anyhow!("manifest.json: {e}")))?;
-    let target = out.commit().map_err(Failure::other)?;
+    let target = out.commit().map_err(Failure::io)?;
     eprintln!("wrote {count} tiles of {n} cells to {}", target.display());
     Ok(())
 }

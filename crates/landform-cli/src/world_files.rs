@@ -2,9 +2,8 @@
 
 use landform::{LayoutMap, WorldConfig, WorldGrid};
 use landform_io::{
-    biome_map, file_stem, layout_ramp, quantize_heights, relief, write_gray8, write_png16,
-    write_r16, write_rgb8, write_splat_maps, BiomeInfo, HeightRange, IoError, OutputDir,
-    LAYOUT_RAMP_COLOURS,
+    biome_map, layout_ramp, quantize_heights, relief, write_gray8, write_png16, write_r16,
+    write_rgb8, write_splat_maps, BiomeInfo, HeightRange, IoError, OutputDir, LAYOUT_RAMP_COLOURS,
 };
 use sha2::{Digest, Sha256};
 
@@ -112,8 +111,9 @@ pub fn write_world_files(
     write_rgb8(&out.file("biome.png"), w, h, biome_map(grid, &colours))?;
     note("biome.png", "colour of the dominant biome");
 
-    for (b, biome) in config.biomes.iter().enumerate() {
-        let name = format!("weight_{}.png", file_stem(&biome.name));
+    let biomes = BiomeInfo::list(config, true);
+    for (b, biome) in biomes.iter().enumerate() {
+        let name = format!("weight_{}.png", biome.file_stem);
         let grey = grid.weights()[b]
             .iter()
             .map(|&v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
@@ -122,7 +122,6 @@ pub fn write_world_files(
         note(&name, "8-bit weight of one biome, 255 = 1");
     }
 
-    let biomes = BiomeInfo::list(config, true);
     for name in write_splat_maps(&out.file(""), grid.weights(), w, h)? {
         note(
             &name,

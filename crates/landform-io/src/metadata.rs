@@ -26,13 +26,15 @@ impl BiomeInfo {
     /// The biomes of `config` in config order; `splat` says whether splat maps were written.
     #[must_use]
     pub fn list(config: &WorldConfig, splat: bool) -> Vec<Self> {
+        let names: Vec<&str> = config.biomes.iter().map(|b| b.name.as_str()).collect();
         config
             .biomes
             .iter()
+            .zip(file_stems(&names))
             .enumerate()
-            .map(|(b, biome)| Self {
+            .map(|(b, (biome, file_stem))| Self {
                 name: biome.name.clone(),
-                file_stem: file_stem(&biome.name),
+                file_stem,
                 color: biome.color,
                 splat_channel: splat.then(|| splat_channel(b)),
             })
@@ -40,18 +42,39 @@ impl BiomeInfo {
     }
 }
 
-/// A biome name made safe for a file name: lower case ASCII letters, digits, `-` and `_`.
+/// Longest file stem, characters.
+const MAX_STEM: usize = 48;
+
+/// Names made safe and unique as file names: lower case ASCII letters, digits, `-` and `_`
+/// (anything else becomes `_`), at most 48 characters, and where two would collide ("Desert"
+/// and "desert", "a b" and "a_b", "ü" and "é") the later gets its index appended.
 #[must_use]
-pub fn file_stem(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect()
+pub fn file_stems(names: &[&str]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(names.len());
+    for (i, name) in names.iter().enumerate() {
+        let mut stem: String = name
+            .chars()
+            .take(MAX_STEM)
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c.to_ascii_lowercase()
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        if stem.is_empty() {
+            stem = "biome".into();
+        }
+        let mut unique = stem.clone();
+        let mut k = i;
+        while out.contains(&unique) {
+            unique = format!("{stem}_{k}");
+            k += names.len();
+        }
+        out.push(unique);
+    }
+    out
 }
 
 /// Seconds a pipeline stage took.
@@ -120,5 +143,34 @@ impl WorldMetadata {
     pub fn write(&self, path: &Path) -> Result<(), IoError> {
         let text = serde_json::to_string_pretty(self).expect("metadata serialises");
         std::fs::write(path, text + "\n").map_err(IoError::io(path))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_stems;
+
+    #[test]
+    fn colliding_and_long_names_get_unique_bounded_stems() {
+        let long = "x".repeat(300);
+        let names = [
+            "Desert",
+            "desert",
+            "a b",
+            "a_b",
+            "ü",
+            "é",
+            "",
+            long.as_str(),
+        ];
+        let stems = file_stems(&names);
+        assert_eq!(&stems[..4], ["desert", "desert_1", "a_b", "a_b_3"]);
+        assert_eq!(&stems[4..6], ["_", "__5"]);
+        assert_eq!(stems[6], "biome");
+        assert_eq!(stems[7].len(), 48);
+        let mut sorted = stems.clone();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), names.len(), "{stems:?}");
     }
 }

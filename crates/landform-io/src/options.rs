@@ -15,12 +15,12 @@ pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
 #[non_exhaustive]
 pub enum ConfigFileError {
     /// The file cannot be read.
-    #[error("--config {path}: cannot read: {source}")]
+    #[error("--config {path}: cannot read: {error}")]
     Read {
         /// The file.
         path: PathBuf,
-        /// What the system said.
-        source: std::io::Error,
+        /// What the system said (in the message, not a separate cause, so it shows once).
+        error: std::io::Error,
     },
     /// The file is larger than [`MAX_CONFIG_BYTES`].
     #[error("--config {path}: {bytes} bytes, over the {MAX_CONFIG_BYTES}-byte limit for a config")]
@@ -31,12 +31,12 @@ pub enum ConfigFileError {
         bytes: u64,
     },
     /// The file's config is invalid.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Invalid {
         /// The file.
         path: PathBuf,
         /// What is wrong, naming the field.
-        source: landform::ConfigError,
+        error: landform::ConfigError,
     },
     /// No preset of that name.
     #[error("--preset: {0}")]
@@ -78,9 +78,9 @@ impl WorldSource {
 /// # Errors
 /// As [`WorldSource::load`], naming the file.
 pub fn load_config(path: &Path) -> Result<WorldConfig, ConfigFileError> {
-    let read = |source| ConfigFileError::Read {
+    let read = |error| ConfigFileError::Read {
         path: path.to_path_buf(),
-        source,
+        error,
     };
     let bytes = std::fs::metadata(path).map_err(read)?.len();
     if bytes > MAX_CONFIG_BYTES {
@@ -90,9 +90,9 @@ pub fn load_config(path: &Path) -> Result<WorldConfig, ConfigFileError> {
         });
     }
     let text = std::fs::read_to_string(path).map_err(read)?;
-    WorldConfig::from_toml_str(&text).map_err(|source| ConfigFileError::Invalid {
+    WorldConfig::from_toml_str(&text).map_err(|error| ConfigFileError::Invalid {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
 

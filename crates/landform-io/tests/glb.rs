@@ -60,7 +60,7 @@ fn meshes() -> Vec<(String, Mesh)> {
             65,
             8.0,
             1,
-            Winding::Cw,
+            Winding::Ccw,
             Shading::Smooth,
             true,
             ColorMode::DominantBiome,
@@ -78,7 +78,7 @@ fn meshes() -> Vec<(String, Mesh)> {
             33,
             2.0,
             0,
-            Winding::Cw,
+            Winding::Ccw,
             Shading::Flat,
             false,
             ColorMode::Dominant75,
@@ -191,12 +191,40 @@ fn glb_reads_back_with_the_same_positions_and_indices() {
             .all(|(n, v)| *n == v.normal));
         let indices: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
         assert!(indices == mesh.indices(), "{name}: indices differ");
-        let colours: Vec<[u8; 4]> = reader.read_colors(0).unwrap().into_rgba_u8().collect();
-        assert!(colours
-            .iter()
-            .zip(mesh.vertices())
-            .all(|(c, v)| *c == v.color));
+        // COLOR_0 is linear (glTF 2.0, 3.7.2.1): the mesh's sRGB bytes decoded, in u16.
+        let colours: Vec<[u16; 4]> = reader.read_colors(0).unwrap().into_rgba_u16().collect();
+        for (c, v) in colours.iter().zip(mesh.vertices()) {
+            for (&got, &srgb) in c.iter().zip(&v.color).take(3) {
+                let s = f64::from(srgb) / 255.0;
+                let linear = if s <= 0.04045 {
+                    s / 12.92
+                } else {
+                    ((s + 0.055) / 1.055).powf(2.4)
+                };
+                let got = f64::from(got) / 65535.0;
+                assert!((got - linear).abs() < 1e-4, "{name}: {got} for sRGB {srgb}");
+            }
+            assert_eq!(c[3], 65535);
+        }
     }
+}
+
+/// Issue 12 (24): glTF's front faces are counter-clockwise; a clockwise mesh is refused rather
+/// than written as a GLB that renders inside out.
+#[test]
+fn a_clockwise_mesh_is_refused_for_glb() {
+    let region = Region::new([0.0, 0.0], 4.0, 9, 9).expect("valid region");
+    let options = MeshOptions {
+        winding: Winding::Cw,
+        ..Default::default()
+    };
+    let mesh = world().mesh(&region, &options).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let err = write_glb(&dir.path().join("cw.glb"), &mesh, "cw").unwrap_err();
+    assert!(
+        err.is_input() && err.to_string().contains("counter-clockwise"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -21,6 +21,7 @@ const EYE_HEIGHT: f64 = 1.8;
 
 struct Gpu {
     window: Arc<Window>,
+    instance: wgpu::Instance,
     surface: wgpu::Surface<'static>,
     config: Option<wgpu::SurfaceConfiguration>,
     renderer: Renderer,
@@ -103,6 +104,9 @@ impl App {
         );
         let instance = instance();
         let surface = instance.create_surface(window.clone())?;
+        // A validation error must end the explorer with a message, not a panic (wgpu's default
+        // handler panics): record it, and the next frame exits.
+        let fatal = self.device_lost.clone();
         let mut renderer = Renderer::new(&instance, Some(&surface))?;
         if let Some(dir) = &self.skybox {
             renderer
@@ -119,10 +123,17 @@ impl App {
                     ));
                 }
             });
+        renderer
+            .device()
+            .on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+                if let Ok(mut f) = fatal.lock() {
+                    f.get_or_insert_with(|| format!("graphics error: {error}"));
+                }
+            }));
         let size = window.inner_size();
         let config = renderer.surface_config(&surface, size.width, size.height);
         if let Some(c) = &config {
-            surface.configure(renderer.device(), c);
+            configure(&surface, renderer.device(), c).map_err(|e| anyhow::anyhow!(e))?;
         }
         let egui_state = egui_winit::State::new(
             self.egui.clone(),
@@ -139,6 +150,7 @@ impl App {
         let streamer = Streamer::new(self.world.clone(), self.settings, threads);
         self.gpu = Some(Gpu {
             window,
+            instance,
             surface,
             config,
             renderer,
@@ -246,11 +258,30 @@ impl App {
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
             | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                gpu.surface.configure(gpu.renderer.device(), &config);
+            // Skip this frame; the next redraw tries again.
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(())
+            }
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                configure(&gpu.surface, gpu.renderer.device(), &config)
+                    .map_err(|e| anyhow::anyhow!(e))?;
                 return Ok(());
             }
-            _ => return Ok(()),
+            wgpu::CurrentSurfaceTexture::Lost => {
+                // Make the surface again (the window may be gone: then say so and stop).
+                gpu.surface = gpu
+                    .instance
+                    .create_surface(gpu.window.clone())
+                    .map_err(|e| anyhow::anyhow!("the window's surface was lost: {e}"))?;
+                configure(&gpu.surface, gpu.renderer.device(), &config)
+                    .map_err(|e| anyhow::anyhow!(e))?;
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return Err(anyhow::anyhow!(
+                    "the window's surface cannot be drawn to any more"
+                ))
+            }
         };
         let view = frame.texture.create_view(&Default::default());
         gpu.renderer.render(
@@ -345,7 +376,7 @@ impl ApplicationHandler for App {
             }
         }
         match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::CloseRequested | WindowEvent::Destroyed => event_loop.exit(),
             WindowEvent::Resized(size) => {
                 if let Some(gpu) = &mut self.gpu {
                     // A 0x0 window (minimised) draws nothing until it has a size again.
@@ -356,7 +387,10 @@ impl ApplicationHandler for App {
                             .surface_config(&gpu.surface, size.width, size.height)
                     };
                     if let Some(c) = &gpu.config {
-                        gpu.surface.configure(gpu.renderer.device(), c);
+                        if let Err(e) = configure(&gpu.surface, gpu.renderer.device(), c) {
+                            self.error = Some(e);
+                            event_loop.exit();
+                        }
                     }
                 }
             }
@@ -428,5 +462,23 @@ impl ApplicationHandler for App {
             gpu.window.request_redraw();
         }
         std::thread::sleep(Duration::from_millis(0));
+    }
+}
+
+/// Configures `surface`, catching the validation error wgpu raises when the window behind it is
+/// gone (destroyed by the window manager, a closed remote session), so that the explorer can
+/// stop with a message instead of panicking.
+fn configure(
+    surface: &wgpu::Surface<'_>,
+    device: &wgpu::Device,
+    config: &wgpu::SurfaceConfiguration,
+) -> Result<(), String> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    surface.configure(device, config);
+    match pollster::block_on(scope.pop()) {
+        None => Ok(()),
+        Some(e) => Err(format!(
+            "the window's surface can no longer be configured (was the window closed?): {e}"
+        )),
     }
 }

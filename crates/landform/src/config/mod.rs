@@ -86,7 +86,7 @@ pub enum ConfigError {
         message: String,
     },
     /// No preset of that name.
-    #[error("unknown preset `{0}` (known: {known})", known = PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "))]
+    #[error("unknown preset `{}` (known: {known})", .0.escape_debug(), known = PRESETS.iter().map(|p| p.0).collect::<Vec<_>>().join(", "))]
     UnknownPreset(String),
 }
 

@@ -85,6 +85,7 @@ pub struct Mesh {
     vertices: Vec<Vertex>,
     indices: Vec<u32>,
     skirt_depth: f32,
+    winding: Winding,
 }
 
 /// Why a mesh cannot be built.
@@ -115,6 +116,12 @@ pub enum MeshError {
 }
 
 impl Mesh {
+    /// Which side of its triangles is the front.
+    #[must_use]
+    pub fn winding(&self) -> Winding {
+        self.winding
+    }
+
     /// World position that vertex positions are relative to, metres `[x, y, z]`.
     #[must_use]
     pub fn origin(&self) -> [f64; 3] {
@@ -250,6 +257,7 @@ pub fn build_mesh(
         vertices,
         indices,
         skirt_depth: 0.0,
+        winding: options.winding,
     };
     if options.skirts {
         let depth = skirt_depth(grid, w, h);

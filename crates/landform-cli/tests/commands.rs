@@ -1,47 +1,6 @@
-//! The `landform` command end to end at small sizes.
+//! The `landform` commands end to end at small sizes: what they write.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn landform(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_landform"))
-        .args(args)
-        .output()
-        .expect("run landform")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Decodes a PNG with the `png` crate directly: its header and its pixel bytes.
-fn decode(path: &Path) -> (png::OutputInfo, Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    buf.truncate(info.buffer_size());
-    (info, buf)
-}
-
-/// A 16-bit grey PNG's size and values.
-fn read_png16(path: &Path) -> (u32, u32, Vec<u16>) {
-    let (info, buf) = decode(path);
-    assert_eq!(info.bit_depth, png::BitDepth::Sixteen);
-    assert_eq!(info.color_type, png::ColorType::Grayscale);
-    let values = buf
-        .chunks_exact(2)
-        .map(|b| u16::from_be_bytes([b[0], b[1]]))
-        .collect();
-    (info.width, info.height, values)
-}
-
-/// An RGBA PNG's bytes.
-fn read_rgba(path: &Path) -> Vec<u8> {
-    let (info, buf) = decode(path);
-    assert_eq!(info.color_type, png::ColorType::Rgba);
-    buf
-}
+use crate::util::{assert_refused, landform, read_png16, read_rgba, stderr};
 
 #[test]
 fn generate_writes_every_file_consistently() {
@@ -153,29 +112,6 @@ fn generate_writes_every_file_consistently() {
         .collect();
     names.sort();
     assert_eq!(names, ["again", "world"]);
-}
-
-fn assert_refused(args: &[&str], needle: &str, out: &Path) {
-    let o = landform(args);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
-    let err = stderr(&o);
-    assert!(err.contains(needle), "{args:?}: `{needle}` not in: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    // One message (clap adds a "try --help" hint line to usage errors).
-    assert_eq!(
-        err.lines().filter(|l| l.starts_with("error")).count(),
-        1,
-        "one message: {err}"
-    );
-    assert!(!out.exists(), "{} was created", out.display());
-    let parent = out.parent().unwrap();
-    let leftovers: Vec<_> = std::fs::read_dir(parent).unwrap().collect();
-    assert!(leftovers.iter().all(|e| !e
-        .as_ref()
-        .unwrap()
-        .file_name()
-        .to_string_lossy()
-        .contains("partial")));
 }
 
 #[test]

@@ -1,0 +1,7 @@
+//! The `landform` command's integration tests: one test binary, one module per subject,
+//! helpers in `util`.
+
+mod util;
+
+mod commands;
+mod refusals;
