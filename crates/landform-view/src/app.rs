@@ -293,7 +293,7 @@ impl App {
         );
         let raw = gpu.egui_state.take_egui_input(&gpu.window);
         let ctx = self.egui.clone();
-        let output = ctx.run_pass(raw, |ctx| self.hud(ctx));
+        let mut output = ctx.run_pass(raw, |ctx| self.hud(ctx));
         let Some(gpu) = &mut self.gpu else {
             return Ok(());
         };
@@ -338,6 +338,8 @@ impl App {
         for id in &output.textures_delta.free {
             gpu.egui_renderer.free_texture(id);
         }
+        // Every delta is applied: say so (egui checks it when the delta is dropped).
+        output.textures_delta.clear();
         queue.present(frame);
         Ok(())
     }

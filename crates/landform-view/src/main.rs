@@ -268,16 +268,24 @@ fn explore(args: &Args, world: World) -> anyhow::Result<()> {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let result = load_world(&args).and_then(|world| match (&args.screenshot, args.bench_frames) {
-        (_, Some(frames)) => bench_frames(&args, world, frames),
-        (Some(path), None) => screenshot(&args, world, path),
-        (None, None) => explore(&args, world),
-    });
+    // A bad config is the user's input (exit code 2); a failing GPU or window is not (1).
+    let result = match load_world(&args) {
+        Err(e) => Err((2, e)),
+        Ok(world) => match (&args.screenshot, args.bench_frames) {
+            (_, Some(frames)) => bench_frames(&args, world, frames),
+            (Some(path), None) => screenshot(&args, world, path),
+            (None, None) => explore(&args, world),
+        }
+        .map_err(|e| (1, e)),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
+        Err((code, e)) => {
+            // One line, however many the graphics stack's message has.
+            let text = format!("{e:#}");
+            let words: Vec<&str> = text.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+            eprintln!("error: {}", words.join(" "));
+            ExitCode::from(code)
         }
     }
 }

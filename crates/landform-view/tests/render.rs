@@ -345,3 +345,84 @@ fn the_same_frame_renders_to_the_same_pixels() {
     let b = frame(&r, &w, settings(), &Look::default());
     assert!(a == b, "two renders of one view differ");
 }
+
+/// Issue 12 (26): the window destroyed under the explorer (a crashed window manager, a closed
+/// remote session: `xdotool windowclose`) ends it with one line of error and exit code 1, not a
+/// panic. Runs the real binary in a window under Xvfb; skipped where Xvfb or xdotool is missing
+/// unless `LANDFORM_REQUIRE_GPU=1` (`.ci/run` installs both).
+#[test]
+fn a_destroyed_window_ends_the_explorer_with_a_message() {
+    use std::process::{Command, Stdio};
+    let have = |tool: &str| {
+        Command::new("sh")
+            .args(["-c", &format!("command -v {tool}")])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if !(have("Xvfb") && have("xdotool")) {
+        assert!(
+            std::env::var("LANDFORM_REQUIRE_GPU").as_deref() != Ok("1"),
+            "Xvfb and xdotool are required"
+        );
+        eprintln!("SKIPPED: Xvfb or xdotool is missing");
+        return;
+    }
+    let display = format!(":{}", 90 + std::process::id() % 9);
+    let mut xvfb = Command::new("Xvfb")
+        .args([display.as_str(), "-screen", "0", "640x480x24"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start Xvfb");
+    std::thread::sleep(Duration::from_secs(2));
+    let runtime = std::env::temp_dir().join(format!("landform-xdg-{}", std::process::id()));
+    std::fs::create_dir_all(&runtime).unwrap();
+    let mut view = Command::new(env!("CARGO_BIN_EXE_landform-view"))
+        .env("DISPLAY", &display)
+        .env("WGPU_BACKEND", "vulkan")
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .args(["--view-distance", "600"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start landform-view");
+    let find = || {
+        Command::new("xdotool")
+            .env("DISPLAY", &display)
+            .args(["search", "--name", "landform-view"])
+            .output()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+            .unwrap_or_default()
+    };
+    let deadline = Instant::now() + Duration::from_secs(240);
+    let mut window = String::new();
+    while window.is_empty() && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(500));
+        window = find();
+    }
+    assert!(!window.is_empty(), "the explorer's window never appeared");
+    // Let it draw a few frames, then destroy the window under it.
+    std::thread::sleep(Duration::from_secs(3));
+    let closed = Command::new("xdotool")
+        .env("DISPLAY", &display)
+        .args(["windowclose", window.lines().next().unwrap()])
+        .status()
+        .expect("run xdotool");
+    assert!(closed.success());
+    let mut status = None;
+    while status.is_none() && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(200));
+        status = view.try_wait().unwrap();
+    }
+    if status.is_none() {
+        let _ = view.kill();
+    }
+    let _ = xvfb.kill();
+    let _ = std::fs::remove_dir_all(&runtime);
+    let output = view.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(status.is_some(), "the explorer did not stop: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(output.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().filter(|l| l.starts_with("error")).count(), 1, "{err}");
+}
