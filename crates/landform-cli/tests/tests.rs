@@ -3,5 +3,6 @@
 
 mod util;
 
+mod blender;
 mod commands;
 mod refusals;

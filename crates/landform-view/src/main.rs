@@ -283,7 +283,11 @@ fn main() -> ExitCode {
         Err((code, e)) => {
             // One line, however many the graphics stack's message has.
             let text = format!("{e:#}");
-            let words: Vec<&str> = text.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+            let words: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
             eprintln!("error: {}", words.join(" "));
             ExitCode::from(code)
         }

@@ -424,5 +424,9 @@ fn a_destroyed_window_ends_the_explorer_with_a_message() {
     assert!(status.is_some(), "the explorer did not stop: {err}");
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(output.status.code(), Some(1), "{err}");
-    assert_eq!(err.lines().filter(|l| l.starts_with("error")).count(), 1, "{err}");
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error")).count(),
+        1,
+        "{err}"
+    );
 }

@@ -1,0 +1,72 @@
+//! Exports read by a real client: Blender, headless as a Python module (`bpy`), imports the GLB
+//! and the OBJ and checks vertex counts, colours as it shows them against `terrain.json`, face
+//! orientation, bounds and a Cycles render (`tools/blender/check_import.py`).
+//!
+//! The Python comes from `LANDFORM_BLENDER_PYTHON`, else `.venv-blender/bin/python` at the
+//! repository root (`.ci/run` makes it with `pip install bpy`). Without bpy the test says so
+//! and passes, unless `LANDFORM_REQUIRE_BLENDER=1` (set by `.ci/run`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::util::{landform, stderr};
+
+fn repository() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A Python that can `import bpy`, if there is one.
+fn blender_python() -> Option<PathBuf> {
+    let python = std::env::var_os("LANDFORM_BLENDER_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repository().join(".venv-blender/bin/python"));
+    let works = Command::new(&python)
+        .args(["-c", "import bpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    works.then_some(python)
+}
+
+#[test]
+fn blender_imports_the_glb_and_obj_as_exported() {
+    let Some(python) = blender_python() else {
+        assert!(
+            std::env::var("LANDFORM_REQUIRE_BLENDER").as_deref() != Ok("1"),
+            "bpy is required (LANDFORM_REQUIRE_BLENDER=1): see .ci/run"
+        );
+        eprintln!("SKIPPED: no Python with bpy (set LANDFORM_BLENDER_PYTHON)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("export");
+    // A corner where biomes meet, so several colours are checked.
+    let o = landform(&[
+        "export",
+        "--size",
+        "65",
+        "--cell",
+        "8",
+        "--origin",
+        "1200,-300",
+        "--format",
+        "glb,obj",
+        "--color-mode",
+        "dominant-biome",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let script = repository().join("tools/blender/check_import.py");
+    let run = Command::new(&python)
+        .arg(&script)
+        .arg(&out)
+        .output()
+        .expect("run Blender's Python");
+    let printed = String::from_utf8_lossy(&run.stdout);
+    eprintln!("{printed}");
+    assert!(
+        run.status.success() && printed.contains("all checks passed"),
+        "{printed}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
