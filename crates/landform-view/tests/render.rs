@@ -418,6 +418,7 @@ fn a_destroyed_window_ends_the_explorer_with_a_message() {
         let _ = view.kill();
     }
     let _ = xvfb.kill();
+    let _ = xvfb.wait();
     let _ = std::fs::remove_dir_all(&runtime);
     let output = view.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&output.stderr);
