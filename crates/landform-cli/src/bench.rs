@@ -64,7 +64,8 @@ pub fn erosion_field(size: usize) -> (WorldConfig, landform::HeightField) {
     let world = World::new(&config).expect("valid preset");
     let region = Region::new([0.0, 0.0], config.cell, size, size).expect("valid region");
     let grid = world.generate(&region);
-    let field = landform::HeightField::new(size, size, config.cell, grid.heights().to_vec());
+    let field =
+        landform::HeightField::new(region, grid.heights().to_vec()).expect("one height a sample");
     (config, field)
 }
 

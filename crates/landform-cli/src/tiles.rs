@@ -179,12 +179,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     let samples = ((n + 1) * (n + 1)) as u64;
     // Per tile at work: its grid and files, and the scatter's candidate cells of the species
     // with the smallest spacing (64 bytes a candidate).
-    let spacing = config
-        .biomes
-        .iter()
-        .flat_map(|b| &b.species)
-        .map(|s| s.min_spacing)
-        .fold(f64::INFINITY, f64::min);
+    let spacing = config.smallest_spacing().unwrap_or(f64::INFINITY);
     let candidates = ((n as f64 * cell / spacing + 3.0).powi(2)).min(1e18) as u64;
     let mut per_tile = samples
         .saturating_mul((crate::args::bytes_per_sample(config.biomes.len()) + 8) as u64)

@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::util::{landform, stderr};
+use crate::util::landform_ok;
 
 fn repository() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -40,22 +40,10 @@ fn blender_imports_the_glb_and_obj_as_exported() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("export");
     // A corner where biomes meet, so several colours are checked.
-    let o = landform(&[
-        "export",
-        "--size",
-        "65",
-        "--cell",
-        "8",
-        "--origin",
-        "1200,-300",
-        "--format",
-        "glb,obj",
-        "--color-mode",
-        "dominant-biome",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok(
+        "export --size 65 --cell 8 --origin 1200,-300 --format glb,obj --color-mode dominant-biome",
+        &out,
+    );
     let script = repository().join("tools/blender/check_import.py");
     let run = Command::new(&python)
         .arg(&script)

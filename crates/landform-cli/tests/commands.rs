@@ -1,25 +1,17 @@
 //! The `landform` commands end to end at small sizes: what they write.
 
-use crate::util::{assert_refused, landform, read_png16, read_rgba, stderr};
+use crate::util::{
+    assert_refused, landform, landform_ok, landform_to, read_png16, read_rgba, stderr,
+};
 
 #[test]
 fn generate_writes_every_file_consistently() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("world");
-    let o = landform(&[
-        "generate",
-        "--size",
-        "48x32",
-        "--cell",
-        "16",
-        "--origin",
-        "-200,300",
-        "--seed",
-        "5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok(
+        "generate --size 48x32 --cell 16 --origin -200,300 --seed 5",
+        &out,
+    );
     for name in [
         "heightmap.png",
         "heightmap.r16",
@@ -85,19 +77,10 @@ fn generate_writes_every_file_consistently() {
 
     // Same command, same bytes.
     let again = dir.path().join("again");
-    let o = landform(&[
-        "generate",
-        "--size",
-        "48x32",
-        "--cell",
-        "16",
-        "--origin",
-        "-200,300",
-        "--seed",
-        "5",
-        "--out",
-        again.to_str().unwrap(),
-    ]);
+    let o = landform_to(
+        "generate --size 48x32 --cell 16 --origin -200,300 --seed 5",
+        &again,
+    );
     assert!(o.status.success());
     for name in ["heightmap.r16", "splat.png", "relief.png", "biome.png"] {
         assert_eq!(
@@ -232,21 +215,10 @@ fn generate_with_erosion_writes_masks_and_changes_the_heights() {
 fn export_writes_every_format_with_metadata() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("ex");
-    let o = landform(&[
-        "export",
-        "--size",
-        "33",
-        "--cell",
-        "8",
-        "--lod",
-        "1",
-        "--skirts",
-        "--color-mode",
-        "height-bands",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok(
+        "export --size 33 --cell 8 --lod 1 --skirts --color-mode height-bands",
+        &out,
+    );
     for name in [
         "terrain.glb",
         "terrain.obj",
@@ -267,16 +239,7 @@ fn export_writes_every_format_with_metadata() {
     assert_eq!((w, h), (33, 33));
 
     let only = dir.path().join("only");
-    let o = landform(&[
-        "export",
-        "--size",
-        "9",
-        "--format",
-        "glb,r16",
-        "--out",
-        only.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok("export --size 9 --format glb,r16", &only);
     assert!(only.join("terrain.glb").is_file() && only.join("heightmap.r16").is_file());
     assert!(!only.join("terrain.obj").exists() && !only.join("splat.png").exists());
 
@@ -296,16 +259,7 @@ fn export_writes_every_format_with_metadata() {
 fn tiles_reassemble_into_one_world_and_share_one_height_range() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tiles");
-    let o = landform(&[
-        "tiles",
-        "--range",
-        "-1..1,2..4",
-        "--tile-size",
-        "16",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok("tiles --range -1..1,2..4 --tile-size 16", &out);
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["tile_samples"], 17);

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::util::{assert_refused, landform, stderr};
+use crate::util::{assert_refused, landform, landform_ok, landform_to, stderr};
 
 /// The default preset with `from` replaced by `to`, written to `dir/name`.
 fn config_file(dir: &Path, name: &str, from: &str, to: &str) -> String {
@@ -26,21 +26,13 @@ fn an_out_folder_of_the_users_files_is_refused_and_kept() {
     let out = dir.path().join("D");
     std::fs::create_dir_all(out.join("sub")).unwrap();
     std::fs::write(out.join("keep.txt"), "x").unwrap();
-    let o = landform(&["generate", "--size", "16", "--out", out.to_str().unwrap()]);
+    let o = landform_to("generate --size 16", &out);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--overwrite"), "{}", stderr(&o));
     assert_eq!(error_lines(&o), 1);
     assert!(out.join("keep.txt").is_file() && out.join("sub").is_dir());
     // Asked to, it replaces them.
-    let o = landform(&[
-        "generate",
-        "--size",
-        "16",
-        "--overwrite",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok("generate --size 16 --overwrite", &out);
     assert!(!out.join("keep.txt").exists() && out.join("world.json").is_file());
 }
 
@@ -70,8 +62,7 @@ fn a_folder_landform_wrote_is_replaced_without_leftovers() {
 fn an_out_name_of_245_bytes_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("n".repeat(245));
-    let o = landform(&["generate", "--size", "8", "--out", out.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok("generate --size 8", &out);
     assert!(out.join("heightmap.png").is_file());
 }
 
@@ -125,17 +116,10 @@ fn heavy_rain_on_a_small_world_stays_within_its_heights() {
         "droplets_per_cell = 10000.0",
     );
     let out = dir.path().join("rain");
-    let o = landform(&[
-        "generate",
-        "--config",
-        &cfg,
-        "--size",
-        "32",
-        "--erosion",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    landform_ok(
+        &format!("generate --config {cfg} --size 32 --erosion"),
+        &out,
+    );
     let meta: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("world.json")).unwrap()).unwrap();
     let (lo, hi) = (
@@ -184,14 +168,7 @@ fn sizes_cells_and_ranges_beyond_the_limits_name_their_flag() {
 fn machine_memory_is_checked_even_with_force() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("huge");
-    let r = landform(&[
-        "generate",
-        "--size",
-        "100000",
-        "--force",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let r = landform_to("generate --size 100000 --force", &out);
     assert_eq!(r.status.code(), Some(1), "{}", stderr(&r));
     assert!(stderr(&r).contains("available"), "{}", stderr(&r));
     assert_eq!(error_lines(&r), 1);
@@ -343,16 +320,7 @@ fn biomes_whose_names_collide_as_files_get_their_own_weight_maps() {
         "name = \"Mountains\"",
     );
     let out = dir.path().join("names");
-    let r = landform(&[
-        "generate",
-        "--config",
-        &cfg,
-        "--size",
-        "16",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(r.status.success(), "{}", stderr(&r));
+    landform_ok(&format!("generate --config {cfg} --size 16"), &out);
     let weights = std::fs::read_dir(&out)
         .unwrap()
         .filter(|e| {
@@ -370,15 +338,7 @@ fn biomes_whose_names_collide_as_files_get_their_own_weight_maps() {
 fn generate_reports_the_extent_the_samples_span() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("e");
-    let r = landform(&[
-        "generate",
-        "--size",
-        "17",
-        "--cell",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let r = landform_to("generate --size 17 --cell 2", &out);
     assert!(r.status.success());
     assert!(stderr(&r).contains("(32 m x 32 m"), "{}", stderr(&r));
 }

@@ -12,6 +12,21 @@ pub fn landform(args: &[&str]) -> Output {
 }
 
 /// What a run printed on stderr.
+/// Runs `landform` with the words of `args` and `--out out`.
+pub fn landform_to(args: &str, out: &Path) -> Output {
+    let mut all: Vec<&str> = args.split_whitespace().collect();
+    all.extend(["--out", out.to_str().expect("a UTF-8 path")]);
+    landform(&all)
+}
+
+/// [`landform_to`], asserting that it succeeds.
+pub fn landform_ok(args: &str, out: &Path) -> Output {
+    let o = landform_to(args, out);
+    assert!(o.status.success(), "{args}: {}", stderr(&o));
+    o
+}
+
+/// What a run printed on stderr.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }

@@ -242,12 +242,8 @@ impl World {
     ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
         let region = *grid.region();
-        let mut field = HeightField::new(
-            region.width(),
-            region.height(),
-            region.cell(),
-            grid.heights().to_vec(),
-        );
+        let mut field = HeightField::new(region, grid.heights().to_vec())
+            .expect("a grid's heights match its region");
         let climate = Climate {
             humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
             erodibility: Some(&erodibility),

@@ -20,7 +20,7 @@ fn noisy_field(w: usize, h: usize, cell: f64, relief: f32) -> HeightField {
     let data = (0..w * h)
         .map(|i| relief * fbm.sample((i % w) as f64 * cell, (i / w) as f64 * cell))
         .collect();
-    HeightField::new(w, h, cell, data)
+    HeightField::new(Region::new([0.0, 0.0], cell, w, h).unwrap(), data).unwrap()
 }
 
 fn bits(v: &[f32]) -> u64 {
@@ -94,7 +94,8 @@ fn volume_is_conserved_up_to_what_leaves_the_edge() {
 
 #[test]
 fn a_flat_map_is_left_unchanged() {
-    let field = HeightField::new(150, 130, 4.0, vec![37.5; 150 * 130]);
+    let region = Region::new([0.0, 0.0], 4.0, 150, 130).unwrap();
+    let field = HeightField::new(region, vec![37.5; 150 * 130]).unwrap();
     let mut f = field.clone();
     let maps = erode(
         &mut f,
@@ -117,7 +118,7 @@ fn thermal_erosion_of_a_cone_converges_to_the_talus_angle() {
             (30.0 - 1.5 * (x * x + z * z).sqrt()).max(0.0)
         })
         .collect();
-    let mut field = HeightField::new(n, n, cell, data);
+    let mut field = HeightField::new(Region::new([0.0, 0.0], cell, n, n).unwrap(), data).unwrap();
     let before = field.volume();
     let config = ErosionConfig {
         droplets: Some(0),

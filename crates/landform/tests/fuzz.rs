@@ -40,6 +40,11 @@ fn at<'a>(value: &'a mut Value, path: &[String]) -> &'a mut Value {
     })
 }
 
+/// Names that are empty, blank, two lines, or collide as file names.
+const NAMES: [&str; 10] = [
+    "many", "", " ", "a\nb", "Desert", "desert", "a b", "a_b", "ü", "é",
+];
+
 /// The replacement for `old` a mutation picks: a number of every magnitude, the old number
 /// scaled far up or down, a wrong type, a bad name, a broken curve, or nothing (the key goes).
 fn replacement(old: &Value, kind: u8, pick: u64) -> Option<Value> {
@@ -99,22 +104,10 @@ fn replacement(old: &Value, kind: u8, pick: u64) -> Option<Value> {
     Some(match kind % 12 {
         0 | 1 => Value::Float(numbers[k % numbers.len()]),
         2 => Value::Integer([0, 1, -1, 16, 17, 1025, i64::MAX, i64::MIN][k % 8]),
-        3 => Value::String(
-            [
-                "many",
-                "",
-                " ",
-                "a\nb",
-                "Desert",
-                "desert",
-                "a b",
-                "a_b",
-                "ü",
-                "é",
-                &"long".repeat(80),
-            ][k % 11]
-                .to_string(),
-        ),
+        3 => Value::String(match NAMES.get(k % (NAMES.len() + 1)) {
+            Some(name) => (*name).to_string(),
+            None => "long".repeat(80),
+        }),
         4 => Value::Boolean(k.is_multiple_of(2)),
         5 => {
             let curves: [&[[f64; 2]]; 5] = [
@@ -224,12 +217,7 @@ fn check_valid(config: &WorldConfig) -> Result<(), String> {
     if let Some(h) = grid.heights().iter().find(|h| !h.is_finite()) {
         return Err(format!("eroded height {h}"));
     }
-    let spacing = config
-        .biomes
-        .iter()
-        .flat_map(|b| &b.species)
-        .map(|s| s.min_spacing)
-        .fold(f64::INFINITY, f64::min);
+    let spacing = config.smallest_spacing().unwrap_or(8.0);
     let side = (32.0 * spacing).min(256.0);
     for i in world.scatter([0.0, side], [0.0, side]) {
         if !(i.position.iter().all(|x| x.is_finite()) && i.scale.is_finite() && i.yaw.is_finite()) {

@@ -199,6 +199,17 @@ impl WorldConfig {
         (lo + e0.min(e1), hi + e0.max(e1))
     }
 
+    /// The least `min_spacing` of any species, metres (none without species): what sets how
+    /// many candidate cells a scatter over an area visits.
+    #[must_use]
+    pub fn smallest_spacing(&self) -> Option<f64> {
+        self.biomes
+            .iter()
+            .flat_map(|b| &b.species)
+            .map(|s| s.min_spacing)
+            .reduce(f64::min)
+    }
+
     /// This config as TOML.
     #[must_use]
     pub fn to_toml(&self) -> String {

@@ -122,7 +122,7 @@ pub fn erode(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<ErosionMaps, ErosionError> {
     config.validate()?;
-    let (w, h) = (field.width(), field.height());
+    let (w, h) = (field.region().width(), field.region().height());
     let n = w * h;
     for (name, plane) in [
         ("humidity", climate.humidity),
@@ -143,7 +143,7 @@ pub fn erode(
         hydraulic(field, config, seed, climate, &mut maps, progress);
     }
     if config.thermal_iterations > 0 {
-        let cell = field.cell();
+        let cell = field.region().cell();
         thermal::thermal_erosion(
             field.data_mut(),
             w,
@@ -165,7 +165,7 @@ pub fn erode(
         *e = (b - a).max(0.0);
         *d = (a - b).max(0.0);
     }
-    let area = field.cell() * field.cell();
+    let area = field.region().cell() * field.region().cell();
     maps.stats.eroded = maps.eroded.iter().map(|&v| f64::from(v)).sum::<f64>() * area;
     maps.stats.deposited = maps.deposited.iter().map(|&v| f64::from(v)).sum::<f64>() * area;
     maps.stats.lost *= area;
@@ -180,7 +180,7 @@ fn hydraulic(
     maps: &mut ErosionMaps,
     progress: &(dyn Fn(u64) + Sync),
 ) {
-    let (w, h) = (field.width(), field.height());
+    let (w, h) = (field.region().width(), field.region().height());
     let total = config.droplet_count(w * h);
     maps.stats.droplets = total;
     let size = config.tile_size();

@@ -1,46 +1,36 @@
-//! A plain height field: row-major heights in metres on a square grid (what erosion works on).
+//! A plain height field: row-major heights in metres over a region (what erosion works on).
 
-/// Heights in metres, row-major, `width x height` samples `cell` metres apart.
+use super::region::Region;
+use super::world_grid::PlaneSizeError;
+
+/// Heights in metres, row-major, one per sample of its region.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightField {
-    width: usize,
-    height: usize,
-    cell: f64,
+    region: Region,
     data: Vec<f32>,
 }
 
 impl HeightField {
-    /// A field from row-major `data`.
+    /// A field over `region` from row-major `data`.
     ///
-    /// # Panics
-    /// If `data.len() != width * height` (a programming error, not user input).
-    #[must_use]
-    pub fn new(width: usize, height: usize, cell: f64, data: Vec<f32>) -> Self {
-        assert_eq!(data.len(), width * height, "one height per sample");
-        Self {
-            width,
-            height,
-            cell,
-            data,
+    /// # Errors
+    /// If `data` does not hold one height per sample of the region.
+    pub fn new(region: Region, data: Vec<f32>) -> Result<Self, PlaneSizeError> {
+        if data.len() == region.len() {
+            Ok(Self { region, data })
+        } else {
+            Err(PlaneSizeError {
+                plane: "heights".into(),
+                got: data.len(),
+                expected: region.len(),
+            })
         }
     }
 
-    /// Samples per row.
+    /// Where the samples lie: size, cell and origin.
     #[must_use]
-    pub fn width(&self) -> usize {
-        self.width
-    }
-
-    /// Rows.
-    #[must_use]
-    pub fn height(&self) -> usize {
-        self.height
-    }
-
-    /// Metres between samples.
-    #[must_use]
-    pub fn cell(&self) -> f64 {
-        self.cell
+    pub fn region(&self) -> &Region {
+        &self.region
     }
 
     /// The heights.
@@ -49,7 +39,7 @@ impl HeightField {
         &self.data
     }
 
-    /// The heights, to change in place.
+    /// The heights, to change in place (the length stays the region's).
     #[must_use]
     pub fn data_mut(&mut self) -> &mut [f32] {
         &mut self.data
@@ -58,7 +48,7 @@ impl HeightField {
     /// The height at column `c`, row `r`.
     #[must_use]
     pub fn get(&self, c: usize, r: usize) -> f32 {
-        self.data[r * self.width + c]
+        self.data[r * self.region.width() + c]
     }
 
     /// The field's heights, consuming it.
@@ -70,6 +60,7 @@ impl HeightField {
     /// Sum of all heights times the cell area: the volume above 0 m, in cubic metres.
     #[must_use]
     pub fn volume(&self) -> f64 {
-        self.data.iter().map(|&h| f64::from(h)).sum::<f64>() * self.cell * self.cell
+        let cell = self.region.cell();
+        self.data.iter().map(|&h| f64::from(h)).sum::<f64>() * cell * cell
     }
 }
