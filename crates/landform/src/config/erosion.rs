@@ -16,13 +16,14 @@ pub struct ErosionConfig {
     pub droplets_per_cell: f64,
     /// Total droplets, overriding `droplets_per_cell`. By default not set.
     pub droplets: Option<u64>,
-    /// Metres of one height unit of the droplet physics, above 0. By default 200 m.
+    /// Metres of one height unit of the droplet physics, above 0, at most 10^6. By default 200 m.
     pub height_unit: f64,
     /// How much a droplet keeps its direction (0 follows the slope only, below 1). By default 0.1.
     pub inertia: f64,
-    /// Sediment a droplet can carry per unit of slope, speed and water, above 0. By default 4.
+    /// Sediment a droplet can carry per unit of slope, speed and water, above 0, at most 10^6.
+    /// By default 4.
     pub capacity: f64,
-    /// Least slope used in the capacity (Beyer's minimum slope), at least 0, so flat ground
+    /// Least slope used in the capacity (Beyer's minimum slope), 0 to 10^6, so flat ground
     /// still carries a little. By default 0.01.
     pub min_slope: f64,
     /// Fraction of free capacity eroded a step, in (0, 1]. By default 0.1.
@@ -31,14 +32,14 @@ pub struct ErosionConfig {
     pub deposit_speed: f64,
     /// Fraction of water evaporating a step, in [0, 1). By default 0.01.
     pub evaporation: f64,
-    /// Gravity in the speed update, above 0 (cells per step squared per unit of slope). By
-    /// default 4.
+    /// Gravity in the speed update, above 0, at most 10^6 (cells per step squared per unit of
+    /// slope). By default 4.
     pub gravity: f64,
     /// Steps before a droplet dies, 1 to 1024. By default 30.
     pub max_lifetime: u32,
-    /// Water of a new droplet, above 0. By default 1.
+    /// Water of a new droplet, above 0, at most 10^6. By default 1.
     pub initial_water: f64,
-    /// Speed of a new droplet in cells per step, at least 0. By default 1.
+    /// Speed of a new droplet in cells per step, 0 to 10^6. By default 1.
     pub initial_speed: f64,
     /// Radius of the erosion brush in cells, 1 to 8. By default 3.
     pub radius: u32,
@@ -78,6 +79,9 @@ impl Default for ErosionConfig {
     }
 }
 
+/// One end of a range: the value and whether it is included.
+type Bound = (f64, bool);
+
 /// One field out of range: its name under `erosion.` and what is wrong.
 type FieldError = (&'static str, String);
 
@@ -114,52 +118,65 @@ impl ErosionConfig {
     /// # Errors
     /// The first field out of range.
     pub(crate) fn check(&self) -> Result<(), FieldError> {
-        let inf = f64::INFINITY;
-        range(
-            "droplets_per_cell",
-            self.droplets_per_cell,
-            0.0,
-            true,
-            1e4,
-            true,
-        )?;
-        range("height_unit", self.height_unit, 0.0, false, 1e6, true)?;
-        range("inertia", self.inertia, 0.0, true, 1.0, false)?;
-        range("capacity", self.capacity, 0.0, false, inf, false)?;
-        range("min_slope", self.min_slope, 0.0, true, inf, false)?;
-        range("erode_speed", self.erode_speed, 0.0, false, 1.0, true)?;
-        range("deposit_speed", self.deposit_speed, 0.0, false, 1.0, true)?;
-        range("evaporation", self.evaporation, 0.0, true, 1.0, false)?;
-        range("gravity", self.gravity, 0.0, false, inf, false)?;
-        range(
-            "max_lifetime",
-            f64::from(self.max_lifetime),
-            1.0,
-            true,
-            1024.0,
-            true,
-        )?;
-        range("initial_water", self.initial_water, 0.0, false, inf, false)?;
-        range("initial_speed", self.initial_speed, 0.0, true, inf, false)?;
-        range("radius", f64::from(self.radius), 1.0, true, 8.0, true)?;
-        range(
-            "humidity_rainfall",
-            self.humidity_rainfall,
-            0.0,
-            true,
-            1.0,
-            true,
-        )?;
-        range(
-            "thermal_iterations",
-            f64::from(self.thermal_iterations),
-            0.0,
-            true,
-            1e4,
-            true,
-        )?;
-        range("talus_angle", self.talus_angle, 0.0, false, 90.0, false)?;
-        range("thermal_rate", self.thermal_rate, 0.0, false, 0.5, true)?;
+        // Upper bounds keep the droplet physics finite in f32; `true` includes the bound.
+        const BIG: f64 = 1e6;
+        let ranges: [(&'static str, f64, Bound, Bound); 17] = [
+            (
+                "droplets_per_cell",
+                self.droplets_per_cell,
+                (0.0, true),
+                (1e4, true),
+            ),
+            ("height_unit", self.height_unit, (0.0, false), (BIG, true)),
+            ("inertia", self.inertia, (0.0, true), (1.0, false)),
+            ("capacity", self.capacity, (0.0, false), (BIG, true)),
+            ("min_slope", self.min_slope, (0.0, true), (BIG, true)),
+            ("erode_speed", self.erode_speed, (0.0, false), (1.0, true)),
+            (
+                "deposit_speed",
+                self.deposit_speed,
+                (0.0, false),
+                (1.0, true),
+            ),
+            ("evaporation", self.evaporation, (0.0, true), (1.0, false)),
+            ("gravity", self.gravity, (0.0, false), (BIG, true)),
+            (
+                "max_lifetime",
+                f64::from(self.max_lifetime),
+                (1.0, true),
+                (1024.0, true),
+            ),
+            (
+                "initial_water",
+                self.initial_water,
+                (0.0, false),
+                (BIG, true),
+            ),
+            (
+                "initial_speed",
+                self.initial_speed,
+                (0.0, true),
+                (BIG, true),
+            ),
+            ("radius", f64::from(self.radius), (1.0, true), (8.0, true)),
+            (
+                "humidity_rainfall",
+                self.humidity_rainfall,
+                (0.0, true),
+                (1.0, true),
+            ),
+            (
+                "thermal_iterations",
+                f64::from(self.thermal_iterations),
+                (0.0, true),
+                (1e4, true),
+            ),
+            ("talus_angle", self.talus_angle, (0.0, false), (90.0, false)),
+            ("thermal_rate", self.thermal_rate, (0.0, false), (0.5, true)),
+        ];
+        for (name, v, (lo, lo_in), (hi, hi_in)) in ranges {
+            range(name, v, lo, lo_in, hi, hi_in)?;
+        }
         Ok(())
     }
 
