@@ -9,8 +9,8 @@
 //! 2. [`config`]: every serde struct of a world config and its validation.
 //! 3. [`grid`]: where samples lie ([`Region`]) and what they hold ([`WorldGrid`],
 //!    [`HeightField`]), with checked constructors.
-//! 4. The algorithms: [`layout`] maps, then [`biome`] weights, [`erosion`], [`mesh`] and
-//!    [`scatter`], each over the grids and configs only.
+//! 4. The algorithms: [`layout`] maps, then [`biome`] weights, [`erosion`], [`mesh`],
+//!    [`scatter`] and [`analyze`] (terrain measurements), each over the grids and configs only.
 //! 5. [`world`]: one world from one config: `sample`, `height_at`, `generate`, erosion, meshes
 //!    and scatter of a region.
 //! 6. [`join`]: chunks and erosion tiles that make an endless world out of regions, seamless
@@ -46,6 +46,7 @@ pub mod config;
 
 pub mod grid;
 
+pub mod analyze;
 pub mod biome;
 pub mod erosion;
 pub mod layout;

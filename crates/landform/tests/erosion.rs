@@ -171,8 +171,10 @@ fn eroded_default_world_golden_hash() {
         .collect::<Vec<_>>(),
     );
     // Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the ground they run
-    // on to and stopped depositing above their own surface (issue 12: runaway heights).
-    let expected = 0xb80b_8fa7_2e14_5785_u64;
+    // on to and stopped depositing above their own surface (issue 12: runaway heights), and
+    // from 0xb80b_8fa7_2e14_5785 when deposits spread through the brush and the default
+    // minimum slope became 0 (issue 14: flats no longer pitted).
+    let expected = 0x16fc_93a1_abd8_bec9_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
 }
 
@@ -313,4 +315,56 @@ fn heavy_rain_stays_on_the_map_and_within_the_world() {
             "{droplets_per_cell}/cell at {size}: {elo}..{ehi} outside {lo}..{hi}"
         );
     }
+}
+
+/// Issue 14 (part 1), on the issue's own world (default preset, 1024x1024, 4 m cells, one
+/// droplet a cell): erosion leaves fewer pits than the un-eroded world has, organises the
+/// mountains' drainage into channels (D8 flow accumulation p99 at least doubled) and lets more
+/// of the map drain to its edge. Flat biomes still roughen (plains 3.3x, desert 7.3x their
+/// un-eroded |Laplacian| p99, against the issue's goal of 2x); the bounds below hold today's
+/// level so that it cannot slip back to the 22x and 40x of the first droplet model.
+#[test]
+fn erosion_drains_the_default_world_without_pitting_it() {
+    use landform::analyze::{d8, laplacian, p99, pits};
+    use landform::HeightField;
+    let world = World::new(&WorldConfig::preset("default").unwrap()).unwrap();
+    let region = Region::new([0.0, 0.0], 4.0, 1024, 1024).unwrap();
+    let mut grid = world.generate(&region);
+    let measure = |grid: &landform::WorldGrid| {
+        let field = HeightField::new(*grid.region(), grid.heights().to_vec()).unwrap();
+        let (lap, pit, (flow, edge)) = (laplacian(&field), pits(&field), d8(&field));
+        let interior = |b: usize| -> Vec<usize> {
+            (0..lap.len())
+                .filter(|&i| grid.weight(b)[i] >= 0.99)
+                .collect()
+        };
+        let lap_p99: Vec<f32> = (0..4)
+            .map(|b| p99(interior(b).iter().map(|&i| lap[i]).collect()))
+            .collect();
+        let mountain_flow = p99(interior(0).iter().map(|&i| flow[i] as f32).collect());
+        let pits = pit.iter().filter(|&&p| p).count();
+        let to_edge = edge.iter().filter(|&&e| e).count();
+        (lap_p99, mountain_flow, pits, to_edge)
+    };
+    let before = measure(&grid);
+    world.erode(&mut grid, &|_| {}).unwrap();
+    let after = measure(&grid);
+    assert!(after.2 <= before.2, "pits {} -> {}", before.2, after.2);
+    assert!(
+        after.1 >= 2.0 * before.1,
+        "mountain flow p99 {} -> {}",
+        before.1,
+        after.1
+    );
+    assert!(
+        after.3 >= before.3,
+        "cells draining to the edge {} -> {}",
+        before.3,
+        after.3
+    );
+    let (plains, desert) = (after.0[3] / before.0[3], after.0[1] / before.0[1]);
+    assert!(
+        plains <= 4.0 && desert <= 8.0,
+        "roughening: plains {plains}x, desert {desert}x"
+    );
 }

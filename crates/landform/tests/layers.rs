@@ -16,7 +16,7 @@ const LAYERS: &[&[&str]] = &[
     &["config"],
     &["grid"],
     &["layout"],
-    &["biome", "erosion", "mesh", "scatter"],
+    &["analyze", "biome", "erosion", "mesh", "scatter"],
     &["world"],
     &["join"],
 ];

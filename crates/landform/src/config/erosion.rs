@@ -23,8 +23,9 @@ pub struct ErosionConfig {
     /// Sediment a droplet can carry per unit of slope, speed and water, above 0, at most 10^6.
     /// By default 4.
     pub capacity: f64,
-    /// Least slope used in the capacity (Beyer's minimum slope), 0 to 10^6, so flat ground
-    /// still carries a little. By default 0.01.
+    /// Least slope used in the capacity (Beyer's minimum slope), 0 to 10^6: above 0, flat
+    /// ground still carries sediment away, which pits it; at 0, droplets on flats only lay
+    /// down what they carry. By default 0.
     pub min_slope: f64,
     /// Fraction of free capacity eroded a step, in (0, 1]. By default 0.1.
     pub erode_speed: f64,
@@ -62,7 +63,7 @@ impl Default for ErosionConfig {
             height_unit: 200.0,
             inertia: 0.1,
             capacity: 4.0,
-            min_slope: 0.01,
+            min_slope: 0.0,
             erode_speed: 0.1,
             deposit_speed: 0.1,
             evaporation: 0.01,

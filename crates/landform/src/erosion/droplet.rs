@@ -116,51 +116,62 @@ impl Patch {
         (north + (south - north) * v, gx, gz)
     }
 
-    /// Adds up to `amount` metres at the four corners of node `(c, r)`, weighted bilinearly,
-    /// raising no corner above `level` (the droplet's surface there) unless it already was:
-    /// sediment fills hollows and never builds a spike. Returns what was laid down.
-    #[inline(always)]
-    fn deposit(&mut self, c: usize, r: usize, u: f32, v: f32, amount: f32, level: f32) -> f32 {
-        let i = self.index(c, r);
-        let w = self.width;
-        let mut laid = 0.0;
-        for (k, weight) in [
-            (i, (1.0 - u) * (1.0 - v)),
-            (i + 1, u * (1.0 - v)),
-            (i + w, (1.0 - u) * v),
-            (i + w + 1, u * v),
-        ] {
-            let room = (level - self.heights[k]).max(0.0);
-            let add = (amount * weight).min(room);
-            self.heights[k] += add;
-            laid += add;
-        }
-        laid
-    }
-
     /// Removes up to `amount` metres through the brush around node `(c, r)`, lowering no cell
     /// below `floor` (where the droplet goes next): a droplet cannot dig a hole deeper than the
     /// ground it runs on to, so heights stay within the field's range. Returns what was
     /// removed (the droplet's new sediment).
     #[inline(always)]
     fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32, floor: f32) -> f32 {
+        self.through_brush(brush, c, r, amount, |h, share| {
+            -share.min((h - floor).max(0.0))
+        })
+    }
+
+    /// Lays up to `amount` metres through the brush around node `(c, r)`, raising no cell
+    /// above `level` (the droplet's surface): spread like erosion, so deposits are smooth
+    /// sheets that fill hollows rather than bumps at four corners. Returns what was laid.
+    #[inline(always)]
+    fn deposit_spread(
+        &mut self,
+        brush: &Brush,
+        c: usize,
+        r: usize,
+        amount: f32,
+        level: f32,
+    ) -> f32 {
+        self.through_brush(brush, c, r, amount, |h, share| {
+            share.min((level - h).max(0.0))
+        })
+    }
+
+    /// Changes each cell of the brush around node `(c, r)` by `change(height, share)`, where
+    /// `share` is the cell's part of `amount` (renormalised over the cells on the patch near its
+    /// edge); returns the total change's size.
+    #[inline(always)]
+    fn through_brush(
+        &mut self,
+        brush: &Brush,
+        c: usize,
+        r: usize,
+        amount: f32,
+        change: impl Fn(f32, f32) -> f32,
+    ) -> f32 {
         let (ci, ri) = (c as i32, r as i32);
         let inside = ci >= brush.radius
             && ri >= brush.radius
             && ci + brush.radius < self.width as i32
             && ri + brush.radius < self.height as i32;
+        let mut moved = 0.0f32;
         if inside {
-            let mut taken = 0.0f32;
             for (dz, dx0, weights) in &brush.rows {
                 let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
                 let heights = &mut self.heights[start..start + weights.len()];
                 for (h, &w) in heights.iter_mut().zip(weights) {
-                    let take = (amount * w).min((*h - floor).max(0.0));
-                    *h -= take;
-                    taken += take;
+                    let d = change(*h, amount * w);
+                    *h += d;
+                    moved += d.abs();
                 }
             }
-            taken
         } else {
             let on = |x: i32, z: i32| {
                 x >= 0 && z >= 0 && x < self.width as i32 && z < self.height as i32
@@ -173,20 +184,19 @@ impl Patch {
                     }
                 }
             }
-            let mut taken = 0.0;
             for (dz, dx0, weights) in &brush.rows {
                 for (k, &w) in weights.iter().enumerate() {
                     let (x, z) = (ci + dx0 + k as i32, ri + dz);
                     if on(x, z) {
                         let h = &mut self.heights[z as usize * self.width + x as usize];
-                        let take = (amount * (w / kept)).min((*h - floor).max(0.0));
-                        *h -= take;
-                        taken += take;
+                        let d = change(*h, amount * (w / kept));
+                        *h += d;
+                        moved += d.abs();
                     }
                 }
             }
-            taken
         }
+        moved
     }
 }
 
@@ -258,7 +268,7 @@ impl Droplet {
             let (c, r) = cell_of(self.x, self.z);
             let (u, v) = (self.x - c as f32, self.z - r as f32);
             let (h, _, _) = patch.height_gradient(c, r, u, v);
-            let laid = patch.deposit(c, r, u, v, self.sediment, h);
+            let laid = patch.deposit_spread(brush, c, r, self.sediment, h);
             patch.lost += f64::from(self.sediment - laid);
             return false;
         }
@@ -308,7 +318,7 @@ impl Droplet {
             };
             // Uphill, fill the hollow behind up to the ground ahead; otherwise up to here.
             let level = if dh > 0.0 { new_h } else { h };
-            self.sediment -= patch.deposit(c, r, u, v, amount, level);
+            self.sediment -= patch.deposit_spread(brush, c, r, amount, level);
         } else {
             let amount = ((capacity - self.sediment) * p.erode_speed * patch.hardness[i]).min(-dh);
             self.sediment += patch.erode(brush, c, r, amount, new_h);

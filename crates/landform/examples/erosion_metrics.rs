@@ -1,0 +1,67 @@
+//! Measures what erosion does to the default world (issue 14's table): |Laplacian| p99 per
+//! biome interior (weight at least 0.99), pits (cells lower than all 8 neighbours) per km², and
+//! D8 drainage (flow accumulation p99 on mountains, share of cells draining to the map edge).
+//!
+//! `cargo run --release -p landform --example erosion_metrics [SIZE]` (default 1024).
+
+use landform::analyze::{d8, laplacian, p99, pits};
+use landform::{HeightField, LayoutMap, Region, World, WorldConfig, WorldGrid};
+
+fn report(label: &str, grid: &WorldGrid, world: &World) -> Result<(), Box<dyn std::error::Error>> {
+    let field = HeightField::new(*grid.region(), grid.heights().to_vec())?;
+    let (h, cell) = (field.data(), grid.region().cell() as f32);
+    let lap = laplacian(&field);
+    let pit = pits(&field);
+    let (acc, edge) = d8(&field);
+    println!("{label}:");
+    for (b, biome) in world.biomes().iter().enumerate() {
+        let inside: Vec<usize> = (0..h.len())
+            .filter(|&i| grid.weight(b)[i] >= 0.99)
+            .collect();
+        let l = p99(inside.iter().map(|&i| lap[i]).collect());
+        let p = inside.iter().filter(|&&i| pit[i]).count();
+        let f = p99(inside.iter().map(|&i| acc[i] as f32).collect());
+        println!(
+            "  {:<10} {:>7} cells  |Laplacian| p99 {l:.3} 1/m  pits {p:>6}  D8 flow p99 {f:>6.0}",
+            biome.name,
+            inside.len()
+        );
+    }
+    let km2 = (h.len() as f32) * cell * cell / 1e6;
+    let all_pits = pit.iter().filter(|&&p| p).count();
+    let to_edge = edge.iter().filter(|&&e| e).count() as f32 / h.len() as f32;
+    println!(
+        "  whole map: {:.0} pits per km2, {to_edge:.3} of cells drain to the edge; humidity mean {:.3}",
+        all_pits as f32 / km2,
+        grid.layout()[LayoutMap::Humidity.index()].iter().sum::<f32>() / h.len() as f32
+    );
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let size: usize = std::env::args()
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(1024);
+    let mut config = WorldConfig::preset("default")?;
+    // Experiments: `EROSION=min_slope=0,radius=2` overrides [erosion] fields.
+    if let Ok(overrides) = std::env::var("EROSION") {
+        let mut table = toml::Table::try_from(&config.erosion)?;
+        for kv in overrides.split(',') {
+            let (k, v) = kv.split_once('=').ok_or("EROSION=key=value,...")?;
+            table.insert(
+                k.into(),
+                v.parse::<toml::Value>().unwrap_or_else(|_| v.into()),
+            );
+        }
+        config.erosion = table.try_into()?;
+    }
+    let world = World::new(&config)?;
+    let region = Region::new([0.0, 0.0], config.cell, size, size)?;
+    let mut grid = world.generate(&region);
+    report("un-eroded", &grid, &world)?;
+    world.erode(&mut grid, &|_| {})?;
+    report("eroded", &grid, &world)?;
+    Ok(())
+}
