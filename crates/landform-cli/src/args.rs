@@ -258,15 +258,8 @@ impl WorldArgs {
         Ok(config)
     }
 
-    /// The region to generate, refusing sizes over the memory limit unless `--force`.
-    ///
-    /// # Errors
-    /// Bad input (exit code 2).
-    pub fn region(&self, config: &WorldConfig) -> Result<Region, Failure> {
-        self.region_with(config, bytes_per_sample(config.biomes.len()))
-    }
-
-    /// [`Self::region`] for a command that needs `per_sample` bytes a sample.
+    /// The region the flags ask for, for a command that needs `per_sample` bytes a sample,
+    /// refused over the memory limit unless `--force` and over the memory the machine has free.
     ///
     /// # Errors
     /// Bad input (exit code 2).

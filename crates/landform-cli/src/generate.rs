@@ -28,13 +28,26 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
     bar
 }
 
+/// Bytes a sample erosion needs beside the grid (see [`run`]).
+pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
+
 /// Runs `landform generate`.
 ///
 /// # Errors
 /// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
 pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let config = args.world.config()?;
-    let region = args.world.region(&config)?;
+    // Erosion adds a working copy of the heights, the heights before, the erosion and
+    // deposition masks, the flow map and the erodibility plane: 24 bytes a sample.
+    let erosion_bytes = if args.erosion {
+        EROSION_BYTES_PER_SAMPLE
+    } else {
+        0
+    };
+    let region = args.world.region_with(
+        &config,
+        crate::args::bytes_per_sample(config.biomes.len()) + erosion_bytes,
+    )?;
     let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
     if args.erosion {
         crate::budget::check_erosion_steps(
