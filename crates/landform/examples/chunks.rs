@@ -2,17 +2,16 @@
 //!
 //! `cargo run --release -p landform --example chunks [COUNT]`
 
+#[path = "common/mod.rs"]
+mod common;
+
 use std::time::Instant;
 
 use landform::mesh::MeshOptions;
 use landform::{Chunk, ChunkCoord, World, WorldConfig};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let count: i32 = std::env::args()
-        .nth(1)
-        .map(|s| s.parse())
-        .transpose()?
-        .unwrap_or(200);
+    let count: i32 = common::first_arg(200)?;
     let world = World::new(&WorldConfig::preset("default")?)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let start = Instant::now();

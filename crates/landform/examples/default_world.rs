@@ -2,16 +2,15 @@
 //!
 //! `cargo run --release -p landform --example default_world [SIZE]`
 
+#[path = "common/mod.rs"]
+mod common;
+
 use std::time::Instant;
 
 use landform::{Region, World, WorldConfig};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let size: usize = std::env::args()
-        .nth(1)
-        .map(|s| s.parse())
-        .transpose()?
-        .unwrap_or(1024);
+    let size: usize = common::first_arg(1024)?;
     let config = WorldConfig::preset("default")?;
     let world = World::new(&config)?;
     let region = Region::new([0.0, 0.0], config.cell, size, size).expect("valid region");

@@ -4,6 +4,9 @@
 //!
 //! `cargo run --release -p landform --example erosion_metrics [SIZE]` (default 1024).
 
+#[path = "common/mod.rs"]
+mod common;
+
 use landform::analyze::{d8, laplacian, p99, pits};
 use landform::{HeightField, LayoutMap, Region, World, WorldConfig, WorldGrid};
 
@@ -39,11 +42,7 @@ fn report(label: &str, grid: &WorldGrid, world: &World) -> Result<(), Box<dyn st
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let size: usize = std::env::args()
-        .nth(1)
-        .map(|s| s.parse())
-        .transpose()?
-        .unwrap_or(1024);
+    let size: usize = common::first_arg(1024)?;
     let mut config = WorldConfig::preset("default")?;
     // Experiments: `EROSION=min_slope=0,radius=2` overrides [erosion] fields.
     if let Ok(overrides) = std::env::var("EROSION") {
