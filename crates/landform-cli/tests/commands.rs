@@ -147,22 +147,14 @@ fn bad_input_exits_2_with_one_message_and_no_files() {
         "cannot read",
         &out,
     );
-    assert_refused(
-        &["generate", "--preset", "nope", "--out", o],
-        "unknown preset",
-        &out,
-    );
-    assert_refused(&["generate", "--size", "0", "--out", o], "--size", &out);
-    assert_refused(
-        &["generate", "--cell", "-1", "--size", "8", "--out", o],
-        "cell",
-        &out,
-    );
-    assert_refused(
-        &["generate", "--origin", "nan,0", "--out", o],
-        "--origin",
-        &out,
-    );
+    for (args, needle) in [
+        (&["generate", "--preset", "nope"][..], "unknown preset"),
+        (&["generate", "--size", "0"], "--size"),
+        (&["generate", "--cell", "-1", "--size", "8"], "cell"),
+        (&["generate", "--origin", "nan,0"], "--origin"),
+    ] {
+        assert_refused(&[args, &["--out", o]].concat(), needle, &out);
+    }
     assert_refused(&["generate", "--size", "100000", "--out", o], "GiB", &out);
 }
 

@@ -139,21 +139,16 @@ fn sizes_cells_and_ranges_beyond_the_limits_name_their_flag() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let o = out.to_str().unwrap();
-    assert_refused(
-        &["export", "--size", "33", "--cell", "1e-300", "--out", o],
-        "--cell",
-        &out,
-    );
-    assert_refused(
-        &["generate", "--cell", "3.2e7", "--size", "8", "--out", o],
-        "--cell",
-        &out,
-    );
-    assert_refused(
-        &["generate", "--size", "4294967296x1", "--out", o],
-        "--size",
-        &out,
-    );
+    for (args, flag) in [
+        (
+            &["export", "--size", "33", "--cell", "1e-300"][..],
+            "--cell",
+        ),
+        (&["generate", "--cell", "3.2e7", "--size", "8"], "--cell"),
+        (&["generate", "--size", "4294967296x1"], "--size"),
+    ] {
+        assert_refused(&[args, &["--out", o]].concat(), flag, &out);
+    }
     for range in [
         "0..100000,0..100000",
         "0..1,0..9223372036854775807",
