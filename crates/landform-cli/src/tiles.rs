@@ -217,36 +217,31 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         .erosion
         .then(|| ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8));
     let out = args.output.create()?;
+    let job = TileJob {
+        world: &world,
+        tiles: tiles.as_ref(),
+        species: &species,
+        out: &out,
+        range,
+        n,
+    };
     let bar = progress_bar(count, "tiles");
     (0..count)
         .into_par_iter()
         .map(|k| (xs.start + (k % width) as i64, zs.start + (k / width) as i64))
         .try_for_each(|(tx, tz)| -> Result<(), Failure> {
             // A panic in one tile ends the run with an error, the staging folder removed.
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                write_tile(
-                    &TileJob {
-                        world: &world,
-                        tiles: tiles.as_ref(),
-                        species: &species,
-                        out: &out,
-                        range,
-                        n,
-                    },
-                    tx,
-                    tz,
-                )
-            }))
-            .unwrap_or_else(|panic| {
-                let what = panic
-                    .downcast_ref::<String>()
-                    .map(String::as_str)
-                    .or_else(|| panic.downcast_ref::<&str>().copied())
-                    .unwrap_or("unknown");
-                Err(Failure::other(anyhow!(
-                    "tile {tx},{tz}: internal error: {what}"
-                )))
-            })?;
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| write_tile(&job, tx, tz)))
+                .unwrap_or_else(|panic| {
+                    let what = panic
+                        .downcast_ref::<String>()
+                        .map(String::as_str)
+                        .or_else(|| panic.downcast_ref::<&str>().copied())
+                        .unwrap_or("unknown");
+                    Err(Failure::other(anyhow!(
+                        "tile {tx},{tz}: internal error: {what}"
+                    )))
+                })?;
             bar.inc(1);
             Ok(())
         })?;

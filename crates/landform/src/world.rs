@@ -242,15 +242,19 @@ impl World {
     ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
         let region = *grid.region();
-        let mut field = HeightField::new(region, grid.heights().to_vec())
-            .expect("a grid's heights match its region");
-        let climate = Climate {
-            humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
-            erodibility: Some(&erodibility),
+        // The heights move into the field and back: no copy of the largest plane.
+        let heights = std::mem::take(grid.heights_vec());
+        let mut field =
+            HeightField::new(region, heights).expect("a grid's heights match its region");
+        let result = {
+            let climate = Climate {
+                humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
+                erodibility: Some(&erodibility),
+            };
+            erosion::erode(&mut field, &self.config.erosion, seed, &climate, progress)
         };
-        let maps = erosion::erode(&mut field, &self.config.erosion, seed, &climate, progress)?;
-        grid.heights_mut().copy_from_slice(field.data());
-        Ok(maps)
+        *grid.heights_vec() = field.into_data();
+        result
     }
 
     /// How easily each sample of `grid` wears: its biomes' `1 / hardness`, weight-blended.

@@ -95,6 +95,12 @@ impl WorldGrid {
         &mut self.heights
     }
 
+    /// The heights plane itself, for the world to move it into erosion and back; whoever takes
+    /// it puts one of the same length back before the grid is used again.
+    pub(crate) fn heights_vec(&mut self) -> &mut Vec<f32> {
+        &mut self.heights
+    }
+
     /// One weight plane per biome, in config order.
     #[must_use]
     pub fn weights(&self) -> &[Vec<f32>] {

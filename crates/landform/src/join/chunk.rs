@@ -48,6 +48,36 @@ impl ChunkCoord {
             i64::from(self.z) * size as i64,
         ]
     }
+
+    /// The samples of this chunk of `world` with a one-sample apron: `(n + 3) x (n + 3)`.
+    ///
+    /// # Errors
+    /// If the chunk lies beyond the coordinate range the noise supports.
+    pub fn apron_grid(self, world: &World) -> Result<WorldGrid, RegionError> {
+        let n = world.chunk_size();
+        let [x0, z0] = self.first_sample(n);
+        world.generate_lattice([x0 - 1, z0 - 1], world.config().cell, n + 3, n + 3)
+    }
+
+    /// The square `[x0, x1) x [z0, z1)` metres this chunk of `world` owns: instances and tiles
+    /// belong to exactly one chunk.
+    #[must_use]
+    pub fn bounds(self, world: &World) -> ([f64; 2], [f64; 2]) {
+        let n = world.chunk_size() as i64;
+        let cell = world.config().cell;
+        let [x0, z0] = self.first_sample(n as usize);
+        (
+            [x0 as f64 * cell, (x0 + n) as f64 * cell],
+            [z0 as f64 * cell, (z0 + n) as f64 * cell],
+        )
+    }
+
+    /// The vegetation instances of this chunk on the un-eroded `world`.
+    #[must_use]
+    pub fn instances(self, world: &World) -> Vec<Instance> {
+        let (x, z) = self.bounds(world);
+        world.scatter(x, z)
+    }
 }
 
 /// One chunk: its samples and its mesh, made together by [`Chunk::new`] (or
@@ -90,41 +120,7 @@ impl Chunk {
     pub fn into_parts(self) -> (WorldGrid, Mesh) {
         (self.grid, self.mesh)
     }
-}
 
-impl ChunkCoord {
-    /// The samples of this chunk of `world` with a one-sample apron: `(n + 3) x (n + 3)`.
-    ///
-    /// # Errors
-    /// If the chunk lies beyond the coordinate range the noise supports.
-    pub fn apron_grid(self, world: &World) -> Result<WorldGrid, RegionError> {
-        let n = world.chunk_size();
-        let [x0, z0] = self.first_sample(n);
-        world.generate_lattice([x0 - 1, z0 - 1], world.config().cell, n + 3, n + 3)
-    }
-
-    /// The square `[x0, x1) x [z0, z1)` metres this chunk of `world` owns: instances and tiles
-    /// belong to exactly one chunk.
-    #[must_use]
-    pub fn bounds(self, world: &World) -> ([f64; 2], [f64; 2]) {
-        let n = world.chunk_size() as i64;
-        let cell = world.config().cell;
-        let [x0, z0] = self.first_sample(n as usize);
-        (
-            [x0 as f64 * cell, (x0 + n) as f64 * cell],
-            [z0 as f64 * cell, (z0 + n) as f64 * cell],
-        )
-    }
-
-    /// The vegetation instances of this chunk on the un-eroded `world`.
-    #[must_use]
-    pub fn instances(self, world: &World) -> Vec<Instance> {
-        let (x, z) = self.bounds(world);
-        world.scatter(x, z)
-    }
-}
-
-impl Chunk {
     /// Chunk `coord` of `world` with a mesh at level of detail `options.lod` (every
     /// `2^lod`-th sample), coloured by `options.color_mode`. Skirts are always on.
     ///
