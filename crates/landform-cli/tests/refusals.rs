@@ -178,8 +178,8 @@ fn configs_that_cost_too_much_are_refused_by_field() {
     let spacing = config_file(
         dir.path(),
         "s.toml",
-        "min_spacing = 7.0",
-        "min_spacing = 0.01",
+        "density = 45.0, min_spacing = 5.0",
+        "density = 45.0, min_spacing = 0.01",
     );
     assert_refused(
         &[

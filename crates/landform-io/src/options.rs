@@ -71,6 +71,20 @@ impl WorldSource {
         }
         Ok(config)
     }
+
+    /// Whether the config names an `[erosion]` table (the presets do): the explorer then shows
+    /// the eroded world by default. A file that cannot be read says no; [`Self::load`] reports it.
+    #[must_use]
+    pub fn declares_erosion(&self) -> bool {
+        let text = match &self.config {
+            Some(path) => std::fs::read_to_string(path).unwrap_or_default(),
+            None => WorldConfig::preset_text(self.preset.as_deref().unwrap_or("default"))
+                .unwrap_or_default()
+                .to_string(),
+        };
+        text.parse::<toml::Table>()
+            .is_ok_and(|t| t.contains_key("erosion"))
+    }
 }
 
 /// Reads and validates a config file, refusing files over [`MAX_CONFIG_BYTES`].

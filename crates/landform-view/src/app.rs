@@ -13,8 +13,10 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{CursorGrabMode, Window, WindowId};
 
 use crate::camera::Camera;
+use crate::ground::GroundLayers;
 use crate::renderer::{instance, Look, Renderer};
 use crate::streaming::{StreamSettings, Streamer};
+use crate::vegetation::{SpeciesDraw, VegetationSettings};
 
 /// Height of the eyes above the ground in walk mode, metres.
 const EYE_HEIGHT: f64 = 1.8;
@@ -47,6 +49,10 @@ pub struct App {
     error: Option<String>,
     device_lost: Arc<std::sync::Mutex<Option<String>>>,
     skybox: Option<std::path::PathBuf>,
+    ground: Option<Arc<GroundLayers>>,
+    species: Vec<SpeciesDraw>,
+    warnings: Vec<String>,
+    vegetation: VegetationSettings,
 }
 
 impl App {
@@ -69,7 +75,33 @@ impl App {
             error: None,
             device_lost: Arc::default(),
             skybox: None,
+            ground: None,
+            species: Vec::new(),
+            warnings: Vec::new(),
+            vegetation: VegetationSettings::default(),
         }
+    }
+
+    /// Draws the ground with `ground`'s layers and plants with `species`' models; `warnings`
+    /// (models or textures that failed to load) show in the HUD.
+    #[must_use]
+    pub fn with_assets(
+        mut self,
+        ground: Arc<GroundLayers>,
+        species: Vec<SpeciesDraw>,
+        warnings: Vec<String>,
+    ) -> Self {
+        self.ground = Some(ground);
+        self.species = species;
+        self.warnings = warnings;
+        self
+    }
+
+    /// How plants are drawn at the start.
+    #[must_use]
+    pub fn with_vegetation(mut self, vegetation: VegetationSettings) -> Self {
+        self.vegetation = vegetation;
+        self
     }
 
     /// Uses the six-image skybox in `dir` instead of the procedural sky.
@@ -113,6 +145,15 @@ impl App {
                 .load_skybox(dir)
                 .map_err(|e| anyhow::anyhow!("--skybox {e}"))?;
         }
+        let ground = match &self.ground {
+            Some(g) => g.clone(),
+            None => Arc::new(GroundLayers::new(&self.world, None).0),
+        };
+        renderer.set_ground(&ground);
+        if self.species.is_empty() {
+            self.species = crate::vegetation::species_draws(&self.world.species(), None).0;
+        }
+        renderer.set_species(&self.species);
         let lost = self.device_lost.clone();
         renderer
             .device()
@@ -147,7 +188,7 @@ impl App {
             egui_wgpu::Renderer::new(renderer.device(), renderer.format(), Default::default());
         let threads =
             std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
-        let streamer = Streamer::new(self.world.clone(), self.settings, threads);
+        let streamer = Streamer::with_ground(self.world.clone(), self.settings, threads, ground);
         self.gpu = Some(Gpu {
             window,
             instance,
@@ -181,9 +222,10 @@ impl App {
             // Speed in metres per second, whatever the frame rate.
             self.camera.position += v.normalize() * self.speed * boost * dt;
         }
-        let ground = f64::from(
-            self.world
-                .height_at(self.camera.position.x, self.camera.position.z),
+        let p = self.camera.position;
+        let ground = self.gpu.as_ref().map_or_else(
+            || f64::from(self.world.height_at(p.x, p.z)),
+            |g| g.streamer.ground_height(p.x, p.z),
         );
         let floor = ground + EYE_HEIGHT;
         if self.walk || self.camera.position.y < floor {
@@ -203,10 +245,17 @@ impl App {
             .max_by(|a, b| a.1.total_cmp(b.1))
             .map_or("?", |(b, _)| self.world.biomes()[b].name.as_str());
         let ms = self.frame_times.last().copied().unwrap_or(0.0);
+        let (wanted, eroded) = gpu.streamer.eroded_counts();
+        let plants = gpu.streamer.plant_count();
         let mut settings = self.settings;
+        let mut vegetation_on = settings.plants_up_to_lod.is_some();
         egui::Window::new("landform").default_width(260.0).show(ctx, |ui| {
             ui.label(format!("{ms:.1} ms  ({:.0} fps)", 1000.0 / ms.max(0.01)));
             ui.label(format!("chunks: {loaded} loaded, {pending} pending"));
+            if settings.erosion {
+                ui.label(format!("eroded: {eroded} of {wanted} chunks"));
+            }
+            ui.label(format!("plants: {plants} in loaded chunks"));
             ui.label(format!("camera: {:.0}, {:.0}, {:.0} m", p.x, p.y, p.z));
             ui.label(format!("ground: {:.1} m, {biome}", sample.height));
             ui.label(format!("speed: {:.0} m/s (wheel)  walk: {} (G)", self.speed, if self.walk { "on" } else { "off" }));
@@ -217,18 +266,34 @@ impl App {
             ui.add(egui::Slider::new(&mut settings.view_distance, 500.0..=8000.0).text("view distance"));
             ui.checkbox(&mut settings.flat, "flat shading");
             self.look.flat = settings.flat;
-            egui::ComboBox::from_label("colours")
-                .selected_text(settings.color_mode.name())
+            ui.checkbox(&mut settings.erosion, "erosion (R)");
+            ui.checkbox(&mut vegetation_on, "vegetation (V)");
+            ui.add(egui::Slider::new(&mut self.vegetation.density, 0.0..=1.0).text("plant density"));
+            ui.add(egui::Slider::new(&mut self.vegetation.grass_distance, 0.0..=400.0).text("grass distance"));
+            let name = if self.look.textured { "textured" } else { settings.color_mode.name() };
+            egui::ComboBox::from_label("ground")
+                .selected_text(name)
                 .show_ui(ui, |ui| {
                     for (k, m) in ColorMode::ALL.iter().enumerate() {
-                        ui.selectable_value(&mut settings.color_mode, *m, format!("{} {}", k + 1, m.name()));
+                        if ui.selectable_label(!self.look.textured && settings.color_mode == *m, format!("{} {}", k + 1, m.name())).clicked() {
+                            settings.color_mode = *m;
+                            self.look.textured = false;
+                        }
+                    }
+                    if ui.selectable_label(self.look.textured, "8 textured").clicked() {
+                        self.look.textured = true;
                     }
                 });
+            for e in self.warnings.iter().rev().take(3) {
+                ui.colored_label(egui::Color32::YELLOW, e);
+            }
             for e in gpu.streamer.errors().iter().rev().take(3) {
                 ui.colored_label(egui::Color32::LIGHT_RED, e);
             }
-            ui.small("WASD move, Space/E up, Ctrl/Q down, Shift fast, click to look, Esc release, 1-7 colours");
+            ui.small("WASD move, Space/E up, Ctrl/Q down, Shift fast, click to look, Esc release, G walk, 1-7 vertex colours, 8 textured, R erosion, V plants");
         });
+        self.vegetation.enabled = vegetation_on;
+        settings.plants_up_to_lod = vegetation_on.then_some(1);
         if settings != self.settings {
             self.settings = settings;
             gpu.streamer.set_settings(settings);
@@ -284,13 +349,15 @@ impl App {
             }
         };
         let view = frame.texture.create_view(&Default::default());
-        gpu.renderer.render(
+        let scene = gpu.streamer.scene(self.vegetation);
+        gpu.renderer.render_scene(
             &view,
             (config.width, config.height),
             &self.camera,
             &self.look,
-            gpu.streamer.meshes(),
+            &scene,
         );
+        drop(scene);
         let raw = gpu.egui_state.take_egui_input(&gpu.window);
         let ctx = self.egui.clone();
         let mut output = ctx.run_pass(raw, |ctx| self.hud(ctx));
@@ -427,14 +494,21 @@ impl ApplicationHandler for App {
                     .position(|&d| d == code);
                     if let Some(k) = digit {
                         self.settings.color_mode = ColorMode::ALL[k];
-                        if let Some(gpu) = &mut self.gpu {
-                            gpu.streamer.set_settings(self.settings);
-                        }
+                        self.look.textured = false;
                     }
                     match code {
                         KeyCode::Escape => self.grab(false),
                         KeyCode::KeyG => self.walk = !self.walk,
+                        KeyCode::Digit8 => self.look.textured = true,
+                        KeyCode::KeyR => self.settings.erosion = !self.settings.erosion,
+                        KeyCode::KeyV => {
+                            self.vegetation.enabled = !self.vegetation.enabled;
+                            self.settings.plants_up_to_lod = self.vegetation.enabled.then_some(1);
+                        }
                         _ => {}
+                    }
+                    if let Some(gpu) = &mut self.gpu {
+                        gpu.streamer.set_settings(self.settings);
                     }
                 } else {
                     self.keys.remove(&code);

@@ -103,6 +103,25 @@ impl Frustum {
     }
 }
 
+/// The nearest point to `(x0, z0)` where biome `b` of `world` has a weight of at least 0.98,
+/// searched on rings 32 m apart out to 20 km (where explorers start a walk in a biome).
+#[must_use]
+pub fn find_biome(world: &landform::World, b: usize, (x0, z0): (f64, f64)) -> Option<(f64, f64)> {
+    let step = 32.0;
+    for ring in 0..=625i32 {
+        let r = f64::from(ring) * step;
+        let points = (ring * 8).max(1);
+        for k in 0..points {
+            let a = f64::from(k) / f64::from(points) * std::f64::consts::TAU;
+            let (x, z) = (x0 + r * a.cos(), z0 + r * a.sin());
+            if world.sample(x, z).weights[b] >= 0.98 {
+                return Some((x, z));
+            }
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,5 +8,9 @@
 
 pub mod app;
 pub mod camera;
+pub mod geometry;
+pub mod ground;
+pub mod models;
 pub mod renderer;
 pub mod streaming;
+pub mod vegetation;

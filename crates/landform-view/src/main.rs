@@ -13,8 +13,10 @@ use landform::mesh::ColorMode;
 use landform::World;
 use landform_io::options::{self, WorldSource};
 use landform_view::camera::Camera;
+use landform_view::ground::GroundLayers;
 use landform_view::renderer::{instance, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
+use landform_view::vegetation::{species_draws, SpeciesDraw, VegetationSettings};
 
 /// Realtime explorer for Landform worlds.
 #[derive(Debug, Parser)]
@@ -38,9 +40,25 @@ struct Args {
     /// Camera `x,y,z,yaw,pitch` (metres, degrees). By default above the origin, looking north.
     #[arg(long, value_parser = parse_camera, allow_hyphen_values = true)]
     camera: Option<[f64; 5]>,
-    /// Vertex colours.
-    #[arg(long, default_value = "biome-blend", value_parser = options::parse_color_mode)]
-    color_mode: ColorMode,
+    /// Start in the biome of this name: at eye height on the nearest ground (searched outwards
+    /// from the origin, or from `--camera`'s x and z, up to 20 km) where its weight is at
+    /// least 0.98, looking the way `--camera` looks (north by default).
+    #[arg(long, value_name = "BIOME")]
+    walk_in: Option<String>,
+    /// Ground colours: `textured` (the biomes' textures) or a vertex colour mode (`biome-blend`,
+    /// `dominant`, `dominant-75`, `height-bands`, `weights`, `slope`, `elevation`, ...).
+    #[arg(long, default_value = "textured", value_parser = parse_ground)]
+    color_mode: Ground,
+    /// Show the eroded world: `on`, `off`, or `auto` (on when the config has an `[erosion]`
+    /// table). Chunks show plain first and eroded once their erosion tiles are done.
+    #[arg(long, default_value = "auto", value_parser = ["on", "off", "auto"])]
+    erosion: String,
+    /// Draw plants and rocks: `on` or `off`.
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    vegetation: String,
+    /// Share of the world's plants drawn, 0 to 1.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_unit)]
+    density: f32,
     /// Fog density per metre.
     #[arg(long, default_value_t = 0.00035)]
     fog: f32,
@@ -57,10 +75,37 @@ struct Args {
     /// `.png` or `.jpg`) instead of the procedural sky.
     #[arg(long, value_name = "DIR")]
     skybox: Option<PathBuf>,
-    /// Fly a fixed path for N frames offscreen (80 m/s north, 60 simulated frames a second) and
-    /// print frame-time percentiles, chunk latency, triangles and draw calls.
+    /// Fly a fixed path for N frames offscreen (80 m/s north, 60 simulated frames a second),
+    /// with plants and without, printing frame-time percentiles, triangles, draw calls and
+    /// plants drawn; then time a cold view until it is fully eroded.
     #[arg(long, value_name = "N")]
     bench_frames: Option<u32>,
+}
+
+/// Ground colours: the textured mode or one of the library's vertex colour modes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Ground {
+    Textured,
+    Vertex(ColorMode),
+}
+
+fn parse_ground(s: &str) -> Result<Ground, String> {
+    if s == "textured" {
+        Ok(Ground::Textured)
+    } else {
+        options::parse_color_mode(s)
+            .map(Ground::Vertex)
+            .map_err(|e| format!("{e}, or textured"))
+    }
+}
+
+fn parse_unit(s: &str) -> Result<f32, String> {
+    let v: f32 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not between 0 and 1"))
+    }
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -77,14 +122,83 @@ fn parse_pair(s: &str) -> Result<(f32, f32), String> {
     Ok((a as f32, b as f32))
 }
 
-fn load_world(args: &Args) -> anyhow::Result<World> {
-    let config = WorldSource {
+/// The world, and whether its config has an `[erosion]` table.
+fn load_world(args: &Args) -> anyhow::Result<(World, bool)> {
+    let source = WorldSource {
         config: args.config.clone(),
         preset: args.preset.clone(),
         seed: args.seed,
+    };
+    let config = source.load()?;
+    let world = World::new(&config).map_err(|e| anyhow!("config: {e}"))?;
+    Ok((world, source.declares_erosion()))
+}
+
+/// What the world draws with beyond its chunks: ground layers and plant models, read from
+/// files next to the config where it names them. A model or texture that fails is reported
+/// and replaced by its default.
+struct Assets {
+    ground: Arc<GroundLayers>,
+    species: Vec<SpeciesDraw>,
+    warnings: Vec<String>,
+}
+
+fn assets(args: &Args, world: &World) -> Assets {
+    let dir = args.config.as_deref().and_then(std::path::Path::parent);
+    let (ground, mut warnings) = GroundLayers::new(world, dir);
+    let (species, more) = species_draws(&world.species(), dir);
+    warnings.extend(more);
+    for w in &warnings {
+        eprintln!("warning: {w}");
     }
-    .load()?;
-    World::new(&config).map_err(|e| anyhow!("config: {e}"))
+    Assets {
+        ground: Arc::new(ground),
+        species,
+        warnings,
+    }
+}
+
+fn renderer_with(args: &Args, assets: &Assets) -> anyhow::Result<Renderer> {
+    let mut renderer = Renderer::new(&instance(), None)?;
+    if let Some(dir) = &args.skybox {
+        renderer
+            .load_skybox(dir)
+            .map_err(|e| anyhow!("--skybox {e}"))?;
+    }
+    renderer.set_ground(&assets.ground);
+    renderer.set_species(&assets.species);
+    Ok(renderer)
+}
+
+fn vegetation(args: &Args) -> VegetationSettings {
+    VegetationSettings {
+        enabled: args.vegetation == "on",
+        density: args.density,
+        ..VegetationSettings::default()
+    }
+}
+
+/// Turns `--walk-in` into the camera it asks for.
+///
+/// # Errors
+/// If the world has no biome of that name, or none of its ground within 20 km.
+fn resolve_walk_in(args: &mut Args, world: &World) -> anyhow::Result<()> {
+    let Some(biome) = &args.walk_in else {
+        return Ok(());
+    };
+    let names: Vec<&str> = world.biomes().iter().map(|b| b.name.as_str()).collect();
+    let b = names.iter().position(|n| n == biome).ok_or_else(|| {
+        anyhow!(
+            "--walk-in {biome}: the world has no such biome (it has {})",
+            names.join(", ")
+        )
+    })?;
+    let [x, _, z, yaw, pitch] = args.camera.unwrap_or([0.0; 5]);
+    let (x, z) = landform_view::camera::find_biome(world, b, (x, z))
+        .ok_or_else(|| anyhow!("--walk-in {biome}: none of its ground within 20 km"))?;
+    let y = f64::from(world.height_at(x, z)) + 1.8;
+    args.camera = Some([x, y, z, yaw, pitch]);
+    Ok(())
 }
 
 /// The camera `--camera` asks for, or 150 m above the ground at the origin looking north.
@@ -106,36 +220,47 @@ fn look(args: &Args) -> Look {
         sun_azimuth: args.sun.0,
         sun_elevation: args.sun.1,
         flat: args.flat,
+        textured: args.color_mode == Ground::Textured,
         ..Look::default()
     }
 }
 
-/// Streaming from the flags.
-fn stream_settings(args: &Args) -> StreamSettings {
+/// Streaming from the flags; `declared` says whether the config has an `[erosion]` table.
+fn stream_settings(args: &Args, declared: bool) -> StreamSettings {
     StreamSettings {
         view_distance: args.view_distance,
-        color_mode: args.color_mode,
+        color_mode: match args.color_mode {
+            Ground::Vertex(m) => m,
+            Ground::Textured => ColorMode::BiomeBlend,
+        },
         flat: args.flat,
+        erosion: match args.erosion.as_str() {
+            "on" => true,
+            "off" => false,
+            _ => declared,
+        },
+        plants_up_to_lod: (args.vegetation == "on").then_some(1),
         ..StreamSettings::default()
     }
 }
 
-fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Result<()> {
+fn screenshot(
+    args: &Args,
+    world: World,
+    declared: bool,
+    path: &std::path::Path,
+) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let camera = start_camera(args, &world, -12.0);
+    let mut camera = start_camera(args, &world, -12.0);
     let look = look(args);
-    let mut renderer = Renderer::new(&instance(), None)?;
-    if let Some(dir) = &args.skybox {
-        renderer
-            .load_skybox(dir)
-            .map_err(|e| anyhow!("--skybox {e}"))?;
-    }
+    let assets = assets(args, &world);
+    let renderer = renderer_with(args, &assets)?;
     let settings = StreamSettings {
         uploads_per_frame: usize::MAX,
-        ..stream_settings(args)
+        ..stream_settings(args, declared)
     };
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let mut streamer = Streamer::new(world, settings, threads);
+    let mut streamer = Streamer::with_ground(world, settings, threads, assets.ground.clone());
     let deadline = Instant::now() + Duration::from_secs(600);
     streamer.update(&camera);
     while !streamer.settled() {
@@ -149,19 +274,30 @@ fn screenshot(args: &Args, world: World, path: &std::path::Path) -> anyhow::Resu
     if let Some(e) = streamer.errors().first() {
         return Err(anyhow!("{e}"));
     }
-    let (pixels, stats) = renderer.render_to_image(args.size, &camera, &look, streamer.meshes())?;
+    if args.walk_in.is_some() {
+        // Eye height above the ground as drawn (eroded or not).
+        let p = camera.position;
+        camera.position.y = streamer.ground_height(p.x, p.z) + 1.8;
+    }
+    let scene = streamer.scene(vegetation(args));
+    let (pixels, stats) = renderer.scene_to_image(args.size, &camera, &look, &scene)?;
     let img = image::RgbaImage::from_raw(args.size.0, args.size.1, pixels).expect("sized buffer");
     img.save(path)
         .with_context(|| format!("{}: cannot write", path.display()))?;
     eprintln!(
-        "{}: {}x{}, {} chunks, {} draw calls, {} triangles, {} culled, adapter {} ({:?})",
+        "{}: {}x{}, {} chunks ({} eroded), {} draw calls, {} triangles, {} culled, {} plants in \
+         {} draws ({} triangles), adapter {} ({:?})",
         path.display(),
         args.size.0,
         args.size.1,
         streamer.counts().0,
+        streamer.eroded_counts().1,
         stats.draw_calls,
         stats.triangles,
         stats.culled,
+        stats.plants,
+        stats.plant_draw_calls,
+        stats.plant_triangles,
         renderer.adapter_info().name,
         renderer.adapter_info().backend
     );
@@ -175,15 +311,55 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * p).round() as usize]
 }
 
-fn bench_frames(args: &Args, world: World, frames: u32) -> anyhow::Result<()> {
-    let world = Arc::new(world);
-    let start = start_camera(args, &world, -8.0);
+fn sorted_ms(d: impl Iterator<Item = Duration>) -> Vec<f64> {
+    let mut v: Vec<f64> = d.map(|d| d.as_secs_f64() * 1e3).collect();
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    sum / n.max(1) as f64
+}
+
+/// One bench flight: frame times and counts.
+struct Flight {
+    times: Vec<f64>,
+    stats: Vec<landform_view::renderer::FrameStats>,
+}
+
+impl Flight {
+    fn print(&self, label: &str) {
+        let mut sorted = self.times.clone();
+        sorted.sort_by(f64::total_cmp);
+        let plants = mean(self.stats.iter().map(|s| s.plants as f64));
+        let plant_tris = mean(self.stats.iter().map(|s| s.plant_triangles as f64));
+        println!(
+            "{label}: frame ms p50 {:.2} p99 {:.2} max {:.2}; terrain {:.0} triangles in {:.1} draws; \
+             plants {plants:.0} (max {}) in {:.1} draws, {plant_tris:.0} triangles ({:.1} a plant)",
+            percentile(&sorted, 0.5),
+            percentile(&sorted, 0.99),
+            sorted.last().copied().unwrap_or(0.0),
+            mean(self.stats.iter().map(|s| s.triangles as f64)),
+            mean(self.stats.iter().map(|s| f64::from(s.draw_calls))),
+            self.stats.iter().map(|s| s.plants).max().unwrap_or(0),
+            mean(self.stats.iter().map(|s| f64::from(s.plant_draw_calls))),
+            plant_tris / plants.max(1.0),
+        );
+    }
+}
+
+/// Flies the bench path (80 m/s north, 60 simulated frames a second) for `frames` frames.
+fn fly(
+    args: &Args,
+    world: &World,
+    renderer: &Renderer,
+    streamer: &mut Streamer,
+    vegetation: VegetationSettings,
+    frames: u32,
+) -> anyhow::Result<Flight> {
+    let start = start_camera(args, world, -8.0);
     let look = look(args);
-    let renderer = Renderer::new(&instance(), None)?;
-    let settings = stream_settings(args);
-    let threads =
-        std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
-    let mut streamer = Streamer::new(world.clone(), settings, threads);
     let target = renderer.device().create_texture(&wgpu::TextureDescriptor {
         label: Some("bench"),
         size: wgpu::Extent3d {
@@ -199,7 +375,10 @@ fn bench_frames(args: &Args, world: World, frames: u32) -> anyhow::Result<()> {
         view_formats: &[],
     });
     let view = target.create_view(&Default::default());
-    let (mut times, mut tris, mut calls) = (Vec::new(), Vec::new(), Vec::new());
+    let mut flight = Flight {
+        times: Vec::new(),
+        stats: Vec::new(),
+    };
     let mut camera = start;
     for f in 0..frames {
         let t0 = Instant::now();
@@ -207,74 +386,142 @@ fn bench_frames(args: &Args, world: World, frames: u32) -> anyhow::Result<()> {
         let ground = f64::from(world.height_at(camera.position.x, camera.position.z));
         camera.position.y = camera.position.y.max(ground + 30.0);
         streamer.update(&camera);
-        streamer.receive(&renderer);
-        let stats = renderer.render(&view, args.size, &camera, &look, streamer.meshes());
+        streamer.receive(renderer);
+        let scene = streamer.scene(vegetation);
+        let stats = renderer.render_scene(&view, args.size, &camera, &look, &scene);
         renderer
             .device()
             .poll(wgpu::PollType::wait_indefinitely())?;
-        times.push(t0.elapsed().as_secs_f64() * 1e3);
-        tris.push(stats.triangles);
-        calls.push(stats.draw_calls);
+        flight.times.push(t0.elapsed().as_secs_f64() * 1e3);
+        flight.stats.push(stats);
     }
-    let mut sorted = times.clone();
-    sorted.sort_by(f64::total_cmp);
-    let mut lat: Vec<f64> = streamer
-        .latencies()
-        .iter()
-        .map(|d| d.as_secs_f64() * 1e3)
-        .collect();
-    lat.sort_by(f64::total_cmp);
-    let max_tris = tris.iter().copied().max().unwrap_or(0);
-    let mean_tris = tris.iter().sum::<u64>() as f64 / tris.len().max(1) as f64;
+    Ok(flight)
+}
+
+/// Loads the view around the start camera completely, then flies the path with and without
+/// plants (each from a warm view), then times a cold view until it is fully eroded.
+fn bench_frames(args: &Args, world: World, declared: bool, frames: u32) -> anyhow::Result<()> {
+    let world = Arc::new(world);
+    let assets = assets(args, &world);
+    let renderer = renderer_with(args, &assets)?;
+    let threads =
+        std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
+    let settings = stream_settings(args, declared);
     println!(
-        "{frames} frames at {}x{} on {} ({:?}), view distance {:.0} m",
+        "{frames} frames at {}x{} on {} ({:?}), view distance {:.0} m, {} workers, erosion {}",
         args.size.0,
         args.size.1,
         renderer.adapter_info().name,
         renderer.adapter_info().backend,
-        args.view_distance
+        args.view_distance,
+        threads,
+        if settings.erosion { "on" } else { "off" },
+    );
+    let mut results = Vec::new();
+    for plants in [true, false] {
+        let settings = StreamSettings {
+            plants_up_to_lod: plants.then_some(1),
+            erosion: false,
+            ..settings
+        };
+        let mut streamer =
+            Streamer::with_ground(world.clone(), settings, threads, assets.ground.clone());
+        let camera = start_camera(args, &world, -8.0);
+        let deadline = Instant::now() + Duration::from_secs(600);
+        streamer.update(&camera);
+        while !streamer.settled() && Instant::now() < deadline {
+            if streamer.receive(&renderer) == 0 {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+        }
+        let vegetation = VegetationSettings {
+            enabled: plants,
+            ..vegetation(args)
+        };
+        let flight = fly(args, &world, &renderer, &mut streamer, vegetation, frames)?;
+        flight.print(if plants {
+            "vegetation on "
+        } else {
+            "vegetation off"
+        });
+        results.push(flight);
+    }
+    let p50 = |f: &Flight| {
+        let mut s = f.times.clone();
+        s.sort_by(f64::total_cmp);
+        percentile(&s, 0.5)
+    };
+    println!(
+        "vegetation costs {:.2}x the bare terrain's p50 frame time",
+        p50(&results[0]) / p50(&results[1]).max(1e-9)
+    );
+    // A cold view with erosion: plain chunks first, then eroded ones.
+    let eroding = StreamSettings {
+        erosion: true,
+        uploads_per_frame: usize::MAX,
+        ..settings
+    };
+    let mut streamer =
+        Streamer::with_ground(world.clone(), eroding, threads, assets.ground.clone());
+    let camera = start_camera(args, &world, -8.0);
+    let t0 = Instant::now();
+    let deadline = t0 + Duration::from_secs(600);
+    let mut all_plain = None;
+    streamer.update(&camera);
+    while !streamer.settled() && Instant::now() < deadline {
+        if streamer.receive(&renderer) == 0 {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        if all_plain.is_none() && streamer.counts().0 == streamer.eroded_counts().0 {
+            all_plain = Some(t0.elapsed());
+        }
+    }
+    let (wanted, eroded) = streamer.eroded_counts();
+    let plain = sorted_ms(streamer.latencies().iter().copied());
+    let ero = sorted_ms(streamer.eroded_latencies().iter().copied());
+    println!(
+        "cold view: every chunk shown after {:.1} s, fully eroded ({eroded} of {wanted} chunks) after {:.1} s",
+        all_plain.unwrap_or_default().as_secs_f64(),
+        t0.elapsed().as_secs_f64()
     );
     println!(
-        "frame time ms: p50 {:.2}  p90 {:.2}  p99 {:.2}  max {:.2}",
-        percentile(&sorted, 0.5),
-        percentile(&sorted, 0.9),
-        percentile(&sorted, 0.99),
-        sorted.last().copied().unwrap_or(0.0)
-    );
-    println!(
-        "chunk latency ms (request to upload, {} chunks): p50 {:.1}  p90 {:.1}  max {:.1}",
-        lat.len(),
-        percentile(&lat, 0.5),
-        percentile(&lat, 0.9),
-        lat.last().copied().unwrap_or(0.0)
-    );
-    println!(
-        "triangles drawn: mean {mean_tris:.0}, max {max_tris}; draw calls: mean {:.1}, max {}",
-        calls.iter().map(|&c| f64::from(c)).sum::<f64>() / calls.len().max(1) as f64,
-        calls.iter().copied().max().unwrap_or(0)
+        "chunk latency ms (request to upload): plain p50 {:.0} p90 {:.0} ({} chunks); eroded p50 {:.0} p90 {:.0} ({} chunks)",
+        percentile(&plain, 0.5),
+        percentile(&plain, 0.9),
+        plain.len(),
+        percentile(&ero, 0.5),
+        percentile(&ero, 0.9),
+        ero.len()
     );
     Ok(())
 }
 
-fn explore(args: &Args, world: World) -> anyhow::Result<()> {
+fn explore(args: &Args, world: World, declared: bool) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let camera = start_camera(args, &world, -12.0);
     let look = look(args);
-    let settings = stream_settings(args);
+    let settings = stream_settings(args, declared);
+    let assets = assets(args, &world);
     landform_view::app::App::new(world, camera, look, settings)
         .with_skybox(args.skybox.clone())
+        .with_assets(assets.ground, assets.species, assets.warnings)
+        .with_vegetation(vegetation(args))
         .run()
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let mut args = Args::parse();
     // A bad config is the user's input (exit code 2); a failing GPU or window is not (1).
-    let result = match load_world(&args) {
+    let loaded = load_world(&args).and_then(|(world, declared)| {
+        resolve_walk_in(&mut args, &world)?;
+        Ok((world, declared))
+    });
+    let result = match loaded {
         Err(e) => Err((2, e)),
-        Ok(world) => match (&args.screenshot, args.bench_frames) {
-            (_, Some(frames)) => bench_frames(&args, world, frames),
-            (Some(path), None) => screenshot(&args, world, path),
-            (None, None) => explore(&args, world),
+        Ok((world, declared)) => match (&args.screenshot, args.bench_frames) {
+            (_, Some(frames)) => bench_frames(&args, world, declared, frames),
+            (Some(path), None) => screenshot(&args, world, declared, path),
+            (None, None) => explore(&args, world, declared),
         }
         .map_err(|e| (1, e)),
     };

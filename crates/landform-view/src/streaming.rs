@@ -1,18 +1,31 @@
 //! Endless terrain: chunks around the camera made on named worker threads (never on the render
 //! thread), uploaded within a per-frame budget, replaced when their level of detail changes
 //! and evicted past the view distance.
+//!
+//! Workers take jobs from one queue that the render thread replaces on every update with what
+//! the view needs now, nearest first: a job the view no longer wants is dropped before any
+//! worker starts it, so moving, switching colours or closing the window never waits behind a
+//! backlog. With erosion on, a chunk first comes plain (fast) and is replaced when its erosion
+//! tiles are done; every chunk carries its plants, scattered on the very ground it shows.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet, VecDeque};
 use std::sync::mpsc::{channel, Receiver, Sender};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use landform::mesh::{ColorMode, Mesh, MeshOptions, Shading};
+use landform::join::ErosionTiles;
+use landform::mesh::{ColorMode, MeshOptions, Shading};
+use landform::scatter::Species;
 use landform::{Chunk, ChunkCoord, World};
 
 use crate::camera::Camera;
-use crate::renderer::{GpuMesh, Renderer};
+use crate::ground::GroundLayers;
+use crate::renderer::{Geometry, GpuMesh, Renderer, Scene};
+use crate::vegetation::{ChunkPlants, VegetationSettings};
+
+/// Erosion tile side, cells (the CLI's `tiles` uses the same, so both erode alike).
+pub const EROSION_TILE: usize = 256;
 
 /// How far and how finely the world streams.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +43,10 @@ pub struct StreamSettings {
     pub color_mode: ColorMode,
     /// Flat shading.
     pub flat: bool,
+    /// Show the eroded world (each chunk first plain, then eroded).
+    pub erosion: bool,
+    /// Scatter plants on chunks of this level of detail or finer; `None`: no plants.
+    pub plants_up_to_lod: Option<u32>,
 }
 
 impl Default for StreamSettings {
@@ -41,47 +58,153 @@ impl Default for StreamSettings {
             uploads_per_frame: 4,
             color_mode: ColorMode::BiomeBlend,
             flat: false,
+            erosion: false,
+            plants_up_to_lod: Some(1),
         }
     }
 }
 
-struct Job {
+/// What a job makes; equal keys make equal chunks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct JobKey {
     coord: ChunkCoord,
     lod: u32,
-    options: MeshOptions,
+    eroded: bool,
     generation: u64,
 }
 
+#[derive(Debug, Clone)]
+struct Job {
+    key: JobKey,
+    options: MeshOptions,
+    plants: bool,
+    asked: Instant,
+}
+
+/// A built chunk: its geometry, plants and the heights of its `(n + 1)^2` samples.
+struct Built {
+    geometry: Geometry,
+    plants: Option<ChunkPlants>,
+    heights: Vec<f32>,
+}
+
 struct Done {
-    coord: ChunkCoord,
-    lod: u32,
-    generation: u64,
-    result: Result<Mesh, String>,
+    key: JobKey,
+    result: Result<Built, String>,
     latency: Duration,
+}
+
+#[derive(Default)]
+struct Queue {
+    jobs: VecDeque<Job>,
+    in_flight: HashSet<JobKey>,
+    shutdown: bool,
+}
+
+/// What every worker reads.
+struct Shared {
+    world: Arc<World>,
+    tiles: ErosionTiles<'static>,
+    species: Vec<Species>,
+    ground: Arc<GroundLayers>,
+    queue: Mutex<Queue>,
+    wake: Condvar,
+}
+
+impl Shared {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Queue> {
+        self.queue.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    fn build(&self, job: &Job) -> Result<Built, String> {
+        let world = &*self.world;
+        let key = job.key;
+        let tiles = key.eroded.then_some(&self.tiles);
+        let chunk = if job.plants {
+            Chunk::with_instances(world, key.coord, &job.options, tiles, &self.species)
+        } else if let Some(tiles) = tiles {
+            Chunk::eroded(world, key.coord, &job.options, tiles)
+        } else {
+            Chunk::new(world, key.coord, &job.options)
+        }
+        .map_err(|e| format!("chunk {:?}: {e}", key.coord))?;
+        let mut geometry = Geometry::from(chunk.mesh());
+        let first = key.coord.first_sample(world.chunk_size());
+        self.ground.paint(
+            &mut geometry.vertices,
+            chunk.mesh(),
+            chunk.grid(),
+            first,
+            world.config().cell,
+        );
+        let plants = job
+            .plants
+            .then(|| ChunkPlants::new(geometry.origin, chunk.instances(), self.species.len()));
+        Ok(Built {
+            geometry,
+            plants,
+            heights: chunk.grid().heights().to_vec(),
+        })
+    }
+
+    fn work(&self, done: &Sender<Done>) {
+        loop {
+            let job = {
+                let mut q = self.lock();
+                loop {
+                    if q.shutdown {
+                        return;
+                    }
+                    if let Some(job) = q.jobs.pop_front() {
+                        q.in_flight.insert(job.key);
+                        break job;
+                    }
+                    q = self.wake.wait(q).unwrap_or_else(PoisonError::into_inner);
+                }
+            };
+            // A panic building one chunk must not take the viewer down: report it and go on.
+            let result =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.build(&job)))
+                    .unwrap_or_else(|_| Err(format!("chunk {:?}: worker panicked", job.key.coord)));
+            self.lock().in_flight.remove(&job.key);
+            let sent = done.send(Done {
+                key: job.key,
+                result,
+                latency: job.asked.elapsed(),
+            });
+            if sent.is_err() {
+                return;
+            }
+        }
+    }
 }
 
 struct Loaded {
     lod: u32,
+    eroded: bool,
     mesh: GpuMesh,
+    plants: Option<ChunkPlants>,
+    heights: Vec<f32>,
 }
 
 /// Streams chunks of one world.
 pub struct Streamer {
-    world: Arc<World>,
-    jobs: Option<Sender<(Job, Instant)>>,
+    shared: Arc<Shared>,
     done: Receiver<Done>,
     workers: Vec<JoinHandle<()>>,
     /// Ordered, so meshes draw in the same order every run and a frame's pixels repeat.
     loaded: BTreeMap<ChunkCoord, Loaded>,
-    pending: HashMap<ChunkCoord, u32>,
     wanted: HashMap<ChunkCoord, u32>,
-    failed: HashSet<(ChunkCoord, u32)>,
+    failed: HashSet<(ChunkCoord, u32, bool)>,
     /// Loaded chunks drawn with old colours or shading, kept until their rebuild arrives.
     stale: HashSet<ChunkCoord>,
     settings: StreamSettings,
     generation: u64,
-    /// Latencies (request to upload) of chunks finished so far.
+    /// Jobs queued or in flight after the last update.
+    pending: usize,
+    /// Latencies (request to upload) of plain and of eroded chunks finished so far.
     latencies: Vec<Duration>,
+    eroded_latencies: Vec<Duration>,
     errors: Vec<String>,
 }
 
@@ -89,63 +212,65 @@ impl std::fmt::Debug for Streamer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Streamer")
             .field("loaded", &self.loaded.len())
-            .field("pending", &self.pending.len())
+            .field("pending", &self.pending)
             .finish_non_exhaustive()
     }
 }
 
 impl Streamer {
-    /// A streamer with `threads` workers (named `chunk-worker-N`).
+    /// A streamer with `threads` workers (named `chunk-worker-N`), its ground layers from the
+    /// world's biomes (procedural, or their `texture` files relative to the working folder);
+    /// the renderer must draw with the same layers ([`Renderer::set_ground`]).
     #[must_use]
     pub fn new(world: Arc<World>, settings: StreamSettings, threads: usize) -> Self {
-        let (jobs, job_rx) = channel::<(Job, Instant)>();
+        let (ground, _) = GroundLayers::new(&world, None);
+        Self::with_ground(world, settings, threads, Arc::new(ground))
+    }
+
+    /// A streamer painting vertices with the layers of `ground` (the renderer's).
+    #[must_use]
+    pub fn with_ground(
+        world: Arc<World>,
+        settings: StreamSettings,
+        threads: usize,
+        ground: Arc<GroundLayers>,
+    ) -> Self {
+        let threads = threads.max(1);
+        // Enough tiles for the view and its neighbours, bounded: 0.6 MB a tile.
+        let span = EROSION_TILE as f64 * world.config().cell;
+        let across = (2.0 * settings.view_distance / span).ceil() as usize + 3;
+        let tiles = ErosionTiles::shared(world.clone(), EROSION_TILE, (across * across).min(400));
+        let shared = Arc::new(Shared {
+            species: world.species(),
+            world,
+            tiles,
+            ground,
+            queue: Mutex::new(Queue::default()),
+            wake: Condvar::new(),
+        });
         let (done_tx, done) = channel::<Done>();
-        let job_rx = Arc::new(Mutex::new(job_rx));
-        let workers = (0..threads.max(1))
+        let workers = (0..threads)
             .map(|k| {
-                let (world, job_rx, done_tx) = (world.clone(), job_rx.clone(), done_tx.clone());
+                let (shared, done_tx) = (shared.clone(), done_tx.clone());
                 std::thread::Builder::new()
                     .name(format!("chunk-worker-{k}"))
-                    .spawn(move || loop {
-                        let next = job_rx.lock().map(|rx| rx.recv());
-                        let Ok(Ok((job, asked))) = next else { return };
-                        // A panic building one chunk must not take the viewer down: report it
-                        // and go on with the next.
-                        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                            Chunk::new(&world, job.coord, &job.options).map(|c| c.into_parts().1)
-                        }));
-                        let result = match result {
-                            Ok(Ok(mesh)) => Ok(mesh),
-                            Ok(Err(e)) => Err(format!("chunk {:?}: {e}", job.coord)),
-                            Err(_) => Err(format!("chunk {:?}: worker panicked", job.coord)),
-                        };
-                        let sent = done_tx.send(Done {
-                            coord: job.coord,
-                            lod: job.lod,
-                            generation: job.generation,
-                            result,
-                            latency: asked.elapsed(),
-                        });
-                        if sent.is_err() {
-                            return;
-                        }
-                    })
+                    .spawn(move || shared.work(&done_tx))
                     .expect("spawn a chunk worker")
             })
             .collect();
         Self {
-            world,
-            jobs: Some(jobs),
+            shared,
             done,
             workers,
             loaded: BTreeMap::new(),
-            pending: HashMap::new(),
             wanted: HashMap::new(),
             failed: HashSet::new(),
             stale: HashSet::new(),
             settings,
             generation: 0,
+            pending: 0,
             latencies: Vec::new(),
+            eroded_latencies: Vec::new(),
             errors: Vec::new(),
         }
     }
@@ -156,14 +281,16 @@ impl Streamer {
         self.settings
     }
 
-    /// Changes the settings; a new colour mode or shading rebuilds every chunk.
+    /// Changes the settings; a new colour mode, shading or plant range rebuilds every chunk
+    /// (the old ones stay drawn until their rebuild arrives). Switching erosion rebuilds the
+    /// chunks that show the other ground.
     pub fn set_settings(&mut self, settings: StreamSettings) {
-        let remesh =
-            settings.color_mode != self.settings.color_mode || settings.flat != self.settings.flat;
+        let remesh = settings.color_mode != self.settings.color_mode
+            || settings.flat != self.settings.flat
+            || settings.plants_up_to_lod != self.settings.plants_up_to_lod;
         self.settings = settings;
         if remesh {
             self.generation += 1;
-            self.pending.clear();
             self.failed.clear();
             self.stale = self.loaded.keys().copied().collect();
         }
@@ -175,7 +302,7 @@ impl Streamer {
         let s = &self.settings;
         let max = s
             .max_lod
-            .min(self.world.chunk_size().trailing_zeros().saturating_sub(1));
+            .min(self.world().chunk_size().trailing_zeros().saturating_sub(1));
         if distance <= s.full_detail_distance {
             0
         } else {
@@ -183,11 +310,42 @@ impl Streamer {
         }
     }
 
+    fn job(&self, coord: ChunkCoord, lod: u32, eroded: bool, now: Instant) -> Job {
+        Job {
+            key: JobKey {
+                coord,
+                lod,
+                eroded,
+                generation: self.generation,
+            },
+            options: MeshOptions {
+                lod,
+                color_mode: self.settings.color_mode,
+                shading: if self.settings.flat {
+                    Shading::Flat
+                } else {
+                    Shading::Smooth
+                },
+                skirts: true,
+                ..Default::default()
+            },
+            plants: self.settings.plants_up_to_lod.is_some_and(|l| lod <= l),
+            asked: now,
+        }
+    }
+
+    fn up_to_date(&self, coord: ChunkCoord, lod: u32) -> bool {
+        self.loaded.get(&coord).is_some_and(|l| {
+            l.lod == lod && l.eroded == self.settings.erosion && !self.stale.contains(&coord)
+        })
+    }
+
     /// Requests what the camera needs: every chunk within the view distance at its ring's level
-    /// of detail, nearest first. Chunks past the view distance are dropped.
+    /// of detail, nearest first (with erosion on, every plain chunk before any eroded one).
+    /// Chunks past the view distance are dropped, and so are queued jobs no longer wanted.
     pub fn update(&mut self, camera: &Camera) {
-        let n = self.world.chunk_size();
-        let cell = self.world.config().cell;
+        let n = self.world().chunk_size();
+        let cell = self.world().config().cell;
         let span = n as f64 * cell;
         let (cx, cz) = (camera.position.x, camera.position.z);
         let here = ChunkCoord::containing(cx, cz, n, cell);
@@ -211,44 +369,54 @@ impl Streamer {
         let wanted_set = &self.wanted;
         self.loaded.retain(|c, _| wanted_set.contains_key(c));
         self.stale.retain(|c| wanted_set.contains_key(c));
-        self.pending.retain(|c, _| wanted_set.contains_key(c));
-        let options = |lod| MeshOptions {
-            lod,
-            color_mode: self.settings.color_mode,
-            shading: if self.settings.flat {
-                Shading::Flat
-            } else {
-                Shading::Smooth
-            },
-            skirts: true,
-            ..Default::default()
-        };
-        let Some(jobs) = &self.jobs else { return };
+
+        let now = Instant::now();
+        let erosion = self.settings.erosion;
+        let (mut first, mut then) = (Vec::new(), Vec::new());
         for &(_, coord, lod) in &wanted {
-            let current = self.loaded.get(&coord).map(|l| l.lod);
-            let up_to_date = current == Some(lod) && self.generation_ok(coord);
-            if up_to_date
-                || self.pending.get(&coord) == Some(&lod)
-                || self.failed.contains(&(coord, lod))
-            {
+            if self.up_to_date(coord, lod) {
                 continue;
             }
-            let job = Job {
-                coord,
-                lod,
-                options: options(lod),
-                generation: self.generation,
-            };
-            if jobs.send((job, Instant::now())).is_ok() {
-                self.pending.insert(coord, lod);
+            let loaded = self.loaded.get(&coord);
+            let plain_ok = loaded.is_some_and(|l| l.lod == lod && !self.stale.contains(&coord));
+            if erosion && !loaded.is_some_and(|l| l.eroded) && !plain_ok {
+                // Show the plain chunk first, then replace it with the eroded one.
+                if !self.failed.contains(&(coord, lod, false)) {
+                    first.push(self.job(coord, lod, false, now));
+                }
+                then.push(self.job(coord, lod, true, now));
+            } else if erosion && !loaded.is_some_and(|l| l.eroded) {
+                then.push(self.job(coord, lod, true, now));
+            } else {
+                first.push(self.job(coord, lod, erosion, now));
             }
         }
+        let failed = &self.failed;
+        let mut q = self.shared.lock();
+        let in_flight = q.in_flight.clone();
+        q.jobs = first
+            .into_iter()
+            .chain(then)
+            .filter(|j| {
+                !in_flight.contains(&j.key)
+                    && !failed.contains(&(j.key.coord, j.key.lod, j.key.eroded))
+            })
+            .collect();
+        self.pending = q.jobs.len() + q.in_flight.len();
+        drop(q);
+        self.shared.wake.notify_all();
     }
 
-    fn generation_ok(&self, coord: ChunkCoord) -> bool {
-        self.loaded
-            .get(&coord)
-            .is_some_and(|_| !self.stale.contains(&coord))
+    /// Whether a finished job still shows what the view wants.
+    fn wanted_now(&self, key: &JobKey) -> bool {
+        if key.generation != self.generation || self.wanted.get(&key.coord) != Some(&key.lod) {
+            return false;
+        }
+        if key.eroded {
+            return self.settings.erosion;
+        }
+        // A plain chunk, wanted with erosion off, or on while nothing eroded is shown yet.
+        !self.settings.erosion || !self.loaded.get(&key.coord).is_some_and(|l| l.eroded)
     }
 
     /// Uploads up to the per-frame budget of finished chunks; returns how many.
@@ -258,27 +426,34 @@ impl Streamer {
             let Ok(done) = self.done.try_recv() else {
                 break;
             };
-            if done.generation != self.generation
-                || self.pending.get(&done.coord) != Some(&done.lod)
-            {
+            if !self.wanted_now(&done.key) {
                 continue;
             }
-            self.pending.remove(&done.coord);
+            let key = done.key;
             match done.result {
-                Ok(mesh) => {
+                Ok(built) => {
                     self.loaded.insert(
-                        done.coord,
+                        key.coord,
                         Loaded {
-                            lod: done.lod,
-                            mesh: renderer.upload(&mesh),
+                            lod: key.lod,
+                            eroded: key.eroded,
+                            mesh: renderer.upload_geometry(&built.geometry),
+                            plants: built.plants,
+                            heights: built.heights,
                         },
                     );
-                    self.stale.remove(&done.coord);
-                    self.latencies.push(done.latency);
+                    if key.eroded == self.settings.erosion {
+                        self.stale.remove(&key.coord);
+                    }
+                    if key.eroded {
+                        self.eroded_latencies.push(done.latency);
+                    } else {
+                        self.latencies.push(done.latency);
+                    }
                     uploaded += 1;
                 }
                 Err(e) => {
-                    self.failed.insert((done.coord, done.lod));
+                    self.failed.insert((key.coord, key.lod, key.eroded));
                     self.errors.push(e);
                 }
             }
@@ -286,15 +461,14 @@ impl Streamer {
         uploaded
     }
 
-    /// Whether everything wanted is loaded at its level of detail (or failed).
+    /// Whether everything wanted is loaded at its level of detail and ground (or failed).
     #[must_use]
     pub fn settled(&self) -> bool {
-        self.pending.is_empty()
+        let q = self.shared.lock();
+        q.jobs.is_empty()
+            && q.in_flight.is_empty()
             && self.wanted.iter().all(|(c, l)| {
-                self.loaded
-                    .get(c)
-                    .is_some_and(|x| x.lod == *l && !self.stale.contains(c))
-                    || self.failed.contains(&(*c, *l))
+                self.up_to_date(*c, *l) || self.failed.contains(&(*c, *l, self.settings.erosion))
             })
     }
 
@@ -303,16 +477,47 @@ impl Streamer {
         self.loaded.values().map(|l| &l.mesh)
     }
 
-    /// Chunks loaded and chunks on their way.
+    /// The frame to draw: every loaded mesh and its plants.
     #[must_use]
-    pub fn counts(&self) -> (usize, usize) {
-        (self.loaded.len(), self.pending.len())
+    pub fn scene(&self, vegetation: VegetationSettings) -> Scene<'_> {
+        Scene {
+            meshes: self.meshes().collect(),
+            plants: self
+                .loaded
+                .values()
+                .filter_map(|l| l.plants.as_ref())
+                .collect(),
+            vegetation,
+        }
     }
 
-    /// Request-to-upload latencies so far.
+    /// Chunks loaded and jobs queued or in flight.
+    #[must_use]
+    pub fn counts(&self) -> (usize, usize) {
+        (self.loaded.len(), self.pending)
+    }
+
+    /// Chunks wanted, and how many of them show eroded ground.
+    #[must_use]
+    pub fn eroded_counts(&self) -> (usize, usize) {
+        let eroded = self
+            .wanted
+            .keys()
+            .filter(|c| self.loaded.get(c).is_some_and(|l| l.eroded))
+            .count();
+        (self.wanted.len(), eroded)
+    }
+
+    /// Request-to-upload latencies of plain chunks so far.
     #[must_use]
     pub fn latencies(&self) -> &[Duration] {
         &self.latencies
+    }
+
+    /// Request-to-upload latencies of eroded chunks so far.
+    #[must_use]
+    pub fn eroded_latencies(&self) -> &[Duration] {
+        &self.eroded_latencies
     }
 
     /// Chunks that failed, with why.
@@ -324,14 +529,52 @@ impl Streamer {
     /// The world streamed.
     #[must_use]
     pub fn world(&self) -> &World {
-        &self.world
+        &self.shared.world
+    }
+
+    /// The height of the ground shown at `(x, z)`: bilinear between the samples of the loaded
+    /// chunk there (eroded or not, as drawn), else the un-eroded world's.
+    #[must_use]
+    pub fn ground_height(&self, x: f64, z: f64) -> f64 {
+        let n = self.world().chunk_size();
+        let cell = self.world().config().cell;
+        let coord = ChunkCoord::containing(x, z, n, cell);
+        let Some(l) = self.loaded.get(&coord) else {
+            return f64::from(self.world().height_at(x, z));
+        };
+        let [i0, j0] = coord.first_sample(n);
+        let (gx, gz) = (x / cell - i0 as f64, z / cell - j0 as f64);
+        let (c, r) = (
+            (gx.floor() as usize).min(n - 1),
+            (gz.floor() as usize).min(n - 1),
+        );
+        let (tx, tz) = (gx - c as f64, gz - r as f64);
+        let h = |c: usize, r: usize| f64::from(l.heights[r * (n + 1) + c]);
+        let top = h(c, r) + (h(c + 1, r) - h(c, r)) * tx;
+        let bottom = h(c, r + 1) + (h(c + 1, r + 1) - h(c, r + 1)) * tx;
+        top + (bottom - top) * tz
+    }
+
+    /// Plant instances held by loaded chunks.
+    #[must_use]
+    pub fn plant_count(&self) -> usize {
+        self.loaded
+            .values()
+            .filter_map(|l| l.plants.as_ref())
+            .map(ChunkPlants::len)
+            .sum()
     }
 }
 
 impl Drop for Streamer {
     fn drop(&mut self) {
-        // Closing the job channel ends the workers' loops.
-        self.jobs = None;
+        // Drop the backlog and wake every worker: each finishes at most the job in its hands.
+        {
+            let mut q = self.shared.lock();
+            q.jobs.clear();
+            q.shutdown = true;
+        }
+        self.shared.wake.notify_all();
         for w in self.workers.drain(..) {
             let _ = w.join();
         }

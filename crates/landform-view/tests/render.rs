@@ -8,17 +8,22 @@ use std::time::{Duration, Instant};
 use landform::mesh::ColorMode;
 use landform::{World, WorldConfig};
 use landform_view::camera::Camera;
+use landform_view::ground::GroundLayers;
 use landform_view::renderer::{instance_with, project, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
 
-const SIZE: (u32, u32) = (160, 90);
+pub const SIZE: (u32, u32) = (160, 90);
 
-fn renderer() -> Option<Renderer> {
+pub fn renderer() -> Option<Renderer> {
     // Pictures are compared across runs: pin the backend (Vulkan and GL differ in a few pixels)
     // unless WGPU_BACKEND names one.
     let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
     match Renderer::new(&instance_with(backends), None) {
-        Ok(r) => Some(r),
+        Ok(mut r) => {
+            // The default world's ground layers, as `Streamer::new` paints them.
+            r.set_ground(&GroundLayers::new(&world(), None).0);
+            Some(r)
+        }
         Err(e) if std::env::var("LANDFORM_REQUIRE_GPU").as_deref() == Ok("1") => {
             panic!("a graphics adapter is required: {e}")
         }
@@ -29,7 +34,7 @@ fn renderer() -> Option<Renderer> {
     }
 }
 
-fn world() -> Arc<World> {
+pub fn world() -> Arc<World> {
     Arc::new(World::new(&WorldConfig::preset("default").unwrap()).unwrap())
 }
 
@@ -73,14 +78,14 @@ fn at(img: &[[u8; 4]], x: u32, y: u32) -> [u8; 4] {
     img[(y * SIZE.0 + x) as usize]
 }
 
-fn distance(a: [u8; 4], b: [u8; 4]) -> f32 {
+pub fn distance(a: [u8; 4], b: [u8; 4]) -> f32 {
     (0..3)
         .map(|k| (f32::from(a[k]) - f32::from(b[k])).powi(2))
         .sum::<f32>()
         .sqrt()
 }
 
-fn mean_difference(a: &[[u8; 4]], b: &[[u8; 4]]) -> f32 {
+pub fn mean_difference(a: &[[u8; 4]], b: &[[u8; 4]]) -> f32 {
     a.iter().zip(b).map(|(p, q)| distance(*p, *q)).sum::<f32>() / a.len() as f32
 }
 
@@ -149,12 +154,15 @@ fn sky_above_terrain_below_and_fog_towards_the_sky() {
 fn each_colour_mode_changes_the_picture() {
     let Some(r) = renderer() else { return };
     let w = world();
-    let look = Look::default();
-    let frames: Vec<(ColorMode, Vec<[u8; 4]>)> = ColorMode::ALL
+    let look = Look {
+        textured: false,
+        ..Look::default()
+    };
+    let mut frames: Vec<(String, Vec<[u8; 4]>)> = ColorMode::ALL
         .iter()
         .map(|&m| {
             (
-                m,
+                m.name().to_string(),
                 frame(
                     &r,
                     &w,
@@ -167,15 +175,14 @@ fn each_colour_mode_changes_the_picture() {
             )
         })
         .collect();
+    frames.push((
+        "textured".into(),
+        frame(&r, &w, settings(), &Look::default()),
+    ));
     for (i, (ma, a)) in frames.iter().enumerate() {
         for (mb, b) in &frames[i + 1..] {
             let d = mean_difference(a, b);
-            assert!(
-                d > 0.5,
-                "{} and {} look the same ({d})",
-                ma.name(),
-                mb.name()
-            );
+            assert!(d > 0.5, "{ma} and {mb} look the same ({d})");
         }
     }
 }
@@ -243,7 +250,7 @@ fn chunks_that_fail_are_reported_and_the_viewer_goes_on() {
     );
 }
 
-fn view_bin(args: &[&str]) -> std::process::Output {
+pub fn view_bin(args: &[&str]) -> std::process::Output {
     let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_landform-view"));
     if std::env::var_os("WGPU_BACKEND").is_none() {
         cmd.env("WGPU_BACKEND", "vulkan");
@@ -284,10 +291,14 @@ fn screenshot_and_bench_frames_from_the_command_line() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        out.contains("frame time ms: p50") && out.contains("draw calls"),
-        "{out}"
-    );
+    for line in [
+        "vegetation on : frame ms p50",
+        "vegetation off: frame ms p50",
+        "fully eroded",
+        "eroded p50",
+    ] {
+        assert!(out.contains(line), "{line:?} missing from {out}");
+    }
     let o = view_bin(&[
         "--screenshot",
         shot.to_str().unwrap(),

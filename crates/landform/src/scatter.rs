@@ -106,64 +106,84 @@ pub trait Ground {
 pub fn scatter(
     species: &[Species],
     ground: &(dyn Ground + Sync),
-    [x0, x1]: [f64; 2],
-    [z0, z1]: [f64; 2],
+    x: [f64; 2],
+    z: [f64; 2],
 ) -> Vec<Instance> {
     let mut out = Vec::new();
     for (k, sp) in species.iter().enumerate() {
-        let c = &sp.config;
-        let s = c.min_spacing;
-        // Cells whose candidates could conflict with one inside the area: one cell around.
-        let (i0, i1) = ((x0 / s).floor() as i64 - 1, (x1 / s).floor() as i64 + 1);
-        let (j0, j1) = ((z0 / s).floor() as i64 - 1, (z1 / s).floor() as i64 + 1);
-        let accept = (c.density / 10_000.0 * s * s).min(1.0);
-        let cols = (i1 - i0 + 1) as usize;
-        let mut alive: Vec<Option<(Candidate, f64)>> =
-            Vec::with_capacity(cols * (j1 - j0 + 1) as usize);
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                let cand = sp.candidate(i, j);
-                let draw = sp.unit(i, j, 6);
-                let survivor = if draw < accept {
-                    let (h, w) = ground.height_and_weight(cand.x, cand.z, sp.biome);
-                    let fits = draw < accept * f64::from(w)
-                        && (c.altitude[0]..=c.altitude[1]).contains(&h)
-                        && ground.slope_degrees(cand.x, cand.z) <= c.max_slope;
-                    fits.then_some((cand, h))
-                } else {
-                    None
-                };
-                alive.push(survivor);
-            }
+        scatter_species(k, sp, ground, x, z, &mut out);
+    }
+    out
+}
+
+/// The ground one species' scatter over `[x0, x1) x [z0, z1)` reads: every candidate lies
+/// within this many metres of the area.
+#[must_use]
+pub fn reach(species: &Species) -> f64 {
+    2.0 * species.config.min_spacing
+}
+
+/// Appends the instances of `species` (numbered `k`) in `[x0, x1) x [z0, z1)` on `ground` to
+/// `out`, in cell row, then cell column order; [`scatter`] for one species.
+pub fn scatter_species(
+    k: usize,
+    sp: &Species,
+    ground: &dyn Ground,
+    [x0, x1]: [f64; 2],
+    [z0, z1]: [f64; 2],
+    out: &mut Vec<Instance>,
+) {
+    let c = &sp.config;
+    let s = c.min_spacing;
+    // Cells whose candidates could conflict with one inside the area: one cell around.
+    let (i0, i1) = ((x0 / s).floor() as i64 - 1, (x1 / s).floor() as i64 + 1);
+    let (j0, j1) = ((z0 / s).floor() as i64 - 1, (z1 / s).floor() as i64 + 1);
+    let accept = (c.density / 10_000.0 * s * s).min(1.0);
+    let cols = (i1 - i0 + 1) as usize;
+    let mut alive: Vec<Option<(Candidate, f64)>> =
+        Vec::with_capacity(cols * (j1 - j0 + 1) as usize);
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let cand = sp.candidate(i, j);
+            let draw = sp.unit(i, j, 6);
+            let survivor = if draw < accept {
+                let (h, w) = ground.height_and_weight(cand.x, cand.z, sp.biome);
+                let fits = draw < accept * f64::from(w)
+                    && (c.altitude[0]..=c.altitude[1]).contains(&h)
+                    && ground.slope_degrees(cand.x, cand.z) <= c.max_slope;
+                fits.then_some((cand, h))
+            } else {
+                None
+            };
+            alive.push(survivor);
         }
-        let at = |i: i64, j: i64| alive[((j - j0) as usize) * cols + (i - i0) as usize];
-        for j in j0 + 1..j1 {
-            for i in i0 + 1..i1 {
-                let Some((cand, h)) = at(i, j) else { continue };
-                if !(cand.x >= x0 && cand.x < x1 && cand.z >= z0 && cand.z < z1) {
-                    continue;
-                }
-                let beaten = (-1..=1)
-                    .flat_map(|dj| (-1..=1).map(move |di| (di, dj)))
-                    .any(|(di, dj)| {
-                        if di == 0 && dj == 0 {
-                            return false;
-                        }
-                        at(i + di, j + dj).is_some_and(|(o, _)| {
-                            let d2 = (o.x - cand.x).powi(2) + (o.z - cand.z).powi(2);
-                            d2 < s * s && (o.priority, o.i, o.j) > (cand.priority, cand.i, cand.j)
-                        })
-                    });
-                if !beaten {
-                    out.push(Instance {
-                        species: k as u16,
-                        position: [cand.x, h, cand.z],
-                        yaw: cand.yaw,
-                        scale: cand.scale,
-                    });
-                }
+    }
+    let at = |i: i64, j: i64| alive[((j - j0) as usize) * cols + (i - i0) as usize];
+    for j in j0 + 1..j1 {
+        for i in i0 + 1..i1 {
+            let Some((cand, h)) = at(i, j) else { continue };
+            if !(cand.x >= x0 && cand.x < x1 && cand.z >= z0 && cand.z < z1) {
+                continue;
+            }
+            let beaten = (-1..=1)
+                .flat_map(|dj| (-1..=1).map(move |di| (di, dj)))
+                .any(|(di, dj)| {
+                    if di == 0 && dj == 0 {
+                        return false;
+                    }
+                    at(i + di, j + dj).is_some_and(|(o, _)| {
+                        let d2 = (o.x - cand.x).powi(2) + (o.z - cand.z).powi(2);
+                        d2 < s * s && (o.priority, o.i, o.j) > (cand.priority, cand.i, cand.j)
+                    })
+                });
+            if !beaten {
+                out.push(Instance {
+                    species: k as u16,
+                    position: [cand.x, h, cand.z],
+                    yaw: cand.yaw,
+                    scale: cand.scale,
+                });
             }
         }
     }
-    out
 }

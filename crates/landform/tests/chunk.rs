@@ -254,3 +254,109 @@ mod eroded {
         );
     }
 }
+
+/// Instances made with their chunks, on eroded ground: the same from any chunk in any order,
+/// equal to one scatter over the whole block on one larger eroded grid, and standing on the
+/// eroded ground rather than the un-eroded world.
+mod instances_on_chunks {
+    use super::*;
+    use landform::join::erosion_tiles::ErosionTiles;
+    use landform::join::LatticeGround;
+    use landform::scatter;
+
+    fn sorted(mut v: Vec<Instance>) -> Vec<Instance> {
+        v.sort_by(|a, b| {
+            (a.species, a.position[2], a.position[0])
+                .partial_cmp(&(b.species, b.position[2], b.position[0]))
+                .expect("finite positions")
+        });
+        v
+    }
+
+    fn block(w: &World, coords: &[(i32, i32)]) -> Vec<Instance> {
+        let tiles = ErosionTiles::new(w, 64, 16);
+        let species = w.species();
+        let mut all = Vec::new();
+        for &(x, z) in coords {
+            let chunk = Chunk::with_instances(
+                w,
+                ChunkCoord::new(x, z),
+                &MeshOptions::default(),
+                Some(&tiles),
+                &species,
+            )
+            .unwrap();
+            all.extend_from_slice(chunk.instances());
+        }
+        sorted(all)
+    }
+
+    #[test]
+    fn eroded_chunk_instances_are_seamless_and_stand_on_the_eroded_ground() {
+        let w = chunk_world(32, 3);
+        let coords = [(0, 0), (1, 0), (0, 1), (1, 1)];
+        let forward = block(&w, &coords);
+        let mut reversed = coords;
+        reversed.reverse();
+        assert_eq!(forward, block(&w, &reversed));
+
+        let (n, cell) = (w.chunk_size(), w.config().cell);
+        let margin = 40;
+        let first = [-(margin as i64), -(margin as i64)];
+        let side = 2 * n + 1 + 2 * margin;
+        let tiles = ErosionTiles::new(&w, 64, 16);
+        let mut grid = w.generate_lattice(first, cell, side, side).unwrap();
+        tiles.erode_grid(&mut grid, first).unwrap();
+        let ground = LatticeGround::new(grid, first, cell);
+        let span = 2.0 * n as f64 * cell;
+        let whole = sorted(scatter::scatter(
+            &w.species(),
+            &ground,
+            [0.0, span],
+            [0.0, span],
+        ));
+        assert!(whole.len() > 50, "{} instances", whole.len());
+        assert_eq!(
+            whole, forward,
+            "chunks agree with one scatter over the block"
+        );
+
+        let moved = forward
+            .iter()
+            .filter(|i| {
+                let plain = f64::from(w.height_at(i.position[0], i.position[2]));
+                (i.position[1] - plain).abs() > 0.01
+            })
+            .count();
+        assert!(
+            moved * 10 > forward.len(),
+            "{moved} of {} stand on eroded ground",
+            forward.len()
+        );
+    }
+
+    #[test]
+    fn uneroded_chunk_instances_stand_on_the_world_within_the_lattice_error() {
+        let w = chunk_world(32, 3);
+        let species = w.species();
+        let chunk = Chunk::with_instances(
+            &w,
+            ChunkCoord::new(-1, 2),
+            &MeshOptions::default(),
+            None,
+            &species,
+        )
+        .unwrap();
+        assert!(!chunk.instances().is_empty());
+        let (x, z) = ChunkCoord::new(-1, 2).bounds(&w);
+        for i in chunk.instances() {
+            assert!((x[0]..x[1]).contains(&i.position[0]) && (z[0]..z[1]).contains(&i.position[2]));
+            let exact = f64::from(w.height_at(i.position[0], i.position[2]));
+            assert!(
+                (i.position[1] - exact).abs() < 1.5,
+                "{:?} vs {exact}",
+                i.position
+            );
+        }
+    }
+}

@@ -219,13 +219,13 @@ fn values_that_would_overflow_f32_name_their_field() {
             "biome[0].species[0].scale",
         ),
         (
-            "min_spacing = 7.0",
-            "min_spacing = 0.01",
+            "density = 45.0, min_spacing = 5.0",
+            "density = 45.0, min_spacing = 0.01",
             "biome[0].species[0].min_spacing",
         ),
         (
-            "min_spacing = 7.0",
-            "min_spacing = 1e-30",
+            "density = 45.0, min_spacing = 5.0",
+            "density = 45.0, min_spacing = 1e-30",
             "biome[0].species[0].min_spacing",
         ),
         ("hardness = 1.4", "hardness = 1e-300", "biome[0].hardness"),

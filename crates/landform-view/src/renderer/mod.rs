@@ -8,8 +8,10 @@
 
 mod gpu_mesh;
 mod pipelines;
+mod plants;
 mod readback;
 mod sky;
+mod textures;
 
 use std::sync::Mutex;
 
@@ -17,10 +19,13 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec3};
 use landform::mesh::Mesh;
 
-pub use gpu_mesh::{GpuMesh, GpuVertex};
+pub use crate::geometry::{Geometry, GpuVertex};
+pub use gpu_mesh::GpuMesh;
 pub use sky::SKYBOX_FACES;
 
 use crate::camera::{Camera, Frustum};
+use crate::ground::GroundLayers;
+use crate::vegetation::{ChunkPlants, SpeciesDraw, VegetationSettings};
 use pipelines::{DepthTarget, PipelineSpec};
 
 /// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
@@ -47,6 +52,8 @@ pub struct Look {
     pub ambient: f32,
     /// Far clipping distance in metres.
     pub far: f32,
+    /// Ground from the biomes' textures instead of the vertex colours.
+    pub textured: bool,
 }
 
 impl Default for Look {
@@ -61,6 +68,7 @@ impl Default for Look {
             horizon: [0.62, 0.72, 0.85],
             ambient: 0.35,
             far: 20_000.0,
+            textured: true,
         }
     }
 }
@@ -87,6 +95,18 @@ struct Globals {
     zenith: [f32; 4],
     horizon: [f32; 4],
     params: [f32; 4],
+    ground: [f32; 4],
+}
+
+/// What one frame draws: chunk meshes and, optionally, their plants.
+#[derive(Debug, Default)]
+pub struct Scene<'a> {
+    /// Terrain meshes.
+    pub meshes: Vec<&'a GpuMesh>,
+    /// Plants of the chunks (any subset; culled per chunk).
+    pub plants: Vec<&'a ChunkPlants>,
+    /// How plants are drawn.
+    pub vegetation: VegetationSettings,
 }
 
 /// Counts of the last frame.
@@ -98,6 +118,12 @@ pub struct FrameStats {
     pub triangles: u64,
     /// Meshes culled.
     pub culled: u32,
+    /// Plant draws (one per species and level of detail with any instance in view).
+    pub plant_draw_calls: u32,
+    /// Plant instances drawn.
+    pub plants: u64,
+    /// Triangles of the plants drawn.
+    pub plant_triangles: u64,
 }
 
 /// The device, pipelines and shared buffers.
@@ -113,6 +139,16 @@ pub struct Renderer {
     sky: wgpu::RenderPipeline,
     terrain: wgpu::RenderPipeline,
     water: wgpu::RenderPipeline,
+    plant: wgpu::RenderPipeline,
+    texture_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    /// The ground layers of the `textured` mode.
+    ground: wgpu::BindGroup,
+    snow_line: f32,
+    /// The species' models, in species order.
+    models: Vec<plants::GpuModel>,
+    /// The instance buffer of the last frame and its capacity in bytes.
+    instances: Mutex<Option<(wgpu::Buffer, u64)>>,
     /// The cubemap sky, when a skybox is loaded.
     skybox: Option<sky::Skybox>,
     /// The depth target of the last frame's size.
@@ -224,11 +260,22 @@ impl Renderer {
                 resource: globals.as_entire_binding(),
             }],
         });
+        let texture_layout = textures::layout(&device, "texture array");
+        let sampler = textures::repeating_sampler(&device);
         let sky_layout = pipelines::layout(&device, "sky", &[Some(&globals_layout)]);
         let terrain_layout = pipelines::layout(
             &device,
             "terrain",
-            &[Some(&globals_layout), Some(&chunk_layout)],
+            &[
+                Some(&globals_layout),
+                Some(&chunk_layout),
+                Some(&texture_layout),
+            ],
+        );
+        let plant_layout = pipelines::layout(
+            &device,
+            "plants",
+            &[Some(&globals_layout), None, Some(&texture_layout)],
         );
         let spec = |label, layout, vs, fs| PipelineSpec {
             label,
@@ -260,7 +307,29 @@ impl Renderer {
                 ..spec("water", &sky_layout, "vs_water", "fs_water")
             },
         );
+        let plant = pipelines::pipeline(
+            &device,
+            &PipelineSpec {
+                buffers: &[Some(GpuVertex::LAYOUT), Some(plants::GpuPlant::LAYOUT)],
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
+                ..spec("plants", &plant_layout, "vs_plant", "fs_plant")
+            },
+        );
+        let layers = [
+            crate::ground::Material::Rock.texture(),
+            crate::ground::Material::Snow.texture(),
+        ];
+        let view = textures::upload_array(&device, &queue, "ground", &layers);
+        let ground = textures::group(&device, &texture_layout, &view, &sampler);
         Ok(Self {
+            plant,
+            texture_layout,
+            sampler,
+            ground,
+            snow_line: 1e9,
+            models: Vec::new(),
+            instances: Mutex::new(None),
             adapter,
             format,
             device,
@@ -319,7 +388,31 @@ impl Renderer {
     /// Uploads a mesh.
     #[must_use]
     pub fn upload(&self, mesh: &Mesh) -> GpuMesh {
-        GpuMesh::upload(&self.device, &self.chunk_layout, mesh)
+        self.upload_geometry(&Geometry::from(mesh))
+    }
+
+    /// Uploads geometry prepared on another thread.
+    #[must_use]
+    pub fn upload_geometry(&self, geometry: &Geometry) -> GpuMesh {
+        GpuMesh::upload(&self.device, &self.chunk_layout, geometry)
+    }
+
+    /// Uses `ground`'s layers for the `textured` mode (vertices carry their weights).
+    pub fn set_ground(&mut self, ground: &GroundLayers) {
+        let view = textures::upload_array(&self.device, &self.queue, "ground", &ground.images());
+        self.ground = textures::group(&self.device, &self.texture_layout, &view, &self.sampler);
+        self.snow_line = ground.snow_line;
+    }
+
+    /// Uses `draws` (in species order) to draw plants.
+    pub fn set_species(&mut self, draws: &[SpeciesDraw]) {
+        self.models = plants::upload_models(
+            &self.device,
+            &self.queue,
+            &self.texture_layout,
+            &self.sampler,
+            draws,
+        );
     }
 
     /// Loads a six-image skybox from `dir`: `px nx py ny pz nz` or `right left top bottom front
@@ -338,7 +431,7 @@ impl Renderer {
         Ok(())
     }
 
-    /// Draws one frame of `meshes` seen by `camera` into `target` (of `size`, in [`Self::format`]).
+    /// Draws one frame of `meshes` (no plants) seen by `camera` into `target`.
     pub fn render<'m>(
         &self,
         target: &wgpu::TextureView,
@@ -346,6 +439,23 @@ impl Renderer {
         camera: &Camera,
         look: &Look,
         meshes: impl IntoIterator<Item = &'m GpuMesh>,
+    ) -> FrameStats {
+        let scene = Scene {
+            meshes: meshes.into_iter().collect(),
+            ..Scene::default()
+        };
+        self.render_scene(target, size, camera, look, &scene)
+    }
+
+    /// Draws one frame of `scene` seen by `camera` into `target` (of `size`, in
+    /// [`Self::format`]).
+    pub fn render_scene(
+        &self,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        camera: &Camera,
+        look: &Look,
+        scene: &Scene<'_>,
     ) -> FrameStats {
         // Render relative to the camera's position rounded to 1 km: f32 stays precise.
         let origin = (camera.position / 1000.0).round() * 1000.0;
@@ -364,15 +474,18 @@ impl Renderer {
                 if look.flat { 1.0 } else { 0.0 },
                 (look.water_level - origin.y) as f32,
                 look.ambient,
-                0.0,
+                if look.textured { 1.0 } else { 0.0 },
             ],
+            ground: [(f64::from(self.snow_line) - origin.y) as f32, 4.0, 0.0, 0.0],
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         let frustum = Frustum::from_matrix(view_proj);
         let mut stats = FrameStats::default();
-        let visible: Vec<&GpuMesh> = meshes
-            .into_iter()
+        let visible: Vec<&GpuMesh> = scene
+            .meshes
+            .iter()
+            .copied()
             .filter(|m| {
                 let shift = (m.origin - origin).as_vec3();
                 let inside = frustum.intersects(m.bounds.0 + shift, m.bounds.1 + shift);
@@ -396,6 +509,36 @@ impl Renderer {
             *depth = Some(DepthTarget::new(&self.device, size));
         }
         let depth_view = &depth.as_ref().expect("made above").view;
+        let gathered = plants::gather(
+            &self.models,
+            &scene.plants,
+            &scene.vegetation,
+            origin,
+            eye,
+            &frustum,
+        );
+        let mut instance_buffer = self
+            .instances
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let bytes: &[u8] = bytemuck::cast_slice(&gathered.plants);
+        if instance_buffer
+            .as_ref()
+            .is_none_or(|(_, cap)| *cap < bytes.len() as u64)
+        {
+            let cap = (bytes.len() as u64).next_power_of_two().max(1 << 16);
+            let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("plant instances"),
+                size: cap,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            *instance_buffer = Some((buffer, cap));
+        }
+        let (instances, _) = instance_buffer.as_ref().expect("made above");
+        if !bytes.is_empty() {
+            self.queue.write_buffer(instances, 0, bytes);
+        }
         let mut encoder = self.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -431,6 +574,7 @@ impl Renderer {
             }
             pass.draw(0..3, 0..1);
             pass.set_pipeline(&self.terrain);
+            pass.set_bind_group(2, &self.ground, &[]);
             for m in &visible {
                 pass.set_bind_group(1, &m.bind_group, &[]);
                 pass.set_vertex_buffer(0, m.vertices.slice(..));
@@ -438,6 +582,14 @@ impl Renderer {
                 pass.draw_indexed(0..m.index_count, 0, 0..1);
                 stats.draw_calls += 1;
                 stats.triangles += u64::from(m.triangles());
+            }
+            if !gathered.batches.is_empty() {
+                pass.set_pipeline(&self.plant);
+                let (calls, count, triangles) =
+                    plants::draw(&mut pass, &self.models, &gathered, instances);
+                stats.plant_draw_calls = calls;
+                stats.plants = count;
+                stats.plant_triangles = triangles;
             }
             pass.set_pipeline(&self.water);
             pass.draw(0..6, 0..1);
@@ -457,6 +609,24 @@ impl Renderer {
         look: &Look,
         meshes: impl IntoIterator<Item = &'m GpuMesh>,
     ) -> Result<(Vec<u8>, FrameStats), GpuError> {
+        let scene = Scene {
+            meshes: meshes.into_iter().collect(),
+            ..Scene::default()
+        };
+        self.scene_to_image(size, camera, look, &scene)
+    }
+
+    /// [`Self::render_scene`] offscreen, read back as tightly packed sRGB RGBA8.
+    ///
+    /// # Errors
+    /// If mapping the readback buffer fails.
+    pub fn scene_to_image(
+        &self,
+        size: (u32, u32),
+        camera: &Camera,
+        look: &Look,
+        scene: &Scene<'_>,
+    ) -> Result<(Vec<u8>, FrameStats), GpuError> {
         let (w, h) = (size.0.max(1), size.1.max(1));
         let texture = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("screenshot"),
@@ -473,7 +643,7 @@ impl Renderer {
             view_formats: &[],
         });
         let view = texture.create_view(&Default::default());
-        let stats = self.render(&view, (w, h), camera, look, meshes);
+        let stats = self.render_scene(&view, (w, h), camera, look, scene);
         let pixels = readback::read_rgba8(&self.device, &self.queue, &texture, (w, h))?;
         Ok((pixels, stats))
     }

@@ -10,8 +10,11 @@ struct Globals {
     sun: vec4<f32>,
     zenith: vec4<f32>,
     horizon: vec4<f32>,
-    // x: 1 for flat shading; y: water level relative to the render origin; z: ambient; w: unused.
+    // x: 1 for flat shading; y: water level relative to the render origin; z: ambient;
+    // w: 1 for the textured ground.
     params: vec4<f32>,
+    // x: snow line relative to the render origin; y: metres per repeat of a ground texture.
+    ground: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> g: Globals;

@@ -1,5 +1,7 @@
-// Terrain, water and sky for landform-view: Blinn-Phong from a directional sun, exponential fog
-// towards the horizon colour, a procedural sky with a sun disc.
+// Terrain, plants, water and sky for landform-view: Blinn-Phong from a directional sun,
+// exponential fog towards the horizon colour, a procedural sky with a sun disc; textured ground
+// from a layer array blended by per-vertex weights, triplanar on slopes, rock on cliffs and
+// snow by altitude; instanced plants that dither out at their far distance.
 
 // (Globals, `g`, `vs_sky`, `view_ray` and `sun_disc` come from prelude.wgsl.)
 
@@ -9,12 +11,18 @@ struct Chunk {
 };
 
 @group(1) @binding(0) var<uniform> chunk: Chunk;
+// The ground's layers for terrain (0 rock, 1 snow, then the biomes'), a model's texture for
+// plants.
+@group(2) @binding(0) var layers: texture_2d_array<f32>;
+@group(2) @binding(1) var layer_sampler: sampler;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(3) color: vec4<f32>,
+    @location(4) materials0: vec4<f32>,
+    @location(5) materials1: vec4<f32>,
 };
 
 struct VertexOut {
@@ -22,6 +30,8 @@ struct VertexOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) albedo: vec3<f32>,
+    @location(3) materials0: vec4<f32>,
+    @location(4) materials1: vec4<f32>,
 };
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
@@ -38,6 +48,8 @@ fn vs_terrain(v: VertexIn) -> VertexOut {
     out.world = world;
     out.normal = v.normal;
     out.albedo = srgb_to_linear(v.color.rgb);
+    out.materials0 = v.materials0;
+    out.materials1 = v.materials1;
     return out;
 }
 
@@ -66,7 +78,118 @@ fn fs_terrain(in: VertexOut) -> @location(0) vec4<f32> {
         n = normalize(cross(dpdx(in.world), dpdy(in.world)));
         if (n.y < 0.0) { n = -n; }
     }
-    let lit = shade(in.albedo, n, in.world, 24.0);
+    var albedo = in.albedo;
+    if (g.params.w > 0.5) {
+        albedo = ground_albedo(in, n);
+    }
+    let lit = shade(albedo, n, in.world, 24.0);
+    return vec4<f32>(fog(lit, in.world), 1.0);
+}
+
+// One layer sampled by triplanar projection: `p` is the position in texture repeats, `w` the
+// three projections' weights, `dx`/`dy` the screen derivatives of `p` (taken up front, so the
+// samples may sit in branches).
+fn triplanar(k: i32, p: vec3<f32>, w: vec3<f32>, dx: vec3<f32>, dy: vec3<f32>) -> vec3<f32> {
+    var c = vec3<f32>(0.0);
+    if (w.y > 0.0) {
+        c += w.y * textureSampleGrad(layers, layer_sampler, p.xz, k, dx.xz, dy.xz).rgb;
+    }
+    if (w.x > 0.0) {
+        c += w.x * textureSampleGrad(layers, layer_sampler, p.zy, k, dx.zy, dy.zy).rgb;
+    }
+    if (w.z > 0.0) {
+        c += w.z * textureSampleGrad(layers, layer_sampler, p.xy, k, dx.xy, dy.xy).rgb;
+    }
+    return c;
+}
+
+fn ground_albedo(in: VertexOut, n: vec3<f32>) -> vec3<f32> {
+    let p = in.world / g.ground.y;
+    let dx = dpdx(p);
+    let dy = dpdy(p);
+    // Projections by the normal, sharpened; the top one alone on gentle ground.
+    var w = pow(abs(n), vec3<f32>(6.0));
+    w = max(w / (w.x + w.y + w.z) - vec3<f32>(0.05), vec3<f32>(0.0));
+    w = w / (w.x + w.y + w.z);
+    let m = array<f32, 8>(
+        in.materials0.x, in.materials0.y, in.materials0.z, in.materials0.w,
+        in.materials1.x, in.materials1.y, in.materials1.z, in.materials1.w,
+    );
+    var colour = vec3<f32>(0.0);
+    var total = 0.0;
+    for (var k = 0; k < 8; k++) {
+        if (m[k] > 0.01) {
+            colour += m[k] * triplanar(k, p, w, dx, dy);
+            total += m[k];
+        }
+    }
+    colour = colour / max(total, 1e-3);
+    // A large-scale tint breaks the repetition: the vertex colour's brightness, gently.
+    let tint = dot(in.albedo, vec3<f32>(0.3333));
+    colour *= mix(0.85, 1.15, clamp(tint * 3.0, 0.0, 1.0));
+    // Rock where the ground is steeper than about 40 degrees.
+    let cliff = smoothstep(0.80, 0.70, n.y);
+    if (cliff > 0.0) {
+        colour = mix(colour, triplanar(0, p, w, dx, dy), cliff);
+    }
+    // Snow above the snow line on ground it can lie on.
+    let snow = smoothstep(g.ground.x - 30.0, g.ground.x + 60.0, in.world.y) * smoothstep(0.55, 0.75, n.y);
+    if (snow > 0.0) {
+        colour = mix(colour, triplanar(1, p, w, dx, dy), snow);
+    }
+    return colour;
+}
+
+// Plants: a model's vertices turned by the instance's yaw, scaled, moved to its position.
+struct PlantIn {
+    @location(6) position_yaw: vec4<f32>,
+    // x: scale; y, z: fade start and end distances; w: the thinning draw.
+    @location(7) params: vec4<f32>,
+};
+
+struct PlantOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) albedo: vec3<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) fade: f32,
+};
+
+@vertex
+fn vs_plant(v: VertexIn, p: PlantIn) -> PlantOut {
+    let c = cos(p.position_yaw.w);
+    let s = sin(p.position_yaw.w);
+    let turn = mat3x3<f32>(vec3<f32>(c, 0.0, s), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(-s, 0.0, c));
+    let world = p.position_yaw.xyz + turn * (v.position * p.params.x);
+    var out: PlantOut;
+    out.clip = g.view_proj * vec4<f32>(world, 1.0);
+    out.world = world;
+    out.normal = turn * v.normal;
+    out.albedo = srgb_to_linear(v.color.rgb);
+    out.uv = v.uv;
+    let distance = length(p.position_yaw.xyz - g.camera.xyz);
+    out.fade = clamp((p.params.z - distance) / max(p.params.z - p.params.y, 1.0), 0.0, 1.0);
+    return out;
+}
+
+// A 4x4 ordered-dither threshold in (0, 1) for pixel `xy`.
+fn bayer(xy: vec2<f32>) -> f32 {
+    let m = array<f32, 16>(0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
+    let i = (u32(xy.y) % 4u) * 4u + u32(xy.x) % 4u;
+    return (m[i] + 0.5) / 16.0;
+}
+
+@fragment
+fn fs_plant(in: PlantOut) -> @location(0) vec4<f32> {
+    let texel = textureSample(layers, layer_sampler, in.uv, 0);
+    if (in.fade < bayer(in.clip.xy) || texel.a < 0.5) {
+        discard;
+    }
+    var n = normalize(in.normal);
+    // Leaves and blades are seen from both sides.
+    if (dot(n, g.camera.xyz - in.world) < 0.0) { n = -n; }
+    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 

@@ -82,6 +82,10 @@ pub struct BiomeConfig {
     /// Plants and rocks scattered over the biome (`[[biome.species]]`).
     #[serde(default)]
     pub species: Vec<SpeciesConfig>,
+    /// Ground texture (PNG or JPEG) for the explorer's `textured` mode, relative to the config.
+    /// By default a procedural one chosen by the biome's name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub texture: Option<String>,
 }
 
 fn grey() -> [u8; 3] {

@@ -8,10 +8,11 @@
 //! hang skirts against cracks between levels of detail.
 
 use super::erosion_tiles::ErosionTiles;
+use super::ground::LatticeGround;
 use super::JoinError;
 use crate::grid::{RegionError, WorldGrid};
 use crate::mesh::{build_mesh, Mesh, MeshOptions};
-use crate::scatter::Instance;
+use crate::scatter::{self, Instance, Species};
 use crate::world::World;
 
 /// Which chunk: `x` runs east, `z` south.
@@ -88,6 +89,7 @@ pub struct Chunk {
     lod: u32,
     grid: WorldGrid,
     mesh: Mesh,
+    instances: Vec<Instance>,
 }
 
 impl Chunk {
@@ -115,10 +117,75 @@ impl Chunk {
         &self.mesh
     }
 
+    /// The vegetation instances standing on this chunk's ground (none unless it was made by
+    /// [`Chunk::with_instances`]).
+    #[must_use]
+    pub fn instances(&self) -> &[Instance] {
+        &self.instances
+    }
+
     /// The grid and the mesh, consuming the chunk.
     #[must_use]
     pub fn into_parts(self) -> (WorldGrid, Mesh) {
         (self.grid, self.mesh)
+    }
+
+    /// The mesh and the instances, consuming the chunk.
+    #[must_use]
+    pub fn into_mesh_and_instances(self) -> (Mesh, Vec<Instance>) {
+        (self.mesh, self.instances)
+    }
+
+    /// Chunk `coord` of `world` (eroded by `tiles` when given) with the instances of `species`
+    /// (from [`World::species`]) standing on the very ground its mesh shows: heights, weights
+    /// and slopes bilinear between its lattice samples ([`LatticeGround`]). The lattice is
+    /// generated with a margin wide enough for every candidate the scatter reads, so the
+    /// instances, like the mesh, are the same from any chunk in any order. Species whose
+    /// reach is wider than one chunk are tested on the un-eroded world and then stood on
+    /// this ground.
+    ///
+    /// # Errors
+    /// As [`Chunk::new`] and [`Chunk::eroded`].
+    pub fn with_instances(
+        world: &World,
+        coord: ChunkCoord,
+        options: &MeshOptions,
+        tiles: Option<&ErosionTiles<'_>>,
+        species: &[Species],
+    ) -> Result<Self, JoinError> {
+        let n = world.chunk_size();
+        let cell = world.config().cell;
+        let margin_for = |sp: &Species| (scatter::reach(sp) / cell).ceil() as usize + 2;
+        let margin = species
+            .iter()
+            .map(margin_for)
+            .filter(|&m| m <= n)
+            .fold(1, usize::max);
+        let [x0, z0] = coord.first_sample(n);
+        let first = [x0 - margin as i64, z0 - margin as i64];
+        let side = n + 1 + 2 * margin;
+        let mut grid = world.generate_lattice(first, cell, side, side)?;
+        if let Some(tiles) = tiles {
+            tiles.erode_grid(&mut grid, first)?;
+        }
+        let apron = grid.crop(margin - 1, margin - 1, n + 3, n + 3);
+        let ground = LatticeGround::new(grid, first, cell);
+        let (x, z) = coord.bounds(world);
+        let mut instances = Vec::new();
+        for (k, sp) in species.iter().enumerate() {
+            if margin_for(sp) <= margin {
+                scatter::scatter_species(k, sp, &ground, x, z, &mut instances);
+            } else {
+                let start = instances.len();
+                scatter::scatter_species(k, sp, world, x, z, &mut instances);
+                for i in &mut instances[start..] {
+                    i.position[1] = ground.height(i.position[0], i.position[2]);
+                }
+            }
+        }
+        let mut chunk = Self::from_apron(world, coord, apron, options)?;
+        chunk.instances = instances;
+        Ok(chunk)
     }
 
     /// Chunk `coord` of `world` with a mesh at level of detail `options.lod` (every
@@ -169,6 +236,7 @@ impl Chunk {
             lod: options.lod,
             grid: apron.crop(1, 1, n + 1, n + 1),
             mesh,
+            instances: Vec::new(),
         })
     }
 }

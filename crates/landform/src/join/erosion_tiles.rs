@@ -52,10 +52,29 @@ impl TileWindow {
 }
 type TileDelta = Arc<Vec<f32>>;
 
-/// Eroded tiles of one world, made on demand and kept in a bounded cache.
+/// The world erosion tiles read: borrowed, or shared with the threads that ask for tiles.
+#[derive(Debug)]
+enum WorldRef<'w> {
+    Borrowed(&'w World),
+    Shared(Arc<World>),
+}
+
+impl std::ops::Deref for WorldRef<'_> {
+    type Target = World;
+    fn deref(&self) -> &World {
+        match self {
+            WorldRef::Borrowed(w) => w,
+            WorldRef::Shared(w) => w,
+        }
+    }
+}
+
+/// Eroded tiles of one world, made on demand and kept in a bounded cache. One set of tiles can
+/// serve many threads (it is `Sync`); [`ErosionTiles::shared`] owns its world, so worker
+/// threads that outlive any one borrow can hold it in an `Arc`.
 #[derive(Debug)]
 pub struct ErosionTiles<'w> {
-    world: &'w World,
+    world: WorldRef<'w>,
     tile: i64,
     apron: i64,
     fade: i64,
@@ -69,12 +88,25 @@ struct Cache {
     order: VecDeque<TileKey>,
 }
 
+impl ErosionTiles<'static> {
+    /// [`ErosionTiles::new`] owning a share of `world`, for threads that live longer than any
+    /// borrow (the explorer's chunk workers).
+    #[must_use]
+    pub fn shared(world: Arc<World>, tile: usize, capacity: usize) -> Self {
+        Self::with_world(WorldRef::Shared(world), tile, capacity)
+    }
+}
+
 impl<'w> ErosionTiles<'w> {
     /// Erosion tiles of `tile` cells for `world` (its `[erosion]` settings), keeping up to
     /// `capacity` tiles. The apron is the droplet reach rounded up to a multiple of 16, plus
     /// half the fade; the fade is 32 cells.
     #[must_use]
     pub fn new(world: &'w World, tile: usize, capacity: usize) -> Self {
+        Self::with_world(WorldRef::Borrowed(world), tile, capacity)
+    }
+
+    fn with_world(world: WorldRef<'w>, tile: usize, capacity: usize) -> Self {
         let fade = 32i64;
         let reach = world.config().erosion.reach() as i64;
         let apron = (reach + fade / 2 + 15) / 16 * 16;
@@ -86,6 +118,12 @@ impl<'w> ErosionTiles<'w> {
             capacity: capacity.max(4),
             cache: Mutex::new(Cache::default()),
         }
+    }
+
+    /// The world the tiles erode.
+    #[must_use]
+    pub fn world(&self) -> &World {
+        &self.world
     }
 
     /// Samples a side of one tile's window.

@@ -6,9 +6,11 @@
 
 pub mod chunk;
 pub mod erosion_tiles;
+pub mod ground;
 
 pub use chunk::{Chunk, ChunkCoord};
 pub use erosion_tiles::{ErosionTiles, TileWindow};
+pub use ground::LatticeGround;
 
 use crate::erosion::ErosionError;
 use crate::grid::RegionError;

@@ -1,0 +1,5 @@
+//! landform-view's integration tests, one binary: the renderer's pictures (`render`), plants,
+//! models and textured ground (`plants`).
+
+mod plants;
+mod render;
