@@ -61,6 +61,11 @@ pub struct WorldArgs {
     /// Override the config's world seed.
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
+    /// Override one config field, `KEY=VALUE` with a dotted key (`blend.factor=3`,
+    /// `biome.desert.height_multiplier=200`, `layout.elevation.noise.octaves=5`,
+    /// `biome.mountains.rule.0.min=0.5`); repeatable, applied in order.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
     /// Samples per side, `W` or `WxH`.
     #[arg(long, value_name = "W[xH]", default_value = "1024", value_parser = parse_size)]
     pub size: (usize, usize),
@@ -252,6 +257,7 @@ impl WorldArgs {
             config: self.config.clone(),
             preset: self.preset.clone(),
             seed: self.seed,
+            sets: self.sets.clone(),
         }
         .load()
         .map_err(Failure::input)?;

@@ -5,4 +5,5 @@ mod util;
 
 mod blender;
 mod commands;
+mod overrides;
 mod refusals;

@@ -41,6 +41,14 @@ pub enum ConfigFileError {
     /// No preset of that name.
     #[error("--preset: {0}")]
     Preset(landform::ConfigError),
+    /// A `--set KEY=VALUE` override that names no field, or gives it a bad value.
+    #[error("--set {set}: {message}")]
+    Set {
+        /// The override as given.
+        set: String,
+        /// What is wrong, naming the field.
+        message: String,
+    },
 }
 
 /// Where a world's config comes from: a file, a preset (by default `default`), and an
@@ -53,6 +61,8 @@ pub struct WorldSource {
     pub preset: Option<String>,
     /// Seed override.
     pub seed: Option<u64>,
+    /// `KEY=VALUE` overrides applied in order after the seed (see [`apply_set`]).
+    pub sets: Vec<String>,
 }
 
 impl WorldSource {
@@ -68,6 +78,9 @@ impl WorldSource {
         };
         if let Some(seed) = self.seed {
             config.seed = seed;
+        }
+        for set in &self.sets {
+            config = apply_set(&config, set)?;
         }
         Ok(config)
     }
@@ -85,6 +98,81 @@ impl WorldSource {
         text.parse::<toml::Table>()
             .is_ok_and(|t| t.contains_key("erosion"))
     }
+}
+
+/// `config` with one override applied: `KEY=VALUE`, the key a dotted path through the config's
+/// TOML (`blend.factor=3`, `layout.elevation.noise.octaves=5`, `seed=7`), where a biome or a
+/// species is named by its name or its index (`biome.desert.height_multiplier=200`,
+/// `biome.mountains.species.pine.density=30`) and any other array element by its index
+/// (`biome.mountains.rule.0.min=0.5`). The value is TOML (`3`, `1.5`, `[0.6, 1.4]`,
+/// `"add"`); a bare word is taken as a string (`biome.desert.combine=add`). The result is
+/// validated like a config file.
+///
+/// # Errors
+/// [`ConfigFileError::Set`]: no `=`, a key that names nothing, or a value the field refuses,
+/// with the library's message naming the field.
+pub fn apply_set(config: &WorldConfig, set: &str) -> Result<WorldConfig, ConfigFileError> {
+    let fail = |message: String| ConfigFileError::Set {
+        set: set.to_string(),
+        message,
+    };
+    let (key, value) = set
+        .split_once('=')
+        .ok_or_else(|| fail("expected KEY=VALUE".into()))?;
+    let (key, value) = (key.trim(), value.trim());
+    if key.is_empty() || key.split('.').any(str::is_empty) {
+        return Err(fail("the key is empty or has an empty part".into()));
+    }
+    let value = match format!("v = {value}").parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(String::new())),
+        Err(_) => toml::Value::String(value.to_string()),
+    };
+    let mut root = toml::Value::Table(
+        config
+            .to_toml()
+            .parse::<toml::Table>()
+            .map_err(|e| fail(format!("the config does not read back: {e}")))?,
+    );
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut here = &mut root;
+    for (k, part) in parts.iter().enumerate() {
+        let last = k + 1 == parts.len();
+        let path = parts[..=k].join(".");
+        here = match here {
+            toml::Value::Table(t) => {
+                if last {
+                    t.insert((*part).to_string(), value);
+                    break;
+                }
+                t.entry((*part).to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            }
+            toml::Value::Array(items) => {
+                let index = part.parse::<usize>().ok().or_else(|| {
+                    items
+                        .iter()
+                        .position(|v| v.get("name").and_then(toml::Value::as_str) == Some(*part))
+                });
+                let len = items.len();
+                let slot = index.and_then(|i| items.get_mut(i)).ok_or_else(|| {
+                    fail(format!("`{path}`: no element `{part}` (there are {len})"))
+                })?;
+                if last {
+                    *slot = value;
+                    break;
+                }
+                slot
+            }
+            _ => {
+                return Err(fail(format!(
+                    "`{}` is a value, not a table",
+                    parts[..k].join(".")
+                )))
+            }
+        };
+    }
+    let text = toml::to_string(&root).map_err(|e| fail(e.to_string()))?;
+    WorldConfig::from_toml_str(&text).map_err(|e| fail(e.to_string()))
 }
 
 /// Reads and validates a config file, refusing files over [`MAX_CONFIG_BYTES`].

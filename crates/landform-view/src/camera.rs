@@ -103,8 +103,9 @@ impl Frustum {
     }
 }
 
-/// The nearest point to `(x0, z0)` where biome `b` of `world` has a weight of at least 0.98,
-/// searched on rings 32 m apart out to 20 km (where explorers start a walk in a biome).
+/// The nearest point to `(x0, z0)` well inside biome `b` of `world`: its weight at least 0.98
+/// there and 200 m away in the four directions, searched on rings 32 m apart out to 20 km
+/// (where explorers start a walk in a biome).
 #[must_use]
 pub fn find_biome(world: &landform::World, b: usize, (x0, z0): (f64, f64)) -> Option<(f64, f64)> {
     let step = 32.0;
@@ -114,7 +115,12 @@ pub fn find_biome(world: &landform::World, b: usize, (x0, z0): (f64, f64)) -> Op
         for k in 0..points {
             let a = f64::from(k) / f64::from(points) * std::f64::consts::TAU;
             let (x, z) = (x0 + r * a.cos(), z0 + r * a.sin());
-            if world.sample(x, z).weights[b] >= 0.98 {
+            let inside = |x: f64, z: f64| world.sample(x, z).weights[b] >= 0.98;
+            if inside(x, z)
+                && [(200.0, 0.0), (-200.0, 0.0), (0.0, 200.0), (0.0, -200.0)]
+                    .iter()
+                    .all(|(dx, dz)| inside(x + dx, z + dz))
+            {
                 return Some((x, z));
             }
         }

@@ -31,6 +31,10 @@ struct Args {
     /// Override the world seed.
     #[arg(long)]
     seed: Option<u64>,
+    /// Override one config field, `KEY=VALUE` with a dotted key (`blend.factor=3`,
+    /// `biome.desert.height_multiplier=200`, `biome.mountains.rule.0.min=0.5`); repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
     /// Render one frame offscreen to this PNG once every chunk in view is loaded, and exit.
     #[arg(long, value_name = "PNG")]
     screenshot: Option<PathBuf>,
@@ -42,7 +46,7 @@ struct Args {
     camera: Option<[f64; 5]>,
     /// Start in the biome of this name: at eye height on the nearest ground (searched outwards
     /// from the origin, or from `--camera`'s x and z, up to 20 km) where its weight is at
-    /// least 0.98, looking the way `--camera` looks (north by default).
+    /// least 0.98 there and 200 m around, looking the way `--camera` looks (north by default).
     #[arg(long, value_name = "BIOME")]
     walk_in: Option<String>,
     /// Ground colours: `textured` (the biomes' textures) or a vertex colour mode (`biome-blend`,
@@ -128,6 +132,7 @@ fn load_world(args: &Args) -> anyhow::Result<(World, bool)> {
         config: args.config.clone(),
         preset: args.preset.clone(),
         seed: args.seed,
+        sets: args.sets.clone(),
     };
     let config = source.load()?;
     let world = World::new(&config).map_err(|e| anyhow!("config: {e}"))?;

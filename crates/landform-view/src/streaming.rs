@@ -497,6 +497,18 @@ impl Streamer {
         (self.loaded.len(), self.pending)
     }
 
+    /// The jobs waiting for a worker, in the order they will be taken: chunk, level of detail,
+    /// eroded.
+    #[must_use]
+    pub fn queued(&self) -> Vec<(ChunkCoord, u32, bool)> {
+        self.shared
+            .lock()
+            .jobs
+            .iter()
+            .map(|j| (j.key.coord, j.key.lod, j.key.eroded))
+            .collect()
+    }
+
     /// Chunks wanted, and how many of them show eroded ground.
     #[must_use]
     pub fn eroded_counts(&self) -> (usize, usize) {

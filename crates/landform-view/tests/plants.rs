@@ -387,3 +387,50 @@ fn a_glb_model_loads_standing_on_its_base_in_metres() {
     assert!((model.height - (hi[1] - lo[1])).abs() < 1e-4);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_queue_holds_only_what_the_view_wants_now() {
+    let w = world();
+    let settings = StreamSettings {
+        view_distance: 2500.0,
+        erosion: true,
+        ..StreamSettings::default()
+    };
+    let mut s = Streamer::new(w.clone(), settings, 1);
+    let span = w.chunk_size() as f64 * w.config().cell;
+    let near = |cam: &Camera, c: landform::ChunkCoord| {
+        let (x, z) = ((f64::from(c.x) + 0.5) * span, (f64::from(c.z) + 0.5) * span);
+        ((x - cam.position.x).powi(2) + (z - cam.position.z).powi(2)).sqrt() <= 2500.0
+    };
+    let a = Camera::new([0.0, 300.0, 0.0], 0.0, 0.0);
+    s.update(&a);
+    let first = s.queued();
+    assert!(first.len() > 50, "{}", first.len());
+    // Every plain chunk before any eroded one, each chunk at most once of each kind.
+    let split = first.iter().position(|j| j.2).expect("eroded jobs");
+    assert!(first[split..].iter().all(|j| j.2));
+    let plain: std::collections::HashSet<_> = first[..split].iter().map(|j| j.0).collect();
+    assert_eq!(plain.len(), split);
+    // Moving 40 km drops every queued job of the old view.
+    let b = Camera::new([40_000.0, 300.0, 0.0], 0.0, 0.0);
+    s.update(&b);
+    let moved = s.queued();
+    assert!(!moved.is_empty());
+    assert!(
+        moved.iter().all(|j| near(&b, j.0)),
+        "a job of the old view is still queued"
+    );
+    // A new colour mode queues one rebuild per chunk, not one behind another.
+    s.set_settings(StreamSettings {
+        color_mode: landform::mesh::ColorMode::Slope,
+        ..settings
+    });
+    s.update(&b);
+    let again = s.queued();
+    assert!(
+        again.len() <= moved.len() + 1,
+        "{} then {}",
+        moved.len(),
+        again.len()
+    );
+}
