@@ -13,7 +13,9 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{CursorGrabMode, Window, WindowId};
 
 use crate::camera::Camera;
+use crate::editor::Editor;
 use crate::ground::GroundLayers;
+use crate::panels::{self, Action, PanelState};
 use crate::renderer::{instance, Look, Renderer};
 use crate::streaming::{StreamSettings, Streamer};
 use crate::vegetation::{SpeciesDraw, VegetationSettings};
@@ -53,12 +55,17 @@ pub struct App {
     species: Vec<SpeciesDraw>,
     warnings: Vec<String>,
     vegetation: VegetationSettings,
+    editor: Editor,
+    panel: PanelState,
+    config_dir: Option<std::path::PathBuf>,
+    export: Option<std::thread::JoinHandle<Result<std::path::PathBuf, String>>>,
 }
 
 impl App {
     /// An explorer of `world` starting at `camera`.
     #[must_use]
     pub fn new(world: Arc<World>, camera: Camera, look: Look, settings: StreamSettings) -> Self {
+        let editor = Editor::new(world.config().clone(), None);
         Self {
             world,
             camera,
@@ -79,6 +86,112 @@ impl App {
             species: Vec::new(),
             warnings: Vec::new(),
             vegetation: VegetationSettings::default(),
+            editor,
+            panel: PanelState::default(),
+            config_dir: None,
+            export: None,
+        }
+    }
+
+    /// The config file the world came from: Save writes it, and models and textures are
+    /// found beside it.
+    #[must_use]
+    pub fn with_config_path(mut self, path: Option<std::path::PathBuf>) -> Self {
+        self.config_dir = path
+            .as_deref()
+            .and_then(std::path::Path::parent)
+            .map(std::path::Path::to_path_buf);
+        self.editor = Editor::new(self.world.config().clone(), path);
+        self
+    }
+
+    /// Shows `world` (an edit's): new ground layers and plant models, chunks rebuilt nearest
+    /// first while the old ones stay drawn.
+    fn apply_world(&mut self, world: Arc<World>) {
+        self.world = world.clone();
+        let dir = self.config_dir.as_deref();
+        let (ground, mut warnings) = GroundLayers::new(&world, dir);
+        let (species, more) = crate::vegetation::species_draws(&world.species(), dir);
+        warnings.extend(more);
+        self.warnings = warnings;
+        if let Some(gpu) = &mut self.gpu {
+            gpu.renderer.set_ground(&ground);
+            gpu.renderer.set_species(&species);
+            gpu.streamer.set_world(world, Arc::new(ground));
+        }
+        self.species = species;
+    }
+
+    /// The editor window: every config field, history, files and export.
+    fn editor_ui(&mut self, ctx: &egui::Context) {
+        let mut action = Action::None;
+        egui::Window::new("world editor")
+            .default_open(false)
+            .default_width(340.0)
+            .show(ctx, |ui| {
+                action = panels::world_panel(ui, &mut self.editor, &mut self.panel);
+            });
+        let world = match action {
+            Action::None => self.editor.commit(),
+            Action::Undo => self.editor.undo(),
+            Action::Redo => self.editor.redo(),
+            Action::Save(path) => {
+                let path = path.map(std::path::PathBuf::from);
+                self.panel.status = match self.editor.save(path.as_deref()) {
+                    Ok(p) => format!("saved {}", p.display()),
+                    Err(e) => e,
+                };
+                None
+            }
+            Action::Open(path) => match self.editor.open(std::path::Path::new(&path)) {
+                Ok(w) => Some(w),
+                Err(e) => {
+                    self.panel.status = e;
+                    None
+                }
+            },
+            Action::Reset(name) => self.editor.reset(&name).ok(),
+            Action::Export { dir, size } => {
+                if self.export.is_none() {
+                    let config = self.editor.config().clone();
+                    let p = self.camera.position;
+                    let eroded = self.settings.erosion;
+                    self.panel.status =
+                        format!("exporting {size:.0} m around the camera to {dir} ...");
+                    let job = std::thread::Builder::new()
+                        .name("export-area".into())
+                        .spawn(move || {
+                            crate::editor::export_area(
+                                &config,
+                                (p.x, p.z),
+                                size,
+                                eroded,
+                                std::path::Path::new(&dir),
+                            )
+                        });
+                    match job {
+                        Ok(job) => self.export = Some(job),
+                        Err(e) => self.panel.status = format!("export failed to start: {e}"),
+                    }
+                }
+                None
+            }
+        };
+        if self
+            .export
+            .as_ref()
+            .is_some_and(std::thread::JoinHandle::is_finished)
+        {
+            if let Some(job) = self.export.take() {
+                self.panel.status = match job.join() {
+                    Ok(Ok(dir)) => format!("exported to {}", dir.display()),
+                    Ok(Err(e)) => format!("export failed: {e}"),
+                    Err(_) => "export failed: the exporter panicked".into(),
+                };
+            }
+        }
+        if let Some(world) = world {
+            self.apply_world(world);
         }
     }
 
@@ -360,7 +473,10 @@ impl App {
         drop(scene);
         let raw = gpu.egui_state.take_egui_input(&gpu.window);
         let ctx = self.egui.clone();
-        let mut output = ctx.run_pass(raw, |ctx| self.hud(ctx));
+        let mut output = ctx.run_pass(raw, |ctx| {
+            self.hud(ctx);
+            self.editor_ui(ctx);
+        });
         let Some(gpu) = &mut self.gpu else {
             return Ok(());
         };

@@ -73,12 +73,12 @@ impl Material {
     #[must_use]
     pub fn texture(self) -> RgbaImage {
         let (a, b, c): ([f32; 3], [f32; 3], [f32; 3]) = match self {
-            Material::Rock => ([0.36, 0.35, 0.34], [0.52, 0.50, 0.47], [0.22, 0.21, 0.21]),
+            Material::Rock => ([0.20, 0.19, 0.18], [0.32, 0.30, 0.28], [0.12, 0.11, 0.11]),
             Material::Snow => ([0.86, 0.89, 0.95], [0.97, 0.98, 1.0], [0.74, 0.80, 0.90]),
             Material::Sand => ([0.76, 0.60, 0.38], [0.86, 0.72, 0.50], [0.62, 0.46, 0.28]),
             Material::Grass => ([0.30, 0.46, 0.16], [0.44, 0.58, 0.22], [0.50, 0.46, 0.24]),
             Material::Soil => ([0.36, 0.30, 0.20], [0.40, 0.44, 0.22], [0.26, 0.21, 0.15]),
-            Material::Basalt => ([0.15, 0.14, 0.15], [0.26, 0.24, 0.24], [0.36, 0.22, 0.14]),
+            Material::Basalt => ([0.05, 0.045, 0.05], [0.11, 0.10, 0.10], [0.22, 0.11, 0.06]),
         };
         let salt = self as u32 * 7 + 3;
         let n = TEXTURE_SIZE;
@@ -250,7 +250,7 @@ impl GroundLayers {
             biome_layer.push(layer);
         }
         let (_, top) = world.config().height_bounds();
-        let snow_line = (top * 0.65).max(50.0) as f32;
+        let snow_line = (top * 0.75).max(50.0) as f32;
         (
             Self {
                 layers,
@@ -275,7 +275,9 @@ impl GroundLayers {
 
     /// The eight layer weights (0 to 255) of every vertex of `mesh`, from the biome weights of
     /// `grid` (the chunk's samples, whose first sample is lattice sample `first`) at the
-    /// sample under each vertex.
+    /// sample under each vertex. Layer 1's weight is the snow cover: above the snow line
+    /// where the temperature map is low (cold ground), whatever the biome; the shader lays it
+    /// only on ground flat enough to hold it.
     pub fn paint(
         &self,
         vertices: &mut [GpuVertex],
@@ -294,6 +296,11 @@ impl GroundLayers {
             for (b, &layer) in self.biome_layer.iter().enumerate() {
                 sums[layer] += grid.weight(b)[k];
             }
+            let height = grid.heights()[k];
+            let temperature = grid.layout()[landform::config::LayoutMap::Temperature.index()][k];
+            let snow = smooth(self.snow_line - 30.0, self.snow_line + 60.0, height)
+                * smooth(0.6, 0.35, temperature);
+            sums[1] = sums[1].max(snow);
             v.materials = sums.map(|s| (s.clamp(0.0, 1.0) * 255.0).round() as u8);
         }
     }

@@ -8,9 +8,11 @@
 
 pub mod app;
 pub mod camera;
+pub mod editor;
 pub mod geometry;
 pub mod ground;
 pub mod models;
+pub mod panels;
 pub mod renderer;
 pub mod streaming;
 pub mod vegetation;

@@ -268,9 +268,16 @@ fn screenshot(
     let mut streamer = Streamer::with_ground(world, settings, threads, assets.ground.clone());
     let deadline = Instant::now() + Duration::from_secs(600);
     streamer.update(&camera);
+    let mut report = Instant::now() + Duration::from_secs(10);
     while !streamer.settled() {
         if streamer.receive(&renderer) == 0 {
             std::thread::sleep(Duration::from_millis(2));
+        }
+        if Instant::now() > report {
+            let (wanted, eroded) = streamer.eroded_counts();
+            let (loaded, pending) = streamer.counts();
+            eprintln!("loading: {loaded} of {wanted} chunks shown, {eroded} eroded, {pending} jobs pending");
+            report += Duration::from_secs(10);
         }
         if Instant::now() > deadline {
             return Err(anyhow!("chunks did not finish loading within 10 minutes"));
@@ -511,6 +518,7 @@ fn explore(args: &Args, world: World, declared: bool) -> anyhow::Result<()> {
         .with_skybox(args.skybox.clone())
         .with_assets(assets.ground, assets.species, assets.warnings)
         .with_vegetation(vegetation(args))
+        .with_config_path(args.config.clone())
         .run()
 }
 

@@ -73,47 +73,27 @@ struct JobKey {
     generation: u64,
 }
 
-#[derive(Debug, Clone)]
-struct Job {
-    key: JobKey,
-    options: MeshOptions,
-    plants: bool,
-    asked: Instant,
-}
-
-/// A built chunk: its geometry, plants and the heights of its `(n + 1)^2` samples.
-struct Built {
-    geometry: Geometry,
-    plants: Option<ChunkPlants>,
-    heights: Vec<f32>,
-}
-
-struct Done {
-    key: JobKey,
-    result: Result<Built, String>,
-    latency: Duration,
-}
-
-#[derive(Default)]
-struct Queue {
-    jobs: VecDeque<Job>,
-    in_flight: HashSet<JobKey>,
-    shutdown: bool,
-}
-
-/// What every worker reads.
-struct Shared {
+/// One world as the workers make it: the world, its erosion tiles, species and ground layers.
+/// Every job carries the state it was asked for, so an edited world swaps in without new
+/// workers, and a job of the old world still in a worker's hands finishes on its own world.
+struct WorldState {
     world: Arc<World>,
     tiles: ErosionTiles<'static>,
     species: Vec<Species>,
     ground: Arc<GroundLayers>,
-    queue: Mutex<Queue>,
-    wake: Condvar,
 }
 
-impl Shared {
-    fn lock(&self) -> std::sync::MutexGuard<'_, Queue> {
-        self.queue.lock().unwrap_or_else(PoisonError::into_inner)
+impl WorldState {
+    fn new(world: Arc<World>, ground: Arc<GroundLayers>, settings: &StreamSettings) -> Self {
+        // Enough tiles for the view and its neighbours, bounded: 0.6 MB a tile.
+        let span = EROSION_TILE as f64 * world.config().cell;
+        let across = (2.0 * settings.view_distance / span).ceil() as usize + 3;
+        Self {
+            tiles: ErosionTiles::shared(world.clone(), EROSION_TILE, (across * across).min(400)),
+            species: world.species(),
+            world,
+            ground,
+        }
     }
 
     fn build(&self, job: &Job) -> Result<Built, String> {
@@ -146,6 +126,47 @@ impl Shared {
             heights: chunk.grid().heights().to_vec(),
         })
     }
+}
+
+#[derive(Clone)]
+struct Job {
+    state: Arc<WorldState>,
+    key: JobKey,
+    options: MeshOptions,
+    plants: bool,
+    asked: Instant,
+}
+
+/// A built chunk: its geometry, plants and the heights of its `(n + 1)^2` samples.
+struct Built {
+    geometry: Geometry,
+    plants: Option<ChunkPlants>,
+    heights: Vec<f32>,
+}
+
+struct Done {
+    key: JobKey,
+    result: Result<Built, String>,
+    latency: Duration,
+}
+
+#[derive(Default)]
+struct Queue {
+    jobs: VecDeque<Job>,
+    in_flight: HashSet<JobKey>,
+    shutdown: bool,
+}
+
+/// The queue every worker takes from.
+struct Shared {
+    queue: Mutex<Queue>,
+    wake: Condvar,
+}
+
+impl Shared {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Queue> {
+        self.queue.lock().unwrap_or_else(PoisonError::into_inner)
+    }
 
     fn work(&self, done: &Sender<Done>) {
         loop {
@@ -164,7 +185,7 @@ impl Shared {
             };
             // A panic building one chunk must not take the viewer down: report it and go on.
             let result =
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.build(&job)))
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job.state.build(&job)))
                     .unwrap_or_else(|_| Err(format!("chunk {:?}: worker panicked", job.key.coord)));
             self.lock().in_flight.remove(&job.key);
             let sent = done.send(Done {
@@ -189,6 +210,7 @@ struct Loaded {
 
 /// Streams chunks of one world.
 pub struct Streamer {
+    state: Arc<WorldState>,
     shared: Arc<Shared>,
     done: Receiver<Done>,
     workers: Vec<JoinHandle<()>>,
@@ -200,8 +222,6 @@ pub struct Streamer {
     stale: HashSet<ChunkCoord>,
     settings: StreamSettings,
     generation: u64,
-    /// Jobs queued or in flight after the last update.
-    pending: usize,
     /// Latencies (request to upload) of plain and of eroded chunks finished so far.
     latencies: Vec<Duration>,
     eroded_latencies: Vec<Duration>,
@@ -212,7 +232,7 @@ impl std::fmt::Debug for Streamer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Streamer")
             .field("loaded", &self.loaded.len())
-            .field("pending", &self.pending)
+            .field("generation", &self.generation)
             .finish_non_exhaustive()
     }
 }
@@ -235,21 +255,13 @@ impl Streamer {
         threads: usize,
         ground: Arc<GroundLayers>,
     ) -> Self {
-        let threads = threads.max(1);
-        // Enough tiles for the view and its neighbours, bounded: 0.6 MB a tile.
-        let span = EROSION_TILE as f64 * world.config().cell;
-        let across = (2.0 * settings.view_distance / span).ceil() as usize + 3;
-        let tiles = ErosionTiles::shared(world.clone(), EROSION_TILE, (across * across).min(400));
+        let state = Arc::new(WorldState::new(world, ground, &settings));
         let shared = Arc::new(Shared {
-            species: world.species(),
-            world,
-            tiles,
-            ground,
             queue: Mutex::new(Queue::default()),
             wake: Condvar::new(),
         });
         let (done_tx, done) = channel::<Done>();
-        let workers = (0..threads)
+        let workers = (0..threads.max(1))
             .map(|k| {
                 let (shared, done_tx) = (shared.clone(), done_tx.clone());
                 std::thread::Builder::new()
@@ -259,6 +271,7 @@ impl Streamer {
             })
             .collect();
         Self {
+            state,
             shared,
             done,
             workers,
@@ -268,11 +281,42 @@ impl Streamer {
             stale: HashSet::new(),
             settings,
             generation: 0,
-            pending: 0,
             latencies: Vec::new(),
             eroded_latencies: Vec::new(),
             errors: Vec::new(),
         }
+    }
+
+    /// Streams `world` instead (an edited config): the chunks on screen stay drawn until their
+    /// rebuild for the new world arrives, nearest first; every queued job of the old world is
+    /// dropped at the next update, and one a worker holds finishes and is discarded.
+    pub fn set_world(&mut self, world: Arc<World>, ground: Arc<GroundLayers>) {
+        if world.chunk_size() != self.world().chunk_size()
+            || world.config().cell != self.world().config().cell
+        {
+            // Chunks of another size cannot stand in for the new ones.
+            self.loaded.clear();
+        }
+        self.state = Arc::new(WorldState::new(world, ground, &self.settings));
+        self.generation += 1;
+        self.failed.clear();
+        self.stale = self.loaded.keys().copied().collect();
+        self.shared.lock().jobs.clear();
+    }
+
+    /// The generations (worlds and modes) of the jobs queued, and how many jobs of older
+    /// generations workers still hold: after any burst of edits and an update, at most one
+    /// generation is queued and at most one old job per worker is in flight.
+    #[must_use]
+    pub fn pending_generations(&self) -> (usize, usize) {
+        let q = self.shared.lock();
+        let queued: HashSet<u64> = q.jobs.iter().map(|j| j.key.generation).collect();
+        let old = q
+            .in_flight
+            .iter()
+            .filter(|k| k.generation != self.generation)
+            .count();
+        (queued.len(), old)
     }
 
     /// The settings.
@@ -312,6 +356,7 @@ impl Streamer {
 
     fn job(&self, coord: ChunkCoord, lod: u32, eroded: bool, now: Instant) -> Job {
         Job {
+            state: self.state.clone(),
             key: JobKey {
                 coord,
                 lod,
@@ -402,7 +447,6 @@ impl Streamer {
                     && !failed.contains(&(j.key.coord, j.key.lod, j.key.eroded))
             })
             .collect();
-        self.pending = q.jobs.len() + q.in_flight.len();
         drop(q);
         self.shared.wake.notify_all();
     }
@@ -494,7 +538,8 @@ impl Streamer {
     /// Chunks loaded and jobs queued or in flight.
     #[must_use]
     pub fn counts(&self) -> (usize, usize) {
-        (self.loaded.len(), self.pending)
+        let q = self.shared.lock();
+        (self.loaded.len(), q.jobs.len() + q.in_flight.len())
     }
 
     /// The jobs waiting for a worker, in the order they will be taken: chunk, level of detail,
@@ -541,7 +586,7 @@ impl Streamer {
     /// The world streamed.
     #[must_use]
     pub fn world(&self) -> &World {
-        &self.shared.world
+        &self.state.world
     }
 
     /// The height of the ground shown at `(x, z)`: bilinear between the samples of the loaded

@@ -144,7 +144,6 @@ pub struct Renderer {
     sampler: wgpu::Sampler,
     /// The ground layers of the `textured` mode.
     ground: wgpu::BindGroup,
-    snow_line: f32,
     /// The species' models, in species order.
     models: Vec<plants::GpuModel>,
     /// The instance buffer of the last frame and its capacity in bytes.
@@ -261,7 +260,14 @@ impl Renderer {
             }],
         });
         let texture_layout = textures::layout(&device, "texture array");
-        let sampler = textures::repeating_sampler(&device);
+        // 8x anisotropic filtering on a GPU; off on a CPU rasteriser (lavapipe), where each
+        // anisotropic tap is a full trilinear sample in software and frames take minutes.
+        let anisotropy = if adapter_info.device_type == wgpu::DeviceType::Cpu {
+            1
+        } else {
+            8
+        };
+        let sampler = textures::repeating_sampler(&device, anisotropy);
         let sky_layout = pipelines::layout(&device, "sky", &[Some(&globals_layout)]);
         let terrain_layout = pipelines::layout(
             &device,
@@ -327,7 +333,6 @@ impl Renderer {
             texture_layout,
             sampler,
             ground,
-            snow_line: 1e9,
             models: Vec::new(),
             instances: Mutex::new(None),
             adapter,
@@ -401,7 +406,6 @@ impl Renderer {
     pub fn set_ground(&mut self, ground: &GroundLayers) {
         let view = textures::upload_array(&self.device, &self.queue, "ground", &ground.images());
         self.ground = textures::group(&self.device, &self.texture_layout, &view, &self.sampler);
-        self.snow_line = ground.snow_line;
     }
 
     /// Uses `draws` (in species order) to draw plants.
@@ -476,7 +480,7 @@ impl Renderer {
                 look.ambient,
                 if look.textured { 1.0 } else { 0.0 },
             ],
-            ground: [(f64::from(self.snow_line) - origin.y) as f32, 4.0, 0.0, 0.0],
+            ground: [0.0, 4.0, 0.0, 0.0],
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));

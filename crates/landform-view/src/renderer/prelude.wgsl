@@ -13,7 +13,7 @@ struct Globals {
     // x: 1 for flat shading; y: water level relative to the render origin; z: ambient;
     // w: 1 for the textured ground.
     params: vec4<f32>,
-    // x: snow line relative to the render origin; y: metres per repeat of a ground texture.
+    // x: unused; y: metres per repeat of a ground texture; z, w: unused.
     ground: vec4<f32>,
 };
 

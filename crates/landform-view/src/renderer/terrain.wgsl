@@ -115,10 +115,11 @@ fn ground_albedo(in: VertexOut, n: vec3<f32>) -> vec3<f32> {
         in.materials0.x, in.materials0.y, in.materials0.z, in.materials0.w,
         in.materials1.x, in.materials1.y, in.materials1.z, in.materials1.w,
     );
+    // The biomes' layers (all but snow, layer 1), blended by their weights.
     var colour = vec3<f32>(0.0);
     var total = 0.0;
     for (var k = 0; k < 8; k++) {
-        if (m[k] > 0.01) {
+        if (k != 1 && m[k] > 0.01) {
             colour += m[k] * triplanar(k, p, w, dx, dy);
             total += m[k];
         }
@@ -127,13 +128,14 @@ fn ground_albedo(in: VertexOut, n: vec3<f32>) -> vec3<f32> {
     // A large-scale tint breaks the repetition: the vertex colour's brightness, gently.
     let tint = dot(in.albedo, vec3<f32>(0.3333));
     colour *= mix(0.85, 1.15, clamp(tint * 3.0, 0.0, 1.0));
-    // Rock where the ground is steeper than about 40 degrees.
+    // Rock where the ground is steeper than about 40 degrees, tinted by the biome's ground.
     let cliff = smoothstep(0.80, 0.70, n.y);
     if (cliff > 0.0) {
-        colour = mix(colour, triplanar(0, p, w, dx, dy), cliff);
+        let rock = triplanar(0, p, w, dx, dy);
+        colour = mix(colour, mix(rock, colour, 0.35), cliff);
     }
-    // Snow above the snow line on ground it can lie on.
-    let snow = smoothstep(g.ground.x - 30.0, g.ground.x + 60.0, in.world.y) * smoothstep(0.55, 0.75, n.y);
+    // Snow (the vertex's cover, from height and cold) on ground flat enough to hold it.
+    let snow = m[1] * smoothstep(0.55, 0.75, n.y);
     if (snow > 0.0) {
         colour = mix(colour, triplanar(1, p, w, dx, dy), snow);
     }

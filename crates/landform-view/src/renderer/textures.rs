@@ -79,8 +79,8 @@ pub(super) fn upload_array(
     })
 }
 
-/// A repeating, trilinear, anisotropic sampler.
-pub(super) fn repeating_sampler(device: &wgpu::Device) -> wgpu::Sampler {
+/// A repeating, trilinear sampler, anisotropic up to `anisotropy` (1: off).
+pub(super) fn repeating_sampler(device: &wgpu::Device, anisotropy: u16) -> wgpu::Sampler {
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("repeat"),
         address_mode_u: wgpu::AddressMode::Repeat,
@@ -89,7 +89,7 @@ pub(super) fn repeating_sampler(device: &wgpu::Device) -> wgpu::Sampler {
         mag_filter: wgpu::FilterMode::Linear,
         min_filter: wgpu::FilterMode::Linear,
         mipmap_filter: wgpu::MipmapFilterMode::Linear,
-        anisotropy_clamp: 8,
+        anisotropy_clamp: anisotropy,
         ..Default::default()
     })
 }
