@@ -22,6 +22,19 @@ use crate::Failure;
 /// # Errors
 /// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
 pub fn run(args: &ExportArgs) -> Result<(), Failure> {
+    run_observed(args, &|_, _, _| {})
+}
+
+/// Tells an observer how an export goes: the stage (`rows`, `droplets`, `writing`), units
+/// done and units in all. Called from worker threads.
+pub type Observer<'a> = &'a (dyn Fn(&str, u64, u64) + Sync);
+
+/// [`run`], reporting progress to `observe` as well as to the terminal's bar (the explorer's
+/// *Export area* shows it in its HUD).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Failure> {
     let config = args.world.config()?;
     let wants = |f: Format| args.format.contains(&f) || args.format.contains(&Format::All);
     let stride = 1usize << args.lod.min(20);
@@ -91,16 +104,31 @@ pub fn run(args: &ExportArgs) -> Result<(), Failure> {
     let apron = region
         .grown(1)
         .map_err(|e| Failure::input(anyhow!("--{e}")))?;
-    let bar = progress_bar(apron.height() as u64, "rows");
-    let mut grid = world.generate_with_progress(&apron, &|n| bar.inc(n as u64));
+    let rows = apron.height() as u64;
+    let bar = progress_bar(rows, "rows");
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let step = |what: &str, total: u64, n: u64| {
+        let now = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
+        observe(what, now, total);
+    };
+    let mut grid = world.generate_with_progress(&apron, &|n| {
+        bar.inc(n as u64);
+        step("rows", rows, n as u64);
+    });
     bar.finish_and_clear();
     if args.world_erosion {
-        let bar = progress_bar(config.erosion.droplet_count(apron.len()), "droplets");
+        let droplets = config.erosion.droplet_count(apron.len());
+        done.store(0, std::sync::atomic::Ordering::Relaxed);
+        let bar = progress_bar(droplets, "droplets");
         world
-            .erode(&mut grid, &|n| bar.inc(n))
+            .erode(&mut grid, &|n| {
+                bar.inc(n);
+                step("droplets", droplets, n);
+            })
             .map_err(|e| Failure::input(anyhow!("{e}")))?;
         bar.finish_and_clear();
     }
+    observe("writing", 0, 1);
     let inner_plane = |plane: &[f32]| -> Vec<f32> {
         let aw = apron.width();
         (1..=region.height())

@@ -59,6 +59,8 @@ pub struct App {
     panel: PanelState,
     config_dir: Option<std::path::PathBuf>,
     export: Option<std::thread::JoinHandle<Result<std::path::PathBuf, String>>>,
+    export_progress: Arc<crate::editor::ExportProgress>,
+    minimap: crate::minimap::Minimap,
 }
 
 impl App {
@@ -90,6 +92,8 @@ impl App {
             panel: PanelState::default(),
             config_dir: None,
             export: None,
+            export_progress: Arc::default(),
+            minimap: crate::minimap::Minimap::default(),
         }
     }
 
@@ -125,10 +129,21 @@ impl App {
     /// The editor window: every config field, history, files and export.
     fn editor_ui(&mut self, ctx: &egui::Context) {
         let mut action = Action::None;
+        let exporting = self.export.is_some();
+        let progress = self
+            .export_progress
+            .lock()
+            .map(|p| p.clone())
+            .unwrap_or_default();
         egui::Window::new("world editor")
             .default_open(false)
             .default_width(340.0)
             .show(ctx, |ui| {
+                if exporting {
+                    let (stage, done, total) = &progress;
+                    let share = *done as f32 / (*total).max(1) as f32;
+                    ui.add(egui::ProgressBar::new(share).text(format!("export: {stage}")));
+                }
                 action = panels::world_panel(ui, &mut self.editor, &mut self.panel);
             });
         let world = match action {
@@ -156,6 +171,7 @@ impl App {
                     let config = self.editor.config().clone();
                     let p = self.camera.position;
                     let eroded = self.settings.erosion;
+                    let progress = self.export_progress.clone();
                     self.panel.status =
                         format!("exporting {size:.0} m around the camera to {dir} ...");
                     let job = std::thread::Builder::new()
@@ -167,6 +183,7 @@ impl App {
                                 size,
                                 eroded,
                                 std::path::Path::new(&dir),
+                                &progress,
                             )
                         });
                     match job {
@@ -192,6 +209,19 @@ impl App {
         }
         if let Some(world) = world {
             self.apply_world(world);
+        }
+        let p = self.camera.position;
+        let mut goto = None;
+        egui::Window::new("map")
+            .default_open(false)
+            .show(ctx, |ui| {
+                goto = self
+                    .minimap
+                    .ui(ui, &self.world, (p.x, p.z), self.camera.yaw);
+            });
+        if let Some((x, z)) = goto {
+            let ground = f64::from(self.world.height_at(x, z));
+            self.camera.position = glam::DVec3::new(x, p.y.max(ground + 50.0), z);
         }
     }
 

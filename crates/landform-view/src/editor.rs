@@ -204,10 +204,14 @@ pub fn export_args(
     args
 }
 
+/// How an export goes: stage, units done, units in all.
+pub type ExportProgress = std::sync::Mutex<(String, u64, u64)>;
+
 /// Exports the square of `size` metres around `(x, z)` of `config` into `dir` with the
 /// command line's exporter (GLB, OBJ, heightmap PNG and r16, splat maps, instances,
 /// metadata): the files `landform export` writes with [`export_args`]. The config is saved
 /// beside the folder as `<dir>.toml`, so the export can be made again from the shell.
+/// `progress` follows the exporter's stages (the HUD draws it as a bar).
 ///
 /// # Errors
 /// The exporter's message (a folder of the user's files is refused, as on the command line).
@@ -217,6 +221,7 @@ pub fn export_area(
     size: f64,
     eroded: bool,
     dir: &Path,
+    progress: &ExportProgress,
 ) -> Result<PathBuf, String> {
     use clap::Parser;
     let config_path = dir.with_extension("toml");
@@ -234,7 +239,13 @@ pub fn export_area(
     let cli = landform_cli::args::Cli::try_parse_from(&argv).map_err(|e| e.to_string())?;
     match cli.command {
         landform_cli::args::Command::Export(args) => {
-            landform_cli::export::run(&args).map_err(|e| format!("{:#}", e.error))?;
+            let observe = |stage: &str, done: u64, total: u64| {
+                if let Ok(mut p) = progress.lock() {
+                    *p = (stage.to_string(), done, total);
+                }
+            };
+            landform_cli::export::run_observed(&args, &observe)
+                .map_err(|e| format!("{:#}", e.error))?;
         }
         _ => unreachable!("parsed as export"),
     }

@@ -11,6 +11,7 @@ pub mod camera;
 pub mod editor;
 pub mod geometry;
 pub mod ground;
+pub mod minimap;
 pub mod models;
 pub mod panels;
 pub mod renderer;

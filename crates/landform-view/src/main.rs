@@ -84,6 +84,10 @@ struct Args {
     /// plants drawn; then time a cold view until it is fully eroded.
     #[arg(long, value_name = "N")]
     bench_frames: Option<u32>,
+    /// Make N edits of the world (a biome's height multiplier) in a loaded view, with erosion
+    /// off and on, and print edit-to-first-new-chunk and edit-to-complete-view latencies.
+    #[arg(long, value_name = "N", conflicts_with = "bench_frames")]
+    bench_edit: Option<u32>,
 }
 
 /// Ground colours: the textured mode or one of the library's vertex colour modes.
@@ -508,6 +512,80 @@ fn bench_frames(args: &Args, world: World, declared: bool, frames: u32) -> anyho
     Ok(())
 }
 
+/// Waits until `done(streamer)` holds, receiving chunks; the time it took.
+fn wait_for(
+    streamer: &mut Streamer,
+    renderer: &Renderer,
+    done: impl Fn(&Streamer) -> bool,
+) -> anyhow::Result<Duration> {
+    let t0 = Instant::now();
+    while !done(streamer) {
+        if streamer.receive(renderer) == 0 {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        if t0.elapsed() > Duration::from_secs(600) {
+            return Err(anyhow!("the view did not load within 10 minutes"));
+        }
+    }
+    Ok(t0.elapsed())
+}
+
+/// `--bench-edit`: edit-to-first-new-chunk and edit-to-complete-view latencies.
+fn bench_edit(args: &Args, world: World, edits: u32) -> anyhow::Result<()> {
+    let world = Arc::new(world);
+    let assets = assets(args, &world);
+    let renderer = renderer_with(args, &assets)?;
+    let threads =
+        std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
+    let camera = start_camera(args, &world, -8.0);
+    println!(
+        "{edits} edits at a {:.0} m view on {} workers ({})",
+        args.view_distance,
+        threads,
+        renderer.adapter_info().name
+    );
+    for erosion in [false, true] {
+        let settings = StreamSettings {
+            erosion,
+            uploads_per_frame: usize::MAX,
+            ..stream_settings(args, false)
+        };
+        let mut streamer =
+            Streamer::with_ground(world.clone(), settings, threads, assets.ground.clone());
+        streamer.update(&camera);
+        wait_for(&mut streamer, &renderer, Streamer::settled)?;
+        let mut editor = landform_view::editor::Editor::new(world.config().clone(), None);
+        let (mut first, mut complete) = (Vec::new(), Vec::new());
+        for i in 0..edits {
+            let b = i as usize % editor.draft.biomes.len();
+            editor.draft.biomes[b].height_multiplier *= if i % 2 == 0 { 1.1 } else { 0.95 };
+            let t0 = Instant::now();
+            let Some(edited) = editor.commit() else {
+                return Err(anyhow!("edit {i} refused: {:?}", editor.error()));
+            };
+            streamer.set_world(edited, assets.ground.clone());
+            streamer.update(&camera);
+            wait_for(&mut streamer, &renderer, |s| s.fresh_uploads() > 0)?;
+            first.push(t0.elapsed());
+            wait_for(&mut streamer, &renderer, Streamer::settled)?;
+            complete.push(t0.elapsed());
+        }
+        let (first, complete) = (
+            sorted_ms(first.into_iter()),
+            sorted_ms(complete.into_iter()),
+        );
+        println!(
+            "erosion {}: edit to first new chunk p50 {:.0} ms (max {:.0}); to complete view p50 {:.0} ms (max {:.0})",
+            if erosion { "on " } else { "off" },
+            percentile(&first, 0.5),
+            first.last().copied().unwrap_or(0.0),
+            percentile(&complete, 0.5),
+            complete.last().copied().unwrap_or(0.0),
+        );
+    }
+    Ok(())
+}
+
 fn explore(args: &Args, world: World, declared: bool) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let camera = start_camera(args, &world, -12.0);
@@ -531,10 +609,11 @@ fn main() -> ExitCode {
     });
     let result = match loaded {
         Err(e) => Err((2, e)),
-        Ok((world, declared)) => match (&args.screenshot, args.bench_frames) {
-            (_, Some(frames)) => bench_frames(&args, world, declared, frames),
-            (Some(path), None) => screenshot(&args, world, declared, path),
-            (None, None) => explore(&args, world, declared),
+        Ok((world, declared)) => match (&args.screenshot, args.bench_frames, args.bench_edit) {
+            (_, _, Some(edits)) => bench_edit(&args, world, edits),
+            (_, Some(frames), None) => bench_frames(&args, world, declared, frames),
+            (Some(path), None, None) => screenshot(&args, world, declared, path),
+            (None, None, None) => explore(&args, world, declared),
         }
         .map_err(|e| (1, e)),
     };

@@ -459,6 +459,20 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                         ui.end_row();
                     };
                     row(ui, "droplets per cell", &mut e.droplets_per_cell, 0.01);
+                    ui.label("droplets in all");
+                    ui.horizontal(|ui| {
+                        let mut fixed = e.droplets.is_some();
+                        ui.checkbox(&mut fixed, "fixed");
+                        match (fixed, e.droplets) {
+                            (true, None) => e.droplets = Some(1_000_000),
+                            (false, Some(_)) => e.droplets = None,
+                            _ => {}
+                        }
+                        if let Some(n) = &mut e.droplets {
+                            ui.add(DragValue::new(n).speed(1000.0));
+                        }
+                    });
+                    ui.end_row();
                     row(ui, "height unit (m)", &mut e.height_unit, 1.0);
                     row(ui, "inertia", &mut e.inertia, 0.005);
                     row(ui, "capacity", &mut e.capacity, 0.05);

@@ -226,6 +226,8 @@ pub struct Streamer {
     latencies: Vec<Duration>,
     eroded_latencies: Vec<Duration>,
     errors: Vec<String>,
+    /// Chunks uploaded since the generation last changed.
+    fresh: usize,
 }
 
 impl std::fmt::Debug for Streamer {
@@ -284,6 +286,7 @@ impl Streamer {
             latencies: Vec::new(),
             eroded_latencies: Vec::new(),
             errors: Vec::new(),
+            fresh: 0,
         }
     }
 
@@ -299,6 +302,7 @@ impl Streamer {
         }
         self.state = Arc::new(WorldState::new(world, ground, &self.settings));
         self.generation += 1;
+        self.fresh = 0;
         self.failed.clear();
         self.stale = self.loaded.keys().copied().collect();
         self.shared.lock().jobs.clear();
@@ -335,6 +339,7 @@ impl Streamer {
         self.settings = settings;
         if remesh {
             self.generation += 1;
+            self.fresh = 0;
             self.failed.clear();
             self.stale = self.loaded.keys().copied().collect();
         }
@@ -495,6 +500,7 @@ impl Streamer {
                         self.latencies.push(done.latency);
                     }
                     uploaded += 1;
+                    self.fresh += 1;
                 }
                 Err(e) => {
                     self.failed.insert((key.coord, key.lod, key.eroded));
@@ -540,6 +546,12 @@ impl Streamer {
     pub fn counts(&self) -> (usize, usize) {
         let q = self.shared.lock();
         (self.loaded.len(), q.jobs.len() + q.in_flight.len())
+    }
+
+    /// Chunks uploaded since the world or the mode last changed (plain or eroded).
+    #[must_use]
+    pub fn fresh_uploads(&self) -> usize {
+        self.fresh
     }
 
     /// The jobs waiting for a worker, in the order they will be taken: chunk, level of detail,

@@ -159,7 +159,13 @@ fn the_area_export_writes_the_files_of_landform_export() {
     let dir = tempfile::tempdir().unwrap();
     let e = edited();
     let mine = dir.path().join("area");
-    export_area(e.config(), (128.0, -260.0), 256.0, false, &mine).unwrap();
+    let progress = landform_view::editor::ExportProgress::default();
+    export_area(e.config(), (128.0, -260.0), 256.0, false, &mine, &progress).unwrap();
+    assert_eq!(
+        progress.lock().unwrap().0,
+        "writing",
+        "the progress reached the last stage"
+    );
     // The command a user would type for the same square: 256 m around (128, -260) on 4 m
     // cells is 65 samples from (0, -388).
     let saved = dir.path().join("area.toml");
@@ -223,4 +229,25 @@ fn set_in_the_viewer_changes_the_screenshot() {
         .filter(|(a, b)| a != b)
         .count();
     assert!(changed > 500, "{changed} pixels changed");
+}
+
+#[test]
+fn the_panels_draw_without_changing_the_config() {
+    use landform_view::panels::{curve_ui, world_panel, Action, PanelState};
+    let ctx = egui::Context::default();
+    let mut e = Editor::new(WorldConfig::preset("default").unwrap(), None);
+    let mut state = PanelState::default();
+    let mut keys = vec![[0.0, 0.0], [0.4, 0.1], [1.0, 1.0]];
+    for _ in 0..3 {
+        let mut output = ctx.run_pass(egui::RawInput::default(), |ctx| {
+            egui::Window::new("test").show(ctx, |ui| {
+                assert_eq!(world_panel(ui, &mut e, &mut state), Action::None);
+                curve_ui(ui, &mut keys);
+            });
+        });
+        // Nothing draws these frames: say so (egui checks it when the delta is dropped).
+        output.textures_delta.clear();
+    }
+    assert_eq!(&e.draft, e.config(), "no input, no edit");
+    assert_eq!(keys, vec![[0.0, 0.0], [0.4, 0.1], [1.0, 1.0]]);
 }

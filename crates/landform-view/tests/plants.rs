@@ -178,18 +178,22 @@ fn a_users_textured_obj_replaces_a_species_and_a_missing_one_is_reported() {
     assert!(draws[0].model.texture.is_some(), "map_Kd loaded");
     r.set_species(&draws);
     let cam = walker(&w, "mountains");
-    let (img, stats, _) = shot(
-        &r,
-        &w,
-        StreamSettings::default(),
-        &cam,
-        VegetationSettings::default(),
-    );
+    let frame = |r: &Renderer, w: &Arc<World>| {
+        let (img, stats, _) = shot(
+            r,
+            w,
+            StreamSettings::default(),
+            &cam,
+            VegetationSettings::default(),
+        );
+        let red = img
+            .iter()
+            .filter(|p| p[0] > 120 && p[1] < 60 && p[2] < 60)
+            .count();
+        (img, stats, red)
+    };
+    let (img, stats, red) = frame(&r, &w);
     save(&img, "landform-red-cubes.png");
-    let red = img
-        .iter()
-        .filter(|p| p[0] > 120 && p[1] < 60 && p[2] < 60)
-        .count();
     assert!(stats.plants > 0 && red > 40, "{red} red pixels, {stats:?}");
 
     // A model that is not there: one message naming the species and the file, the default
@@ -204,17 +208,7 @@ fn a_users_textured_obj_replaces_a_species_and_a_missing_one_is_reported() {
     );
     assert_eq!(draws[0].model.name, "pine");
     r.set_species(&draws);
-    let (img, stats, _) = shot(
-        &r,
-        &w,
-        StreamSettings::default(),
-        &cam,
-        VegetationSettings::default(),
-    );
-    let red = img
-        .iter()
-        .filter(|p| p[0] > 120 && p[1] < 60 && p[2] < 60)
-        .count();
+    let (_, stats, red) = frame(&r, &w);
     assert!(stats.plants > 0 && red == 0, "{red} red pixels, {stats:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

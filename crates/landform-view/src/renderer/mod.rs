@@ -259,7 +259,11 @@ impl Renderer {
                 resource: globals.as_entire_binding(),
             }],
         });
-        let texture_layout = textures::layout(&device, "texture array");
+        let texture_layout = textures::layout(
+            &device,
+            "texture array",
+            wgpu::TextureViewDimension::D2Array,
+        );
         // 8x anisotropic filtering on a GPU; off on a CPU rasteriser (lavapipe), where each
         // anisotropic tap is a full trilinear sample in software and frames take minutes.
         let anisotropy = if adapter_info.device_type == wgpu::DeviceType::Cpu {

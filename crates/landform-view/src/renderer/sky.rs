@@ -111,27 +111,7 @@ pub(super) fn load_skybox(
         min_filter: wgpu::FilterMode::Linear,
         ..Default::default()
     });
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("skybox"),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::Cube,
-                    multisampled: false,
-                },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            },
-        ],
-    });
+    let layout = super::textures::layout(device, "skybox", wgpu::TextureViewDimension::Cube);
     let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("skybox"),
         layout: &layout,

@@ -94,8 +94,13 @@ pub(super) fn repeating_sampler(device: &wgpu::Device, anisotropy: u16) -> wgpu:
     })
 }
 
-/// The bind group layout of one texture array and its sampler, for fragment shaders.
-pub(super) fn layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
+/// The bind group layout of one texture (a 2D array, a cube, ...) and its sampler, for
+/// fragment shaders.
+pub(super) fn layout(
+    device: &wgpu::Device,
+    label: &str,
+    view_dimension: wgpu::TextureViewDimension,
+) -> wgpu::BindGroupLayout {
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
         entries: &[
@@ -104,7 +109,7 @@ pub(super) fn layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayou
                 visibility: wgpu::ShaderStages::FRAGMENT,
                 ty: wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2Array,
+                    view_dimension,
                     multisampled: false,
                 },
                 count: None,
