@@ -64,7 +64,7 @@ struct Args {
     #[arg(long, default_value_t = 1.0, value_parser = parse_unit)]
     density: f32,
     /// Fog density per metre.
-    #[arg(long, default_value_t = 0.00035)]
+    #[arg(long, default_value_t = 0.00025)]
     fog: f32,
     /// Sun `azimuth,elevation` in degrees.
     #[arg(long, default_value = "135,35", value_parser = parse_pair, allow_hyphen_values = true)]

@@ -59,7 +59,7 @@ pub struct Look {
 impl Default for Look {
     fn default() -> Self {
         Self {
-            fog_density: 0.00035,
+            fog_density: 0.00025,
             sun_azimuth: 135.0,
             sun_elevation: 35.0,
             flat: false,

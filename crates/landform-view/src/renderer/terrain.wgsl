@@ -59,12 +59,14 @@ fn fog(colour: vec3<f32>, world: vec3<f32>) -> vec3<f32> {
     return mix(colour, g.horizon.rgb, clamp(amount, 0.0, 1.0));
 }
 
-fn shade(albedo: vec3<f32>, n: vec3<f32>, world: vec3<f32>, shininess: f32) -> vec3<f32> {
+// Blinn-Phong: ambient from the sky, the sun's diffuse light, and a highlight of `shininess`
+// scaled by `gloss` (ground is matte, water glossy).
+fn shade(albedo: vec3<f32>, n: vec3<f32>, world: vec3<f32>, shininess: f32, gloss: f32) -> vec3<f32> {
     let l = g.sun.xyz;
     let v = normalize(g.camera.xyz - world);
     let h = normalize(l + v);
     let diffuse = max(dot(n, l), 0.0);
-    let specular = pow(max(dot(n, h), 0.0), shininess) * g.sun.w * step(0.0, dot(n, l));
+    let specular = pow(max(dot(n, h), 0.0), shininess) * g.sun.w * gloss * step(0.0, dot(n, l));
     let sun_colour = vec3<f32>(1.0, 0.96, 0.88);
     let ambient = g.params.z * mix(g.horizon.rgb, g.zenith.rgb, 0.5 + 0.5 * n.y);
     return albedo * (ambient + diffuse * sun_colour) + specular * sun_colour;
@@ -82,7 +84,7 @@ fn fs_terrain(in: VertexOut) -> @location(0) vec4<f32> {
     if (g.params.w > 0.5) {
         albedo = ground_albedo(in, n);
     }
-    let lit = shade(albedo, n, in.world, 24.0);
+    let lit = shade(albedo, n, in.world, 24.0, 0.2);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 
@@ -191,7 +193,7 @@ fn fs_plant(in: PlantOut) -> @location(0) vec4<f32> {
     var n = normalize(in.normal);
     // Leaves and blades are seen from both sides.
     if (dot(n, g.camera.xyz - in.world) < 0.0) { n = -n; }
-    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0);
+    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0, 0.3);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 
@@ -214,7 +216,7 @@ fn vs_water(@builtin(vertex_index) i: u32) -> VertexOut {
 
 @fragment
 fn fs_water(in: VertexOut) -> @location(0) vec4<f32> {
-    let lit = shade(in.albedo, vec3<f32>(0.0, 1.0, 0.0), in.world, 96.0);
+    let lit = shade(in.albedo, vec3<f32>(0.0, 1.0, 0.0), in.world, 96.0, 1.0);
     return vec4<f32>(fog(lit, in.world), 0.82);
 }
 
