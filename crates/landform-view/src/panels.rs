@@ -492,6 +492,9 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                     ui.label("brush radius (cells)");
                     ui.add(DragValue::new(&mut e.radius).range(1..=64));
                     ui.end_row();
+                    ui.label("fill pits first");
+                    ui.checkbox(&mut e.fill_pits, "");
+                    ui.end_row();
                     ui.label("thermal iterations");
                     ui.add(DragValue::new(&mut e.thermal_iterations).range(0..=10_000));
                     ui.end_row();

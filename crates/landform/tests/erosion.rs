@@ -272,6 +272,7 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             talus_angle: c.3,
             thermal_rate: c.4,
             height_unit: c.5,
+            fill_pits: c.2 % 2 == 1,
         })
 }
 
@@ -367,4 +368,38 @@ fn erosion_drains_the_default_world_without_pitting_it() {
         plains <= 4.0 && desert <= 8.0,
         "roughening: plains {plains}x, desert {desert}x"
     );
+}
+
+#[test]
+fn filling_pits_drains_every_cell_to_the_edge_and_never_lowers_the_ground() {
+    use landform::analyze;
+    use landform::erosion::{fill::fill_depressions, FILL_EPSILON};
+    let field = noisy_field(200, 150, 4.0, 200.0);
+    let pits = |f: &HeightField| analyze::pits(f).iter().filter(|&&p| p).count();
+    let (_, drained) = analyze::d8(&field);
+    assert!(pits(&field) > 5, "the test field has pits");
+    assert!(drained.iter().any(|d| !d), "and cells that drain into them");
+    let mut filled = field.clone();
+    let raised = fill_depressions(filled.data_mut(), 200, 150, FILL_EPSILON);
+    assert!(raised > 0);
+    assert!(
+        filled.data().iter().zip(field.data()).all(|(a, b)| a >= b),
+        "never lowers"
+    );
+    assert_eq!(pits(&filled), 0);
+    let (_, drained) = analyze::d8(&filled);
+    assert!(
+        drained.iter().all(|&d| d),
+        "every cell's D8 path reaches the edge"
+    );
+    // Erosion with `fill_pits` and no droplets or thermal steps is the fill itself.
+    let config = ErosionConfig {
+        droplets: Some(0),
+        thermal_iterations: 0,
+        fill_pits: true,
+        ..Default::default()
+    };
+    let mut eroded = field.clone();
+    landform::erosion::erode(&mut eroded, &config, 1, &Default::default(), &|_| {}).unwrap();
+    assert!(eroded.data() == filled.data());
 }

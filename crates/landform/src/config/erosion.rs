@@ -53,6 +53,10 @@ pub struct ErosionConfig {
     pub talus_angle: f64,
     /// Fraction of the excess over the talus angle moved per iteration, in (0, 0.5]. By default 0.25.
     pub thermal_rate: f64,
+    /// Fill the input's depressions before the droplets run (Priority-Flood with a gradient of
+    /// a millimetre a cell, Barnes et al. 2014), so every cell drains to the field's edge.
+    /// By default off.
+    pub fill_pits: bool,
 }
 
 impl Default for ErosionConfig {
@@ -76,6 +80,7 @@ impl Default for ErosionConfig {
             thermal_iterations: 20,
             talus_angle: 40.0,
             thermal_rate: 0.25,
+            fill_pits: false,
         }
     }
 }

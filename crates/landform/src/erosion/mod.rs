@@ -16,6 +16,7 @@
 //! on the thread count.
 
 mod droplet;
+pub mod fill;
 mod thermal;
 
 use rayon::prelude::*;
@@ -108,7 +109,11 @@ struct Tile {
     droplets: u64,
 }
 
-/// Erodes `field` with `config`'s droplets and thermal iterations. `seed` places the droplets
+/// The gradient, metres a cell, that pit filling leaves across filled ground.
+pub const FILL_EPSILON: f32 = 1e-3;
+
+/// Erodes `field` with `config`'s droplets and thermal iterations (after filling its pits
+/// when `fill_pits` is on: [`fill::fill_depressions`]; the masks count only the erosion). `seed` places the droplets
 /// (derive it from the world seed, e.g. `derive_seed(world_seed, "erosion")`). `progress` is
 /// called with droplets finished, from worker threads.
 ///
@@ -138,6 +143,9 @@ pub fn erode(
         flow: vec![0; n],
         stats: ErosionStats::default(),
     };
+    if config.fill_pits {
+        fill::fill_depressions(field.data_mut(), w, h, FILL_EPSILON);
+    }
     let before = field.data().to_vec();
     if w >= 2 && h >= 2 {
         hydraulic(field, config, seed, climate, &mut maps, progress);
