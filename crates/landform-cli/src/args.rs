@@ -28,7 +28,9 @@ pub enum Command {
     Generate(GenerateArgs),
     /// Export a region as a mesh (GLB, OBJ), 16-bit heightmaps and splat maps.
     Export(ExportArgs),
-    /// Write a rectangle of tiles (heightmaps, splat maps, vegetation) with a manifest.
+    /// Write a rectangle of tiles (heightmaps, splat maps, vegetation) with a manifest, or
+    /// check one (`tiles verify DIR`).
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
     Tiles(TilesArgs),
     /// List or print the embedded presets.
     #[command(subcommand)]
@@ -154,22 +156,70 @@ pub struct ExportArgs {
 /// `landform tiles`
 #[derive(Debug, Args)]
 pub struct TilesArgs {
+    /// Check a folder of tiles instead of writing one.
+    #[command(subcommand)]
+    pub command: Option<TilesCommand>,
     /// The world (`--size`, `--origin` and `--cell` do not apply: tiles sit on the world's own
     /// lattice at the config's cell size).
     #[command(flatten)]
     pub world: WorldArgs,
     /// Tile coordinates `X0..X1,Z0..Z1`, ends exclusive.
-    #[arg(long, value_name = "X0..X1,Z0..Z1", value_parser = parse_range, allow_hyphen_values = true)]
-    pub range: (Range<i64>, Range<i64>),
+    #[arg(long, required = true, value_name = "X0..X1,Z0..Z1", value_parser = parse_range, allow_hyphen_values = true)]
+    pub range: Option<(Range<i64>, Range<i64>)>,
+    /// Write only share `I` of `N` near-equal shares of the range's tiles (row-major order),
+    /// `I` from 0 to N-1: one job of a Slurm array or a Kubernetes Indexed Job. Every share
+    /// writes the same `manifest.json`; the union of the shares' folders is one run's.
+    #[arg(long, value_name = "I/N", value_parser = parse_part)]
+    pub part: Option<(u64, u64)>,
     /// Cells a tile side (samples: one more). By default the config's `chunk_size`.
     #[arg(long, value_name = "N")]
     pub tile_size: Option<usize>,
     /// Erode the world (seamless erosion tiles; the config's `[erosion]` settings).
     #[arg(long)]
     pub erosion: bool,
-    /// Where to write.
-    #[command(flatten)]
-    pub output: OutputArgs,
+    /// Output folder; written beside itself and moved into place when complete. An existing
+    /// folder is replaced only if it is empty or Landform wrote it.
+    #[arg(long, required = true, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace `--out` even if it holds files Landform did not write (they are deleted).
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// `landform tiles ...` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum TilesCommand {
+    /// Check a folder of tiles: every tile of its manifest present, made from the manifest's
+    /// config, of the right size, and neighbours' shared edge samples equal. Exit 2 naming the
+    /// first tile that is missing or inconsistent.
+    Verify {
+        /// The folder (with `manifest.json`).
+        dir: PathBuf,
+    },
+}
+
+/// Parses `--part I/N`.
+///
+/// # Errors
+/// Not two integers, `N` of 0, or `I` not below `N`.
+pub fn parse_part(s: &str) -> Result<(u64, u64), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("`{s}`: expected I/N, e.g. 3/16"))?;
+    let (i, n): (u64, u64) = (
+        i.trim()
+            .parse()
+            .map_err(|_| format!("`{i}` is not a share index"))?,
+        n.trim()
+            .parse()
+            .map_err(|_| format!("`{n}` is not a share count"))?,
+    );
+    if n == 0 || i >= n {
+        return Err(format!(
+            "share {i} of {n}: I must be 0 to N-1 and N at least 1"
+        ));
+    }
+    Ok((i, n))
 }
 
 /// `landform bench`

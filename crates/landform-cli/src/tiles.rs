@@ -101,8 +101,9 @@ struct TileJob<'a> {
     n: usize,
 }
 
-/// Writes tile `(tx, tz)`: heightmaps, splat map and instances.
-fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64) -> Result<(), Failure> {
+/// Writes tile `(tx, tz)`: heightmaps, splat map, instances and `tile.json` (the config
+/// digest it was made from, which `tiles verify` checks).
+fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64, digest: &str) -> Result<(), Failure> {
     let (n, cell) = (job.n, job.world.config().cell);
     let first = [tx * n as i64, tz * n as i64];
     let mut grid = job
@@ -137,6 +138,12 @@ fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64) -> Result<(), Failure> {
     };
     write_instances(&dir.join("instances.csv"), job.species, &instances)
         .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
+    let meta = json!({ "tile": [tx, tz], "samples": n + 1, "config_digest": digest });
+    std::fs::write(
+        dir.join("tile.json"),
+        serde_json::to_string_pretty(&meta).expect("json") + "\n",
+    )
+    .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
     Ok(())
 }
 
@@ -145,9 +152,15 @@ fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64) -> Result<(), Failure> {
 /// # Errors
 /// Bad input (exit code 2) or a failed write (exit code 1); nothing is left in the target.
 pub fn run(args: &TilesArgs) -> Result<(), Failure> {
+    if let Some(crate::args::TilesCommand::Verify { dir }) = &args.command {
+        return verify(dir);
+    }
     let config: WorldConfig = args.world.config()?;
     let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
-    let (xs, zs) = args.range.clone();
+    let (xs, zs) = args
+        .range
+        .clone()
+        .ok_or_else(|| Failure::input(anyhow!("--range is required")))?;
     let n = args.tile_size.unwrap_or(config.chunk_size as usize);
     if !(2..=8192).contains(&n) {
         return Err(Failure::input(anyhow!(
@@ -216,7 +229,14 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     let tiles = args
         .erosion
         .then(|| ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8));
-    let out = args.output.create()?;
+    let out = crate::args::OutputArgs {
+        out: args
+            .out
+            .clone()
+            .ok_or_else(|| Failure::input(anyhow!("--out is required")))?,
+        overwrite: args.overwrite,
+    }
+    .create()?;
     let job = TileJob {
         world: &world,
         tiles: tiles.as_ref(),
@@ -225,23 +245,30 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         range,
         n,
     };
-    let bar = progress_bar(count, "tiles");
-    (0..count)
+    let digest = config_digest(&config);
+    // This run's share: tiles [count * I / N, count * (I + 1) / N) in row-major order.
+    let (part, parts) = args.part.unwrap_or((0, 1));
+    let share = |i: u64| (u128::from(count) * u128::from(i) / u128::from(parts)) as u64;
+    let (first_tile, end_tile) = (share(part), share(part + 1));
+    let bar = progress_bar(end_tile - first_tile, "tiles");
+    (first_tile..end_tile)
         .into_par_iter()
         .map(|k| (xs.start + (k % width) as i64, zs.start + (k / width) as i64))
         .try_for_each(|(tx, tz)| -> Result<(), Failure> {
             // A panic in one tile ends the run with an error, the staging folder removed.
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| write_tile(&job, tx, tz)))
-                .unwrap_or_else(|panic| {
-                    let what = panic
-                        .downcast_ref::<String>()
-                        .map(String::as_str)
-                        .or_else(|| panic.downcast_ref::<&str>().copied())
-                        .unwrap_or("unknown");
-                    Err(Failure::other(anyhow!(
-                        "tile {tx},{tz}: internal error: {what}"
-                    )))
-                })?;
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                write_tile(&job, tx, tz, &digest)
+            }))
+            .unwrap_or_else(|panic| {
+                let what = panic
+                    .downcast_ref::<String>()
+                    .map(String::as_str)
+                    .or_else(|| panic.downcast_ref::<&str>().copied())
+                    .unwrap_or("unknown");
+                Err(Failure::other(anyhow!(
+                    "tile {tx},{tz}: internal error: {what}"
+                )))
+            })?;
             bar.inc(1);
             Ok(())
         })?;
@@ -249,7 +276,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     let manifest = json!({
         "generator": format!("landform {}", env!("CARGO_PKG_VERSION")),
         "seed": config.seed,
-        "config_digest": config_digest(&config),
+        "config_digest": digest,
         "tiles_x": [xs.start, xs.end],
         "tiles_z": [zs.start, zs.end],
         "tile_cells": n,
@@ -265,6 +292,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             "heightmap": "tile_{x}_{z}/heightmap.png (16-bit) and heightmap.r16 (u16 LE), over height_range",
             "splat": "tile_{x}_{z}/splat.png: biome weights as RGBA, channels sum to 255",
             "instances": "tile_{x}_{z}/instances.csv: species,x,y,z,yaw,scale in world metres and radians",
+            "tile": "tile_{x}_{z}/tile.json: the tile's coordinates, samples and config digest",
         },
         "biomes": BiomeInfo::list(&config, true),
         "species": species.iter().map(|s| json!({"name": s.name, "model": s.config.model})).collect::<Vec<_>>(),
@@ -275,6 +303,120 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     )
     .map_err(|e| Failure::other(anyhow!("manifest.json: {e}")))?;
     let target = out.commit().map_err(Failure::io)?;
-    eprintln!("wrote {count} tiles of {n} cells to {}", target.display());
+    if parts > 1 {
+        eprintln!(
+            "wrote share {part}/{parts}: {} of {count} tiles of {n} cells to {}",
+            end_tile - first_tile,
+            target.display()
+        );
+    } else {
+        eprintln!("wrote {count} tiles of {n} cells to {}", target.display());
+    }
+    Ok(())
+}
+
+/// `landform tiles verify DIR`: every tile of the manifest present, made from its config
+/// digest, of its size, and every pair of neighbours equal along their shared edge.
+///
+/// # Errors
+/// Exit code 2 naming the first tile that is missing or inconsistent, or an unreadable
+/// manifest.
+pub fn verify(dir: &std::path::Path) -> Result<(), Failure> {
+    let bad = |m: String| Failure::input(anyhow!("{}: {m}", dir.display()));
+    let text = std::fs::read_to_string(dir.join("manifest.json"))
+        .map_err(|e| bad(format!("manifest.json: {e}")))?;
+    let manifest: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(format!("manifest.json: {e}")))?;
+    let pair = |key: &str| -> Result<(i64, i64), Failure> {
+        let v = manifest[key].as_array().filter(|a| a.len() == 2);
+        let get = |k: usize| v.and_then(|a| a[k].as_i64());
+        match (get(0), get(1)) {
+            (Some(a), Some(b)) if a < b => Ok((a, b)),
+            _ => Err(bad(format!(
+                "manifest.json: `{key}` is not a range of tiles"
+            ))),
+        }
+    };
+    let (xs, zs) = (pair("tiles_x")?, pair("tiles_z")?);
+    let samples = manifest["tile_samples"]
+        .as_u64()
+        .filter(|&s| (3..=8193).contains(&s))
+        .ok_or_else(|| bad("manifest.json: no `tile_samples`".into()))? as usize;
+    let digest = manifest["config_digest"]
+        .as_str()
+        .ok_or_else(|| bad("manifest.json: no `config_digest`".into()))?
+        .to_string();
+    let count = ((xs.1 - xs.0) as u64).saturating_mul((zs.1 - zs.0) as u64);
+    if count > MAX_TILES {
+        return Err(bad(format!(
+            "manifest.json: {count} tiles, over {MAX_TILES}"
+        )));
+    }
+    let tile_dir = |x: i64, z: i64| dir.join(format!("tile_{x}_{z}"));
+    let heights = |x: i64, z: i64| -> Result<Vec<u16>, Failure> {
+        let d = tile_dir(x, z);
+        let name = format!("tile {x},{z}");
+        for file in ["heightmap.png", "splat.png", "instances.csv"] {
+            if !d.join(file).is_file() {
+                return Err(bad(format!("{name}: missing {file}")));
+            }
+        }
+        let meta: serde_json::Value = std::fs::read_to_string(d.join("tile.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| bad(format!("{name}: missing or unreadable tile.json")))?;
+        if meta["config_digest"].as_str() != Some(digest.as_str()) {
+            return Err(bad(format!(
+                "{name}: made from another config than the manifest's"
+            )));
+        }
+        let bytes = std::fs::read(d.join("heightmap.r16"))
+            .map_err(|e| bad(format!("{name}: heightmap.r16: {e}")))?;
+        if bytes.len() != samples * samples * 2 {
+            return Err(bad(format!(
+                "{name}: heightmap.r16 holds {} bytes, not {samples}x{samples} samples",
+                bytes.len()
+            )));
+        }
+        Ok(bytes
+            .chunks_exact(2)
+            .map(|b| u16::from_le_bytes([b[0], b[1]]))
+            .collect())
+    };
+    let s = samples;
+    for z in zs.0..zs.1 {
+        for x in xs.0..xs.1 {
+            if !tile_dir(x, z).is_dir() {
+                return Err(bad(format!(
+                    "tile {x},{z}: missing ({})",
+                    tile_dir(x, z).display()
+                )));
+            }
+            let here = heights(x, z)?;
+            if x + 1 < xs.1 && tile_dir(x + 1, z).is_dir() {
+                let east = heights(x + 1, z)?;
+                if (0..s).any(|r| here[r * s + s - 1] != east[r * s]) {
+                    return Err(bad(format!(
+                        "tile {x},{z}: its east edge differs from tile {},{z}",
+                        x + 1
+                    )));
+                }
+            }
+            if z + 1 < zs.1 && tile_dir(x, z + 1).is_dir() {
+                let south = heights(x, z + 1)?;
+                if (0..s).any(|c| here[(s - 1) * s + c] != south[c]) {
+                    return Err(bad(format!(
+                        "tile {x},{z}: its south edge differs from tile {x},{}",
+                        z + 1
+                    )));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{}: {count} tiles present, made from config {}, {samples}x{samples} samples, edges equal",
+        dir.display(),
+        &digest[..12.min(digest.len())]
+    );
     Ok(())
 }

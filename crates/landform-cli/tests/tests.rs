@@ -6,4 +6,5 @@ mod util;
 mod blender;
 mod commands;
 mod overrides;
+mod parts;
 mod refusals;
