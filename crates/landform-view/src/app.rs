@@ -20,6 +20,33 @@ use crate::renderer::{instance, Look, Renderer};
 use crate::streaming::{StreamSettings, Streamer};
 use crate::vegetation::{SpeciesDraw, VegetationSettings};
 
+/// What a world draws with beyond its chunks: ground layers and plant models, read from files
+/// beside the config where it names them. A model or texture that fails is replaced by its
+/// default and reported in `warnings` (the HUD shows them).
+pub struct Assets {
+    /// The textured mode's layers (the streamer paints vertices with the same).
+    pub ground: Arc<GroundLayers>,
+    /// Each species' model, in species order.
+    pub species: Vec<SpeciesDraw>,
+    /// One message per model or texture that failed, naming it.
+    pub warnings: Vec<String>,
+}
+
+impl Assets {
+    /// The assets of `world`, its files relative to `config_dir`.
+    #[must_use]
+    pub fn load(world: &World, config_dir: Option<&std::path::Path>) -> Self {
+        let (ground, mut warnings) = GroundLayers::new(world, config_dir);
+        let (species, more) = crate::vegetation::species_draws(&world.species(), config_dir);
+        warnings.extend(more);
+        Self {
+            ground: Arc::new(ground),
+            species,
+            warnings,
+        }
+    }
+}
+
 /// Height of the eyes above the ground in walk mode, metres.
 const EYE_HEIGHT: f64 = 1.8;
 
@@ -51,9 +78,7 @@ pub struct App {
     error: Option<String>,
     device_lost: Arc<std::sync::Mutex<Option<String>>>,
     skybox: Option<std::path::PathBuf>,
-    ground: Option<Arc<GroundLayers>>,
-    species: Vec<SpeciesDraw>,
-    warnings: Vec<String>,
+    assets: Option<Assets>,
     vegetation: VegetationSettings,
     editor: Editor,
     panel: PanelState,
@@ -84,9 +109,7 @@ impl App {
             error: None,
             device_lost: Arc::default(),
             skybox: None,
-            ground: None,
-            species: Vec::new(),
-            warnings: Vec::new(),
+            assets: None,
             vegetation: VegetationSettings::default(),
             editor,
             panel: PanelState::default(),
@@ -113,17 +136,13 @@ impl App {
     /// first while the old ones stay drawn.
     fn apply_world(&mut self, world: Arc<World>) {
         self.world = world.clone();
-        let dir = self.config_dir.as_deref();
-        let (ground, mut warnings) = GroundLayers::new(&world, dir);
-        let (species, more) = crate::vegetation::species_draws(&world.species(), dir);
-        warnings.extend(more);
-        self.warnings = warnings;
+        let assets = Assets::load(&world, self.config_dir.as_deref());
         if let Some(gpu) = &mut self.gpu {
-            gpu.renderer.set_ground(&ground);
-            gpu.renderer.set_species(&species);
-            gpu.streamer.set_world(world, Arc::new(ground));
+            gpu.renderer.set_ground(&assets.ground);
+            gpu.renderer.set_species(&assets.species);
+            gpu.streamer.set_world(world, assets.ground.clone());
         }
-        self.species = species;
+        self.assets = Some(assets);
     }
 
     /// The editor window: every config field, history, files and export.
@@ -225,18 +244,11 @@ impl App {
         }
     }
 
-    /// Draws the ground with `ground`'s layers and plants with `species`' models; `warnings`
-    /// (models or textures that failed to load) show in the HUD.
+    /// Draws with `assets` (loaded already, e.g. for their warnings on stderr); without, the
+    /// explorer loads them itself at start.
     #[must_use]
-    pub fn with_assets(
-        mut self,
-        ground: Arc<GroundLayers>,
-        species: Vec<SpeciesDraw>,
-        warnings: Vec<String>,
-    ) -> Self {
-        self.ground = Some(ground);
-        self.species = species;
-        self.warnings = warnings;
+    pub fn with_assets(mut self, assets: Assets) -> Self {
+        self.assets = Some(assets);
         self
     }
 
@@ -288,15 +300,11 @@ impl App {
                 .load_skybox(dir)
                 .map_err(|e| anyhow::anyhow!("--skybox {e}"))?;
         }
-        let ground = match &self.ground {
-            Some(g) => g.clone(),
-            None => Arc::new(GroundLayers::new(&self.world, None).0),
-        };
-        renderer.set_ground(&ground);
-        if self.species.is_empty() {
-            self.species = crate::vegetation::species_draws(&self.world.species(), None).0;
-        }
-        renderer.set_species(&self.species);
+        let (world, dir) = (&self.world, self.config_dir.as_deref());
+        let assets = self.assets.get_or_insert_with(|| Assets::load(world, dir));
+        renderer.set_ground(&assets.ground);
+        renderer.set_species(&assets.species);
+        let ground = assets.ground.clone();
         let lost = self.device_lost.clone();
         renderer
             .device()
@@ -427,7 +435,7 @@ impl App {
                         self.look.textured = true;
                     }
                 });
-            for e in self.warnings.iter().rev().take(3) {
+            for e in self.assets.iter().flat_map(|a| &a.warnings).rev().take(3) {
                 ui.colored_label(egui::Color32::YELLOW, e);
             }
             for e in gpu.streamer.errors().iter().rev().take(3) {

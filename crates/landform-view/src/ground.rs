@@ -108,7 +108,7 @@ impl Material {
                     _ => patch * (0.85 + 0.3 * detail),
                 };
             }
-            let px = col.map(|c| (linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8);
+            let px = col.map(|c| (models::linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8);
             Rgba([px[0], px[1], px[2], 255])
         })
     }
@@ -117,14 +117,6 @@ impl Material {
 fn smooth(a: f32, b: f32, x: f32) -> f32 {
     let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
-}
-
-fn linear_to_srgb(c: f32) -> f32 {
-    if c <= 0.003_130_8 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
 }
 
 fn lattice(i: u32, j: u32, salt: u32) -> f32 {
@@ -211,8 +203,7 @@ impl GroundLayers {
             };
             let layer = match &biome.texture {
                 Some(file) => {
-                    let path =
-                        config_dir.map_or_else(|| Path::new(file).to_path_buf(), |d| d.join(file));
+                    let path = models::resolve(config_dir, file);
                     let key = format!("file:{}", path.display());
                     if let Some(k) = keys.iter().position(|k| *k == key) {
                         k

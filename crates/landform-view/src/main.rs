@@ -12,11 +12,11 @@ use clap::Parser;
 use landform::mesh::ColorMode;
 use landform::World;
 use landform_io::options::{self, WorldSource};
+use landform_view::app::Assets;
 use landform_view::camera::Camera;
-use landform_view::ground::GroundLayers;
 use landform_view::renderer::{instance, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
-use landform_view::vegetation::{species_draws, SpeciesDraw, VegetationSettings};
+use landform_view::vegetation::VegetationSettings;
 
 /// Realtime explorer for Landform worlds.
 #[derive(Debug, Parser)]
@@ -143,28 +143,14 @@ fn load_world(args: &Args) -> anyhow::Result<(World, bool)> {
     Ok((world, source.declares_erosion()))
 }
 
-/// What the world draws with beyond its chunks: ground layers and plant models, read from
-/// files next to the config where it names them. A model or texture that fails is reported
-/// and replaced by its default.
-struct Assets {
-    ground: Arc<GroundLayers>,
-    species: Vec<SpeciesDraw>,
-    warnings: Vec<String>,
-}
-
+/// The world's assets (ground layers, plant models), with each failure on stderr.
 fn assets(args: &Args, world: &World) -> Assets {
     let dir = args.config.as_deref().and_then(std::path::Path::parent);
-    let (ground, mut warnings) = GroundLayers::new(world, dir);
-    let (species, more) = species_draws(&world.species(), dir);
-    warnings.extend(more);
-    for w in &warnings {
+    let assets = Assets::load(world, dir);
+    for w in &assets.warnings {
         eprintln!("warning: {w}");
     }
-    Assets {
-        ground: Arc::new(ground),
-        species,
-        warnings,
-    }
+    assets
 }
 
 fn renderer_with(args: &Args, assets: &Assets) -> anyhow::Result<Renderer> {
@@ -594,7 +580,7 @@ fn explore(args: &Args, world: World, declared: bool) -> anyhow::Result<()> {
     let assets = assets(args, &world);
     landform_view::app::App::new(world, camera, look, settings)
         .with_skybox(args.skybox.clone())
-        .with_assets(assets.ground, assets.species, assets.warnings)
+        .with_assets(assets)
         .with_vegetation(vegetation(args))
         .with_config_path(args.config.clone())
         .run()

@@ -740,12 +740,21 @@ fn load_gltf(path: &Path) -> Result<(ModelMesh, Option<image::RgbaImage>), Model
     Ok((out, texture))
 }
 
-fn linear_to_srgb(c: f32) -> f32 {
+/// A linear colour channel in [0, 1] as sRGB (the inverse of the shaders' `srgb_to_linear`).
+#[must_use]
+pub fn linear_to_srgb(c: f32) -> f32 {
     if c <= 0.003_130_8 {
         c * 12.92
     } else {
         1.055 * c.powf(1.0 / 2.4) - 0.055
     }
+}
+
+/// Where a config's `file` (a model or texture) lies: relative to the config's folder, or to
+/// the working folder where the world came from no file.
+#[must_use]
+pub fn resolve(config_dir: Option<&Path>, file: &str) -> PathBuf {
+    config_dir.map_or_else(|| Path::new(file).to_path_buf(), |d| d.join(file))
 }
 
 fn gltf_image(path: &Path, data: &gltf::image::Data) -> Result<image::RgbaImage, ModelError> {

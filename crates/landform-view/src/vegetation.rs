@@ -97,15 +97,14 @@ pub fn species_draws(
             let kind = Kind::for_species(&sp.config.name);
             let model = match &sp.config.model {
                 Some(file) => {
-                    let path =
-                        config_dir.map_or_else(|| Path::new(file).to_path_buf(), |d| d.join(file));
+                    let path = models::resolve(config_dir, file);
                     models::load(&path).unwrap_or_else(|e| {
+                        let default = kind.model();
                         errors.push(format!(
                             "species {}: model {e}; drawing the default {}",
-                            sp.name,
-                            kind.model().name
+                            sp.name, default.name
                         ));
-                        kind.model()
+                        default
                     })
                 }
                 None => kind.model(),
