@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use landform::config::ConfigError;
 use landform::{World, WorldConfig};
 use landform_io::options::load_config;
 
@@ -23,7 +24,7 @@ pub struct Editor {
     pub draft: WorldConfig,
     undo: Vec<WorldConfig>,
     redo: Vec<WorldConfig>,
-    error: Option<String>,
+    error: Option<ConfigError>,
     path: Option<PathBuf>,
 }
 
@@ -49,8 +50,19 @@ impl Editor {
 
     /// Why the draft was refused, naming the field; `None` when it is valid.
     #[must_use]
-    pub fn error(&self) -> Option<&str> {
-        self.error.as_deref()
+    pub fn error(&self) -> Option<String> {
+        self.error.as_ref().map(ToString::to_string)
+    }
+
+    /// The refused field's dotted path (as in the config error: `biome[2].noise.octaves`) and
+    /// the library's message about it; `None` when the draft is valid or the refusal is not
+    /// about one field.
+    #[must_use]
+    pub fn refused_field(&self) -> Option<(&str, &str)> {
+        match self.error.as_ref()? {
+            ConfigError::Invalid { field, message } => Some((field, message)),
+            _ => None,
+        }
     }
 
     /// The file [`Editor::save`] writes.
@@ -65,8 +77,8 @@ impl Editor {
         (!self.undo.is_empty(), !self.redo.is_empty())
     }
 
-    fn world(config: &WorldConfig) -> Result<Arc<World>, String> {
-        World::new(config).map(Arc::new).map_err(|e| e.to_string())
+    fn world(config: &WorldConfig) -> Result<Arc<World>, ConfigError> {
+        World::new(config).map(Arc::new)
     }
 
     /// Takes the draft if it changed and is valid: returns the new world to show. An invalid
@@ -147,7 +159,7 @@ impl Editor {
     /// The file's error, naming the file and the field.
     pub fn open(&mut self, path: &Path) -> Result<Arc<World>, String> {
         let config = load_config(path).map_err(|e| e.to_string())?;
-        let world = Self::world(&config)?;
+        let world = Self::world(&config).map_err(|e| e.to_string())?;
         self.undo
             .push(std::mem::replace(&mut self.config, config.clone()));
         self.redo.clear();
@@ -165,11 +177,11 @@ impl Editor {
         let config = WorldConfig::preset(name).map_err(|e| e.to_string())?;
         if config == self.config {
             self.draft = config;
-            return Self::world(&self.config);
+            return Self::world(&self.config).map_err(|e| e.to_string());
         }
         self.draft = config;
         self.commit()
-            .ok_or_else(|| self.error.clone().unwrap_or_default())
+            .ok_or_else(|| self.error().unwrap_or_default())
     }
 }
 

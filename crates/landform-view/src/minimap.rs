@@ -30,6 +30,7 @@ pub struct Minimap {
     pub layer: MapLayer,
     texture: Option<TextureHandle>,
     made_for: Option<(f64, f64, usize, MapLayer, f64)>,
+    rect: Option<egui::Rect>,
 }
 
 impl Default for Minimap {
@@ -39,11 +40,19 @@ impl Default for Minimap {
             layer: MapLayer::Biomes,
             texture: None,
             made_for: None,
+            rect: None,
         }
     }
 }
 
 impl Minimap {
+    /// Where the map was drawn last frame, in points (the map's centre is the world point it
+    /// was made around).
+    #[must_use]
+    pub fn rect(&self) -> Option<egui::Rect> {
+        self.rect
+    }
+
     fn image(&self, world: &World, (cx, cz): (f64, f64)) -> ColorImage {
         let colours: Vec<[u8; 3]> = world.biomes().iter().map(|b| b.color).collect();
         let step = self.span / SIDE as f64;
@@ -125,6 +134,7 @@ impl Minimap {
         let texture = self.texture.as_ref()?;
         let size = Vec2::splat(220.0);
         let (rect, response) = ui.allocate_exact_size(size, Sense::click());
+        self.rect = Some(rect);
         ui.painter().image(
             texture.id(),
             rect,

@@ -32,6 +32,9 @@ pub enum Action {
     },
 }
 
+/// Frames the way to a new refusal is held open and scrolled to.
+const REVEAL_FRAMES: u32 = 20;
+
 /// Text fields of the panels that are not config fields.
 #[derive(Debug, Clone)]
 pub struct PanelState {
@@ -43,6 +46,11 @@ pub struct PanelState {
     pub export_size: f64,
     /// A message from the last file action.
     pub status: String,
+    /// The refusal (field, message) drawn last frame: a new one opens the way to its field.
+    pub shown_refusal: Option<(String, String)>,
+    /// Frames left in which the way to a new refusal is held open and scrolled to (the
+    /// sections take a few frames to open).
+    pub reveal_frames: u32,
 }
 
 impl Default for PanelState {
@@ -52,17 +60,113 @@ impl Default for PanelState {
             export_dir: "export".into(),
             export_size: 2048.0,
             status: String::new(),
+            shown_refusal: None,
+            reveal_frames: 0,
         }
     }
 }
 
-fn noise_ui(ui: &mut Ui, n: &mut NoiseSettings) {
+/// The field the library refused (its dotted path, as in the config error) and its message,
+/// drawn next to that field's widget; `reveal` opens the sections on the way to it (the frame
+/// the refusal first shows), so the message is in view.
+#[derive(Debug, Clone, Copy)]
+struct Refused<'a> {
+    field: &'a str,
+    message: &'a str,
+    reveal: bool,
+}
+
+impl Refused<'_> {
+    /// Whether the refusal is about `path` or a part of it (`biome[0].curve` for
+    /// `biome[0].curve[2]`, `biome[0].noise.offset` for `biome[0].noise.offset.x`).
+    fn under(&self, path: &str) -> bool {
+        self.field
+            .strip_prefix(path)
+            .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+    }
+}
+
+/// Where in the config the widgets being drawn are, and the refusal, if any.
+#[derive(Debug, Clone, Copy)]
+struct At<'a> {
+    path: &'a str,
+    refused: Option<Refused<'a>>,
+}
+
+impl<'a> At<'a> {
+    fn path(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    fn child(&self, path: &'a str) -> Self {
+        Self {
+            path,
+            refused: self.refused,
+        }
+    }
+
+    fn refusal(&self, path: &str) -> Option<Refused<'a>> {
+        self.refused.filter(|r| r.under(path))
+    }
+
+    /// The message in red, scrolled into view the frame it first shows.
+    fn message(ui: &mut Ui, r: Refused<'_>) {
+        let label = ui.colored_label(Color32::LIGHT_RED, r.message);
+        if r.reveal {
+            label.scroll_to_me(Some(egui::Align::Center));
+        }
+    }
+
+    /// The message when the refused field is `path` or inside it.
+    fn note(&self, ui: &mut Ui, path: &str) {
+        if let Some(r) = self.refusal(path) {
+            Self::message(ui, r);
+        }
+    }
+
+    /// [`At::note`] as a row of its own under a grid row.
+    fn grid_note(&self, ui: &mut Ui, path: &str) {
+        if let Some(r) = self.refusal(path) {
+            ui.label("");
+            Self::message(ui, r);
+            ui.end_row();
+        }
+    }
+
+    /// A collapsing section for the config part at `path`: its title red while a refused field
+    /// lies inside, and opened the frame the refusal first shows.
+    fn section<R>(
+        &self,
+        ui: &mut Ui,
+        title: impl Into<String>,
+        path: &str,
+        add: impl FnOnce(&mut Ui) -> R,
+    ) -> Option<R> {
+        let inside = self.refused.filter(|r| r.under(path));
+        let mut text = egui::RichText::new(title.into());
+        if inside.is_some() {
+            text = text.color(Color32::LIGHT_RED);
+        }
+        let mut header = egui::CollapsingHeader::new(text).id_salt(path);
+        if inside.is_some_and(|r| r.reveal) {
+            header = header.open(Some(true));
+        }
+        header.show(ui, add).body_returned
+    }
+}
+
+fn noise_ui(ui: &mut Ui, at: At<'_>, n: &mut NoiseSettings) {
     egui::Grid::new(ui.next_auto_id())
         .num_columns(2)
         .show(ui, |ui| {
             ui.label("octaves");
             ui.add(DragValue::new(&mut n.octaves).range(1..=16));
             ui.end_row();
+            at.grid_note(ui, &at.path("octaves"));
             ui.label("persistence");
             ui.add(
                 DragValue::new(&mut n.persistence)
@@ -70,6 +174,7 @@ fn noise_ui(ui: &mut Ui, n: &mut NoiseSettings) {
                     .range(0.0..=16.0),
             );
             ui.end_row();
+            at.grid_note(ui, &at.path("persistence"));
             ui.label("lacunarity");
             ui.add(
                 DragValue::new(&mut n.lacunarity)
@@ -77,15 +182,18 @@ fn noise_ui(ui: &mut Ui, n: &mut NoiseSettings) {
                     .range(0.0..=16.0),
             );
             ui.end_row();
+            at.grid_note(ui, &at.path("lacunarity"));
             ui.label("scale (m)");
             ui.add(DragValue::new(&mut n.scale).speed(5.0).range(0.001..=1e7));
             ui.end_row();
+            at.grid_note(ui, &at.path("scale"));
             ui.label("offset (m)");
             ui.horizontal(|ui| {
                 ui.add(DragValue::new(&mut n.offset[0]).speed(10.0));
                 ui.add(DragValue::new(&mut n.offset[1]).speed(10.0));
             });
             ui.end_row();
+            at.grid_note(ui, &at.path("offset"));
             ui.label("seed");
             ui.add(DragValue::new(&mut n.seed));
             ui.end_row();
@@ -169,7 +277,7 @@ pub fn curve_ui(ui: &mut Ui, keys: &mut Vec<[f64; 2]>) {
     keys.sort_by(|a, b| a[0].total_cmp(&b[0]));
 }
 
-fn optional_curve_ui(ui: &mut Ui, curve: &mut Option<Vec<[f64; 2]>>) {
+fn optional_curve_ui(ui: &mut Ui, at: At<'_>, curve: &mut Option<Vec<[f64; 2]>>) {
     let mut on = curve.is_some();
     ui.checkbox(&mut on, "remap curve");
     match (on, curve.is_some()) {
@@ -180,16 +288,19 @@ fn optional_curve_ui(ui: &mut Ui, curve: &mut Option<Vec<[f64; 2]>>) {
     if let Some(keys) = curve {
         curve_ui(ui, keys);
     }
+    at.note(ui, &at.path("curve"));
 }
 
-fn layout_ui(ui: &mut Ui, name: &str, map: &mut LayoutMapConfig) {
-    ui.collapsing(name, |ui| {
-        noise_ui(ui, &mut map.noise);
-        optional_curve_ui(ui, &mut map.curve);
+fn layout_ui(ui: &mut Ui, at: At<'_>, name: &str, map: &mut LayoutMapConfig) {
+    let path = at.path(name);
+    at.section(ui, name, &path, |ui| {
+        let noise = format!("{path}.noise");
+        noise_ui(ui, at.child(&noise), &mut map.noise);
+        optional_curve_ui(ui, at.child(&path), &mut map.curve);
     });
 }
 
-fn rule_ui(ui: &mut Ui, rule: &mut Rule) -> bool {
+fn rule_ui(ui: &mut Ui, at: At<'_>, rule: &mut Rule) -> bool {
     let mut keep = true;
     ui.horizontal(|ui| {
         egui::ComboBox::from_id_salt(ui.next_auto_id())
@@ -208,39 +319,46 @@ fn rule_ui(ui: &mut Ui, rule: &mut Rule) -> bool {
         );
         keep = !ui.small_button("x").clicked();
     });
+    at.note(ui, at.path);
     keep
 }
 
-fn species_ui(ui: &mut Ui, s: &mut SpeciesConfig) -> bool {
+fn species_ui(ui: &mut Ui, at: At<'_>, s: &mut SpeciesConfig) -> bool {
     let mut keep = true;
-    ui.collapsing(format!("species {}", s.name), |ui| {
+    at.section(ui, format!("species {}", s.name), at.path, |ui| {
         egui::Grid::new(ui.next_auto_id())
             .num_columns(2)
             .show(ui, |ui| {
                 ui.label("name");
                 ui.text_edit_singleline(&mut s.name);
                 ui.end_row();
+                at.grid_note(ui, &at.path("name"));
                 ui.label("density (/ha)");
                 ui.add(DragValue::new(&mut s.density).speed(0.5).range(0.0..=1e6));
                 ui.end_row();
+                at.grid_note(ui, &at.path("density"));
                 ui.label("min spacing (m)");
                 ui.add(DragValue::new(&mut s.min_spacing).speed(0.1));
                 ui.end_row();
+                at.grid_note(ui, &at.path("min_spacing"));
                 ui.label("max slope (°)");
                 ui.add(DragValue::new(&mut s.max_slope).speed(0.5));
                 ui.end_row();
+                at.grid_note(ui, &at.path("max_slope"));
                 ui.label("altitude (m)");
                 ui.horizontal(|ui| {
                     ui.add(DragValue::new(&mut s.altitude[0]).speed(5.0));
                     ui.add(DragValue::new(&mut s.altitude[1]).speed(5.0));
                 });
                 ui.end_row();
+                at.grid_note(ui, &at.path("altitude"));
                 ui.label("scale");
                 ui.horizontal(|ui| {
                     ui.add(DragValue::new(&mut s.scale[0]).speed(0.01));
                     ui.add(DragValue::new(&mut s.scale[1]).speed(0.01));
                 });
                 ui.end_row();
+                at.grid_note(ui, &at.path("scale"));
                 ui.label("model file");
                 let mut model = s.model.clone().unwrap_or_default();
                 if ui.text_edit_singleline(&mut model).changed() {
@@ -253,9 +371,232 @@ fn species_ui(ui: &mut Ui, s: &mut SpeciesConfig) -> bool {
     keep
 }
 
+/// A labelled number in a two-column grid, with the refusal of config field `path` under it.
+fn grid_value(ui: &mut Ui, at: At<'_>, label: &str, path: &str, value: DragValue<'_>) {
+    ui.label(label);
+    ui.add(value);
+    ui.end_row();
+    at.grid_note(ui, path);
+}
+
+fn biome_ui(
+    ui: &mut Ui,
+    at: At<'_>,
+    b: &mut landform::config::BiomeConfig,
+    (i, count): (usize, usize),
+) -> Option<BiomeEdit> {
+    let mut edit = None;
+    ui.horizontal(|ui| {
+        ui.text_edit_singleline(&mut b.name);
+        ui.color_edit_button_srgb(&mut b.color);
+    });
+    at.note(ui, &at.path("name"));
+    ui.horizontal(|ui| {
+        for (label, e, enabled) in [
+            ("up", BiomeEdit::Up, i > 0),
+            ("down", BiomeEdit::Down, i + 1 < count),
+            ("duplicate", BiomeEdit::Duplicate, true),
+            ("remove", BiomeEdit::Remove, count > 1),
+        ] {
+            if ui.add_enabled(enabled, egui::Button::new(label)).clicked() {
+                edit = Some(e);
+            }
+        }
+    });
+    egui::Grid::new("biome fields")
+        .num_columns(2)
+        .show(ui, |ui| {
+            grid_value(
+                ui,
+                at,
+                "height multiplier (m)",
+                &at.path("height_multiplier"),
+                DragValue::new(&mut b.height_multiplier).speed(1.0),
+            );
+            grid_value(
+                ui,
+                at,
+                "baseline (m)",
+                &at.path("baseline"),
+                DragValue::new(&mut b.baseline).speed(0.5),
+            );
+            grid_value(
+                ui,
+                at,
+                "hardness",
+                &at.path("hardness"),
+                DragValue::new(&mut b.hardness).speed(0.02),
+            );
+            ui.label("combine");
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut b.combine, Combine::Multiply, "multiply");
+                ui.radio_value(&mut b.combine, Combine::Add, "add");
+            });
+            ui.end_row();
+            ui.label("texture file");
+            let mut t = b.texture.clone().unwrap_or_default();
+            if ui.text_edit_singleline(&mut t).changed() {
+                b.texture = (!t.is_empty()).then_some(t);
+            }
+            ui.end_row();
+        });
+    let noise = at.path("noise");
+    at.section(ui, "noise", &noise, |ui| {
+        noise_ui(ui, at.child(&noise), &mut b.noise);
+    });
+    optional_curve_ui(ui, at, &mut b.curve);
+    ui.label("rules");
+    at.note(ui, &at.path("rule"));
+    let mut k = 0;
+    b.rules.retain_mut(|r| {
+        let path = format!("{}.rule[{k}]", at.path);
+        k += 1;
+        rule_ui(ui, at.child(&path), r)
+    });
+    if ui.small_button("add rule").clicked() {
+        b.rules.push(Rule {
+            map: LayoutMap::Elevation,
+            min: 0.0,
+            max: 1.0,
+            softness: 0.1,
+        });
+    }
+    let mut k = 0;
+    b.species.retain_mut(|s| {
+        let path = format!("{}.species[{k}]", at.path);
+        k += 1;
+        species_ui(ui, at.child(&path), s)
+    });
+    if ui.small_button("add species").clicked() {
+        let mut s: SpeciesConfig =
+            toml::from_str(&format!("name = \"species{}\"", b.species.len() + 1))
+                .expect("a species of defaults");
+        s.density = 10.0;
+        b.species.push(s);
+    }
+    edit
+}
+
+/// A change to the list of biomes asked for by one biome's buttons.
+#[derive(Debug, Clone, Copy)]
+enum BiomeEdit {
+    Up,
+    Down,
+    Duplicate,
+    Remove,
+}
+
+fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) {
+    egui::Grid::new("erosion").num_columns(2).show(ui, |ui| {
+        let row = |ui: &mut Ui, name: &str, key: &str, v: &mut f64, speed: f64| {
+            grid_value(ui, at, name, &at.path(key), DragValue::new(v).speed(speed));
+        };
+        row(
+            ui,
+            "droplets per cell",
+            "droplets_per_cell",
+            &mut e.droplets_per_cell,
+            0.01,
+        );
+        ui.label("droplets in all");
+        ui.horizontal(|ui| {
+            let mut fixed = e.droplets.is_some();
+            ui.checkbox(&mut fixed, "fixed");
+            match (fixed, e.droplets) {
+                (true, None) => e.droplets = Some(1_000_000),
+                (false, Some(_)) => e.droplets = None,
+                _ => {}
+            }
+            if let Some(n) = &mut e.droplets {
+                ui.add(DragValue::new(n).speed(1000.0));
+            }
+        });
+        ui.end_row();
+        row(
+            ui,
+            "height unit (m)",
+            "height_unit",
+            &mut e.height_unit,
+            1.0,
+        );
+        row(ui, "inertia", "inertia", &mut e.inertia, 0.005);
+        row(ui, "capacity", "capacity", &mut e.capacity, 0.05);
+        row(ui, "min slope", "min_slope", &mut e.min_slope, 0.001);
+        row(ui, "erode speed", "erode_speed", &mut e.erode_speed, 0.005);
+        row(
+            ui,
+            "deposit speed",
+            "deposit_speed",
+            &mut e.deposit_speed,
+            0.005,
+        );
+        row(ui, "evaporation", "evaporation", &mut e.evaporation, 0.002);
+        row(ui, "gravity", "gravity", &mut e.gravity, 0.1);
+        row(
+            ui,
+            "initial water",
+            "initial_water",
+            &mut e.initial_water,
+            0.01,
+        );
+        row(
+            ui,
+            "initial speed",
+            "initial_speed",
+            &mut e.initial_speed,
+            0.01,
+        );
+        row(
+            ui,
+            "humidity rainfall",
+            "humidity_rainfall",
+            &mut e.humidity_rainfall,
+            0.01,
+        );
+        row(
+            ui,
+            "talus angle (°)",
+            "talus_angle",
+            &mut e.talus_angle,
+            0.5,
+        );
+        row(
+            ui,
+            "thermal rate",
+            "thermal_rate",
+            &mut e.thermal_rate,
+            0.01,
+        );
+        grid_value(
+            ui,
+            at,
+            "max lifetime (steps)",
+            &at.path("max_lifetime"),
+            DragValue::new(&mut e.max_lifetime).range(1..=10_000),
+        );
+        grid_value(
+            ui,
+            at,
+            "brush radius (cells)",
+            &at.path("radius"),
+            DragValue::new(&mut e.radius).range(1..=64),
+        );
+        ui.label("fill pits first");
+        ui.checkbox(&mut e.fill_pits, "");
+        ui.end_row();
+        grid_value(
+            ui,
+            at,
+            "thermal iterations",
+            &at.path("thermal_iterations"),
+            DragValue::new(&mut e.thermal_iterations).range(0..=10_000),
+        );
+    });
+}
+
 /// Every field of the draft config, the history and file buttons. Returns what a button
-/// asked for.
-#[allow(clippy::too_many_lines)]
+/// asked for. A field the library refused shows its message under it, and the sections on
+/// the way to it open the frame the refusal first shows.
 pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> Action {
     let mut action = Action::None;
     let (can_undo, can_redo) = editor.can_undo_redo();
@@ -306,9 +647,29 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
     if !state.status.is_empty() {
         ui.small(&state.status);
     }
-    if let Some(e) = editor.error() {
-        ui.colored_label(Color32::LIGHT_RED, format!("not applied: {e}"));
+    let refused = editor
+        .refused_field()
+        .map(|(f, m)| (f.to_string(), m.to_string()));
+    if let Some((field, _)) = &refused {
+        ui.colored_label(
+            Color32::LIGHT_RED,
+            format!("not applied: {field} (its message is beside it)"),
+        );
     }
+    if refused != state.shown_refusal {
+        state.reveal_frames = REVEAL_FRAMES;
+    }
+    let reveal = state.reveal_frames > 0;
+    state.reveal_frames = state.reveal_frames.saturating_sub(1);
+    state.shown_refusal.clone_from(&refused);
+    let at = At {
+        path: "",
+        refused: refused.as_ref().map(|(field, message)| Refused {
+            field,
+            message,
+            reveal,
+        }),
+    };
     ui.separator();
     let c = &mut editor.draft;
     egui::ScrollArea::vertical()
@@ -318,9 +679,13 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                 ui.label("seed");
                 ui.add(DragValue::new(&mut c.seed));
                 ui.end_row();
-                ui.label("cell (m)");
-                ui.add(DragValue::new(&mut c.cell).speed(0.05).range(0.001..=1e5));
-                ui.end_row();
+                grid_value(
+                    ui,
+                    at,
+                    "cell (m)",
+                    "cell",
+                    DragValue::new(&mut c.cell).speed(0.05).range(0.001..=1e5),
+                );
                 ui.label("chunk size");
                 egui::ComboBox::from_id_salt("chunk")
                     .selected_text(c.chunk_size.to_string())
@@ -330,175 +695,79 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                         }
                     });
                 ui.end_row();
-                ui.label("elevation base (m)");
-                ui.add(DragValue::new(&mut c.elevation_base).speed(1.0));
-                ui.end_row();
-                ui.label("elevation height (m)");
-                ui.add(DragValue::new(&mut c.elevation_height).speed(1.0));
-                ui.end_row();
-                ui.label("blend factor");
-                ui.add(DragValue::new(&mut c.blend.factor).speed(0.02));
-                ui.end_row();
-                ui.label("blend min weight");
-                ui.add(
+                grid_value(
+                    ui,
+                    at,
+                    "elevation base (m)",
+                    "elevation_base",
+                    DragValue::new(&mut c.elevation_base).speed(1.0),
+                );
+                grid_value(
+                    ui,
+                    at,
+                    "elevation height (m)",
+                    "elevation_height",
+                    DragValue::new(&mut c.elevation_height).speed(1.0),
+                );
+                grid_value(
+                    ui,
+                    at,
+                    "blend factor",
+                    "blend.factor",
+                    DragValue::new(&mut c.blend.factor).speed(0.02),
+                );
+                grid_value(
+                    ui,
+                    at,
+                    "blend min weight",
+                    "blend.min_weight",
                     DragValue::new(&mut c.blend.min_weight)
                         .speed(0.002)
                         .range(0.0..=0.99),
                 );
-                ui.end_row();
             });
-            ui.collapsing("layout maps", |ui| {
-                layout_ui(ui, "elevation", &mut c.layout.elevation);
-                layout_ui(ui, "temperature", &mut c.layout.temperature);
-                layout_ui(ui, "humidity", &mut c.layout.humidity);
-                layout_ui(ui, "erosion", &mut c.layout.erosion);
+            at.section(ui, "layout maps", "layout", |ui| {
+                let layout = at.child("layout");
+                layout_ui(ui, layout, "elevation", &mut c.layout.elevation);
+                layout_ui(ui, layout, "temperature", &mut c.layout.temperature);
+                layout_ui(ui, layout, "humidity", &mut c.layout.humidity);
+                layout_ui(ui, layout, "erosion", &mut c.layout.erosion);
             });
-            let mut remove = None;
-            let mut duplicate = None;
-            let mut swap = None;
+            let mut edit = None;
             let count = c.biomes.len();
             for (i, b) in c.biomes.iter_mut().enumerate() {
+                let path = format!("biome[{i}]");
                 ui.push_id(("biome", i), |ui| {
-                    ui.collapsing(format!("biome {}", b.name), |ui| {
-                        ui.horizontal(|ui| {
-                            ui.text_edit_singleline(&mut b.name);
-                            ui.color_edit_button_srgb(&mut b.color);
-                        });
-                        ui.horizontal(|ui| {
-                            if ui.add_enabled(i > 0, egui::Button::new("up")).clicked() {
-                                swap = Some((i - 1, i));
-                            }
-                            if ui
-                                .add_enabled(i + 1 < count, egui::Button::new("down"))
-                                .clicked()
-                            {
-                                swap = Some((i, i + 1));
-                            }
-                            if ui.button("duplicate").clicked() {
-                                duplicate = Some(i);
-                            }
-                            if ui
-                                .add_enabled(count > 1, egui::Button::new("remove"))
-                                .clicked()
-                            {
-                                remove = Some(i);
-                            }
-                        });
-                        egui::Grid::new("biome fields")
-                            .num_columns(2)
-                            .show(ui, |ui| {
-                                ui.label("height multiplier (m)");
-                                ui.add(DragValue::new(&mut b.height_multiplier).speed(1.0));
-                                ui.end_row();
-                                ui.label("baseline (m)");
-                                ui.add(DragValue::new(&mut b.baseline).speed(0.5));
-                                ui.end_row();
-                                ui.label("hardness");
-                                ui.add(DragValue::new(&mut b.hardness).speed(0.02));
-                                ui.end_row();
-                                ui.label("combine");
-                                ui.horizontal(|ui| {
-                                    ui.radio_value(&mut b.combine, Combine::Multiply, "multiply");
-                                    ui.radio_value(&mut b.combine, Combine::Add, "add");
-                                });
-                                ui.end_row();
-                                ui.label("texture file");
-                                let mut t = b.texture.clone().unwrap_or_default();
-                                if ui.text_edit_singleline(&mut t).changed() {
-                                    b.texture = (!t.is_empty()).then_some(t);
-                                }
-                                ui.end_row();
-                            });
-                        ui.collapsing("noise", |ui| noise_ui(ui, &mut b.noise));
-                        optional_curve_ui(ui, &mut b.curve);
-                        ui.label("rules");
-                        b.rules.retain_mut(|r| rule_ui(ui, r));
-                        if ui.small_button("add rule").clicked() {
-                            b.rules.push(Rule {
-                                map: LayoutMap::Elevation,
-                                min: 0.0,
-                                max: 1.0,
-                                softness: 0.1,
-                            });
-                        }
-                        b.species.retain_mut(|s| species_ui(ui, s));
-                        if ui.small_button("add species").clicked() {
-                            let mut s: SpeciesConfig = toml::from_str(&format!(
-                                "name = \"species{}\"",
-                                b.species.len() + 1
-                            ))
-                            .expect("a species of defaults");
-                            s.density = 10.0;
-                            b.species.push(s);
+                    at.section(ui, format!("biome {}", b.name), &path, |ui| {
+                        if let Some(e) = biome_ui(ui, at.child(&path), b, (i, count)) {
+                            edit = Some((i, e));
                         }
                     });
                 });
             }
-            if let Some((a, b)) = swap {
-                c.biomes.swap(a, b);
-            }
-            if let Some(i) = duplicate {
-                let mut copy = c.biomes[i].clone();
-                copy.name = format!("{} copy", copy.name);
-                c.biomes.insert(i + 1, copy);
-            }
-            if let Some(i) = remove {
-                c.biomes.remove(i);
+            match edit {
+                Some((i, BiomeEdit::Up)) if i > 0 => c.biomes.swap(i - 1, i),
+                Some((i, BiomeEdit::Down)) if i + 1 < count => c.biomes.swap(i, i + 1),
+                Some((i, BiomeEdit::Duplicate)) => {
+                    let mut copy = c.biomes[i].clone();
+                    copy.name = format!("{} copy", copy.name);
+                    c.biomes.insert(i + 1, copy);
+                }
+                Some((i, BiomeEdit::Remove)) if count > 1 => {
+                    c.biomes.remove(i);
+                }
+                _ => {}
             }
             if ui.button("add biome").clicked() {
                 let mut b = c.biomes.last().cloned().expect("a world has a biome");
                 b.name = format!("biome{}", c.biomes.len() + 1);
                 c.biomes.push(b);
             }
-            ui.collapsing("erosion", |ui| {
-                let e = &mut c.erosion;
-                egui::Grid::new("erosion").num_columns(2).show(ui, |ui| {
-                    let row = |ui: &mut Ui, name: &str, v: &mut f64, speed: f64| {
-                        ui.label(name);
-                        ui.add(DragValue::new(v).speed(speed));
-                        ui.end_row();
-                    };
-                    row(ui, "droplets per cell", &mut e.droplets_per_cell, 0.01);
-                    ui.label("droplets in all");
-                    ui.horizontal(|ui| {
-                        let mut fixed = e.droplets.is_some();
-                        ui.checkbox(&mut fixed, "fixed");
-                        match (fixed, e.droplets) {
-                            (true, None) => e.droplets = Some(1_000_000),
-                            (false, Some(_)) => e.droplets = None,
-                            _ => {}
-                        }
-                        if let Some(n) = &mut e.droplets {
-                            ui.add(DragValue::new(n).speed(1000.0));
-                        }
-                    });
-                    ui.end_row();
-                    row(ui, "height unit (m)", &mut e.height_unit, 1.0);
-                    row(ui, "inertia", &mut e.inertia, 0.005);
-                    row(ui, "capacity", &mut e.capacity, 0.05);
-                    row(ui, "min slope", &mut e.min_slope, 0.001);
-                    row(ui, "erode speed", &mut e.erode_speed, 0.005);
-                    row(ui, "deposit speed", &mut e.deposit_speed, 0.005);
-                    row(ui, "evaporation", &mut e.evaporation, 0.002);
-                    row(ui, "gravity", &mut e.gravity, 0.1);
-                    row(ui, "initial water", &mut e.initial_water, 0.01);
-                    row(ui, "initial speed", &mut e.initial_speed, 0.01);
-                    row(ui, "humidity rainfall", &mut e.humidity_rainfall, 0.01);
-                    row(ui, "talus angle (°)", &mut e.talus_angle, 0.5);
-                    row(ui, "thermal rate", &mut e.thermal_rate, 0.01);
-                    ui.label("max lifetime (steps)");
-                    ui.add(DragValue::new(&mut e.max_lifetime).range(1..=10_000));
-                    ui.end_row();
-                    ui.label("brush radius (cells)");
-                    ui.add(DragValue::new(&mut e.radius).range(1..=64));
-                    ui.end_row();
-                    ui.label("fill pits first");
-                    ui.checkbox(&mut e.fill_pits, "");
-                    ui.end_row();
-                    ui.label("thermal iterations");
-                    ui.add(DragValue::new(&mut e.thermal_iterations).range(0..=10_000));
-                    ui.end_row();
-                });
+            if let Some(r) = at.refused.filter(|r| r.field == "biome") {
+                At::message(ui, r);
+            }
+            at.section(ui, "erosion", "erosion", |ui| {
+                erosion_ui(ui, at.child("erosion"), &mut c.erosion);
             });
         });
     action

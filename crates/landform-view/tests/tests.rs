@@ -1,6 +1,8 @@
 //! landform-view's integration tests, one binary: the renderer's pictures (`render`), plants,
-//! models and textured ground (`plants`).
+//! models and textured ground (`plants`), the editor (`editing`), the panels and minimap
+//! under pointer input (`panels`).
 
 mod editing;
+mod panels;
 mod plants;
 mod render;
