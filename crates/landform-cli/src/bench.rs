@@ -75,11 +75,32 @@ pub fn erosion_field(size: usize) -> (WorldConfig, landform::HeightField) {
 /// Never for valid settings.
 pub fn landform_erosion(field: &landform::HeightField, config: &WorldConfig, droplets: u64) -> f32 {
     let mut f = field.clone();
-    let settings = landform::ErosionConfig {
+    let mut settings = landform::ErosionConfig {
         droplets: Some(droplets),
         thermal_iterations: 0,
+        fill_after: false,
         ..config.erosion.clone()
     };
+    settings.fluvial.enabled = false;
+    landform::erosion::erode(&mut f, &settings, 1, &Default::default(), &|_| {})
+        .expect("valid settings");
+    f.data()[f.data().len() / 2]
+}
+
+/// Landform's fluvial pass alone (the config's `[erosion.fluvial]`, with the filling of the
+/// field it ends with) on `field`.
+///
+/// # Panics
+/// Never for valid settings.
+pub fn landform_fluvial(field: &landform::HeightField, config: &WorldConfig) -> f32 {
+    let mut f = field.clone();
+    let mut settings = landform::ErosionConfig {
+        droplets: Some(0),
+        thermal_iterations: 0,
+        fill_after: false,
+        ..config.erosion.clone()
+    };
+    settings.fluvial.enabled = true;
     landform::erosion::erode(&mut f, &settings, 1, &Default::default(), &|_| {})
         .expect("valid settings");
     f.data()[f.data().len() / 2]
@@ -169,7 +190,15 @@ fn chunks(repeat: usize) {
     let mut grid = world
         .generate_lattice([0, 0], config.cell, n, n)
         .expect("valid region");
-    world.erode(&mut grid, &|_| {}).expect("valid settings");
+    // What the tiles run: the droplets and thermal steps, without the finite field's fluvial
+    // pass and last filling.
+    let mut droplets_only = config.clone();
+    droplets_only.erosion.fill_after = false;
+    droplets_only.erosion.fluvial.enabled = false;
+    World::new(&droplets_only)
+        .expect("valid settings")
+        .erode(&mut grid, &|_| {})
+        .expect("valid settings");
     let t_whole = start.elapsed().as_secs_f64();
     println!(
         "    {side}x{side} eroded chunks ({threads} threads, erosion tiles of {} cells, cache {:.0} MB): {:.2} s, {:.1} ms per chunk; \
@@ -281,6 +310,27 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         format!("landform ({threads} threads)"),
         ours,
         ours / base_rate
+    );
+
+    // The fluvial pass on a field twice as wide, against one droplet a cell on the same field.
+    let big = 2 * n;
+    let (config, field) = erosion_field(big);
+    let t_fluvial = median_seconds(repeat, || {
+        std::hint::black_box(landform_fluvial(&field, &config));
+    });
+    let cells = (big * big) as u64;
+    let t_drops = median_seconds(repeat.min(2), || {
+        std::hint::black_box(landform_erosion(&field, &config, cells));
+    });
+    let f = &config.erosion.fluvial;
+    println!(
+        "\n(c2) fluvial pass on {big}x{big} ({} m grid, {} steps, then the field's pits filled): {:.0} ms; \
+         {cells} droplets on the same field ({threads} threads): {:.0} ms; ratio {:.2}",
+        f.cell,
+        f.steps,
+        t_fluvial * 1e3,
+        t_drops * 1e3,
+        t_fluvial / t_drops
     );
 
     let m = n + 1;

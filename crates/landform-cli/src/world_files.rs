@@ -1,6 +1,6 @@
 //! Writing a generated grid as the files of `landform generate`.
 
-use landform::{LayoutMap, WorldConfig, WorldGrid};
+use landform::{analyze, LayoutMap, WorldConfig, WorldGrid};
 use landform_io::{
     biome_map, layout_ramp, quantize_heights, relief, write_gray8, write_png16, write_r16,
     write_rgb8, write_splat_maps, BiomeInfo, HeightRange, IoError, OutputDir, LAYOUT_RAMP_COLOURS,
@@ -16,8 +16,10 @@ pub fn config_digest(config: &WorldConfig) -> String {
         .collect()
 }
 
-/// Writes `erosion_mask.png`, `deposition_mask.png` (16-bit, 0 m to the returned maxima) and `flow_map.png`
-/// (16-bit droplet visits per cell, clamped at 65535); returns the masks' maxima in metres.
+/// Writes `erosion_mask.png`, `deposition_mask.png` (16-bit, 0 m to the returned maxima),
+/// `flow_map.png` (16-bit droplet visits per cell, clamped at 65535), `rivers.png` (16-bit
+/// log upstream area, [`analyze::rivers_png`]) and `wetness.png` (8-bit,
+/// [`analyze::wetness`]); returns the masks' maxima in metres.
 ///
 /// # Errors
 /// If a file cannot be written.
@@ -55,6 +57,22 @@ pub fn write_erosion_files(
     files.push((
         "flow_map.png".into(),
         "droplet visits per cell, 16-bit, clamped at 65535".into(),
+    ));
+    let field = landform::HeightField::new(*grid.region(), grid.heights().to_vec())
+        .expect("a grid's heights match its region");
+    let area = analyze::upstream_area(&field);
+    write_png16(&out.file("rivers.png"), w, h, &analyze::rivers_png(&area))?;
+    files.push((
+        "rivers.png".into(),
+        "D8 upstream area of the eroded heights, 16-bit log scale: v is 10^(12 v / 65535) m2 \
+         (a square kilometre is 32768)"
+            .into(),
+    ));
+    write_gray8(&out.file("wetness.png"), w, h, analyze::wetness(&area))?;
+    files.push((
+        "wetness.png".into(),
+        "8-bit wetness for splat maps: log10 of the upstream area in m2 from 2 (0) to 6 (255)"
+            .into(),
     ));
     Ok((maxima[0], maxima[1]))
 }

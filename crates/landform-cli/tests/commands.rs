@@ -1,7 +1,7 @@
 //! The `landform` commands end to end at small sizes: what they write.
 
 use crate::util::{
-    assert_refused, landform, landform_ok, landform_to, read_png16, read_rgba, stderr,
+    assert_refused, decode, landform, landform_ok, landform_to, read_png16, read_rgba, stderr,
 };
 
 #[test]
@@ -186,12 +186,35 @@ fn generate_with_erosion_writes_masks_and_changes_the_heights() {
     assert!(o.status.success(), "{}", stderr(&o));
     let o = landform(&[&args[..], &["--erosion", "--out", eroded.to_str().unwrap()]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
-    for name in ["erosion_mask.png", "deposition_mask.png", "flow_map.png"] {
+    for name in [
+        "erosion_mask.png",
+        "deposition_mask.png",
+        "flow_map.png",
+        "rivers.png",
+    ] {
         let (w, h, values) = read_png16(&eroded.join(name));
         assert_eq!((w, h), (96, 80));
         assert!(values.iter().any(|&v| v > 0), "{name} is empty");
         assert!(!plain.join(name).exists());
     }
+    // The river map decodes to upstream areas: every cell at least its own 64 m2, the largest
+    // river carrying a good share of the map (every cell drains to the edge after erosion).
+    let (_, _, rivers) = read_png16(&eroded.join("rivers.png"));
+    let area = |v: u16| 10f64.powf(12.0 * f64::from(v) / 65535.0);
+    let least = rivers.iter().copied().min().unwrap();
+    let most = rivers.iter().copied().max().unwrap();
+    assert!((area(least) / 64.0 - 1.0).abs() < 0.01, "{}", area(least));
+    assert!(
+        area(most) > 0.05 * 96.0 * 80.0 * 64.0,
+        "largest upstream area {} m2",
+        area(most)
+    );
+    let (info, wet) = decode(&eroded.join("wetness.png"));
+    assert_eq!(
+        (info.width, info.height, info.bit_depth),
+        (96, 80, png::BitDepth::Eight)
+    );
+    assert!(wet.contains(&0) && wet.iter().any(|&v| v > 128));
     assert_ne!(
         std::fs::read(plain.join("heightmap.r16")).unwrap(),
         std::fs::read(eroded.join("heightmap.r16")).unwrap()

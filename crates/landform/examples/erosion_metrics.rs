@@ -44,15 +44,30 @@ fn report(label: &str, grid: &WorldGrid, world: &World) -> Result<(), Box<dyn st
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let size: usize = common::first_arg(1024)?;
     let mut config = WorldConfig::preset("default")?;
-    // Experiments: `EROSION=min_slope=0,radius=2` overrides [erosion] fields.
+    // Experiments: `EROSION=min_slope=0,radius=2,fluvial.k=1e-5` overrides [erosion] fields
+    // (`fluvial.` ones in [erosion.fluvial], which the first of them turns on).
     if let Ok(overrides) = std::env::var("EROSION") {
         let mut table = toml::Table::try_from(&config.erosion)?;
         for kv in overrides.split(',') {
             let (k, v) = kv.split_once('=').ok_or("EROSION=key=value,...")?;
-            table.insert(
-                k.into(),
-                v.parse::<toml::Value>().unwrap_or_else(|_| v.into()),
-            );
+            let value = format!("v = {v}")
+                .parse::<toml::Table>()
+                .ok()
+                .and_then(|mut t| t.remove("v"))
+                .unwrap_or_else(|| v.into());
+            match k.split_once('.') {
+                Some((outer, inner)) => {
+                    table
+                        .entry(outer)
+                        .or_insert_with(|| toml::Table::new().into())
+                        .as_table_mut()
+                        .ok_or("not a table")?
+                        .insert(inner.into(), value);
+                }
+                None => {
+                    table.insert(k.into(), value);
+                }
+            }
         }
         config.erosion = table.try_into()?;
     }

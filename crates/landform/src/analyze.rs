@@ -108,3 +108,40 @@ pub fn d8(field: &HeightField) -> (Vec<u32>, Vec<bool>) {
     }
     (acc, edge)
 }
+
+/// Highest upstream area [`rivers_png`] encodes: 10^12 m² (a million square kilometres).
+pub const RIVERS_LOG10_MAX: f64 = 12.0;
+
+/// Upstream area of every cell in square metres: the D8 flow accumulation ([`d8`]) times a
+/// cell's area. On a field whose cells all drain to its edge (the default erosion leaves one)
+/// this is the river network: a cell with a square kilometre upstream carries a stream.
+#[must_use]
+pub fn upstream_area(field: &HeightField) -> Vec<f64> {
+    let cell = field.region().cell();
+    d8(field)
+        .0
+        .iter()
+        .map(|&a| f64::from(a) * cell * cell)
+        .collect()
+}
+
+/// `rivers.png`'s 16-bit values: `round(65535 · log10(area m²) / 12)`, so a value `v` is
+/// `10^(12 v / 65535)` square metres upstream (one 4 m cell, 16 m², is 6,576; a square
+/// kilometre 32,768).
+#[must_use]
+pub fn rivers_png(area: &[f64]) -> Vec<u16> {
+    area.iter()
+        .map(|&a| {
+            (65535.0 * (a.max(1.0).log10() / RIVERS_LOG10_MAX).clamp(0.0, 1.0)).round() as u16
+        })
+        .collect()
+}
+
+/// Wetness for splat maps, 8-bit: `log10(area m²)` from 2 (100 m² upstream: dry) to 6
+/// (a square kilometre: a stream) as 0 to 255.
+#[must_use]
+pub fn wetness(area: &[f64]) -> Vec<u8> {
+    area.iter()
+        .map(|&a| (255.0 * ((a.max(1.0).log10() - 2.0) / 4.0).clamp(0.0, 1.0)).round() as u8)
+        .collect()
+}

@@ -240,6 +240,17 @@ impl World {
         seed: u64,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<ErosionMaps, ErosionError> {
+        self.erode_with(grid, &self.config.erosion, seed, progress)
+    }
+
+    /// [`Self::erode_seeded`] with `settings` in place of the config's `[erosion]`.
+    pub(crate) fn erode_with(
+        &self,
+        grid: &mut WorldGrid,
+        settings: &crate::config::ErosionConfig,
+        seed: u64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
         let region = *grid.region();
         // The heights move into the field and back: no copy of the largest plane.
@@ -250,8 +261,9 @@ impl World {
             let climate = Climate {
                 humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
                 erodibility: Some(&erodibility),
+                sea_level: None,
             };
-            erosion::erode(&mut field, &self.config.erosion, seed, &climate, progress)
+            erosion::erode(&mut field, settings, seed, &climate, progress)
         };
         *grid.heights_vec() = field.into_data();
         result

@@ -1,6 +1,7 @@
 //! Erosion's contract: deterministic on any thread count, mass-conserving, finite for every
 //! valid parameter, and physically sensible on constructed fields.
 
+use landform::config::FluvialConfig;
 use landform::erosion::{erode, Climate};
 use landform::noise::{Fbm, NoiseSettings};
 use landform::seed::fnv1a64;
@@ -21,6 +22,13 @@ fn noisy_field(w: usize, h: usize, cell: f64, relief: f32) -> HeightField {
         .map(|i| relief * fbm.sample((i % w) as f64 * cell, (i / w) as f64 * cell))
         .collect();
     HeightField::new(Region::new([0.0, 0.0], cell, w, h).unwrap(), data).unwrap()
+}
+
+/// `config` with the droplets and thermal erosion only: no fluvial pass, no last filling.
+fn droplets_only(mut config: ErosionConfig) -> ErosionConfig {
+    config.fluvial.enabled = false;
+    config.fill_after = false;
+    config
 }
 
 fn bits(v: &[f32]) -> u64 {
@@ -74,10 +82,10 @@ fn one_and_two_threads_give_the_same_bytes() {
 fn volume_is_conserved_up_to_what_leaves_the_edge() {
     let field = noisy_field(200, 180, 2.0, 120.0);
     let mut eroded = field.clone();
-    let config = ErosionConfig {
+    let config = droplets_only(ErosionConfig {
         droplets_per_cell: 1.0,
         ..Default::default()
-    };
+    });
     let maps = erode(&mut eroded, &config, 7, &Climate::default(), &|_| {}).unwrap();
     let removed = field.volume() - eroded.volume();
     let s = maps.stats;
@@ -120,13 +128,13 @@ fn thermal_erosion_of_a_cone_converges_to_the_talus_angle() {
         .collect();
     let mut field = HeightField::new(Region::new([0.0, 0.0], cell, n, n).unwrap(), data).unwrap();
     let before = field.volume();
-    let config = ErosionConfig {
+    let config = droplets_only(ErosionConfig {
         droplets: Some(0),
         thermal_iterations: 3000,
         talus_angle: 30.0,
         thermal_rate: 0.25,
         ..Default::default()
-    };
+    });
     erode(&mut field, &config, 0, &Climate::default(), &|_| {}).unwrap();
     let talus = 30f64.to_radians().tan();
     let mut steepest = 0.0f64;
@@ -152,15 +160,12 @@ fn thermal_erosion_of_a_cone_converges_to_the_talus_angle() {
     );
 }
 
-#[test]
-fn eroded_default_world_golden_hash() {
-    let mut config = WorldConfig::preset("default").unwrap();
-    config.erosion.thermal_iterations = 5;
-    let world = World::new(&config).unwrap();
+fn eroded_hash(config: &WorldConfig) -> u64 {
+    let world = World::new(config).unwrap();
     let region = Region::new([0.0, 0.0], 8.0, 160, 144).expect("valid region");
     let mut grid = world.generate(&region);
     let maps = world.erode(&mut grid, &|_| {}).unwrap();
-    let got = fnv1a64(
+    fnv1a64(
         &[
             bits(grid.heights()),
             bits(&maps.eroded),
@@ -169,13 +174,30 @@ fn eroded_default_world_golden_hash() {
         .iter()
         .flat_map(|v| v.to_le_bytes())
         .collect::<Vec<_>>(),
-    );
-    // Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the ground they run
-    // on to and stopped depositing above their own surface (issue 12: runaway heights), and
-    // from 0xb80b_8fa7_2e14_5785 when deposits spread through the brush and the default
-    // minimum slope became 0 (issue 14: flats no longer pitted).
-    let expected = 0x16fc_93a1_abd8_bec9_u64;
+    )
+}
+
+#[test]
+fn eroded_default_world_golden_hash() {
+    let mut config = WorldConfig::preset("default").unwrap();
+    config.erosion.thermal_iterations = 5;
+    let got = eroded_hash(&config);
+    // Changed from 0x16fc_93a1_abd8_bec9 when the fluvial pass and the last filling became
+    // part of the default erosion (issue 14); the droplets' own bytes are held below.
+    let expected = 0x6153_e6f0_052c_b492_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
+    // The droplets and thermal erosion alone, as the explorer's and `tiles`' erosion tiles
+    // run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
+    // ground they run on to and stopped depositing above their own surface (issue 12: runaway
+    // heights), and from 0xb80b_8fa7_2e14_5785 when deposits spread through the brush and the
+    // default minimum slope became 0 (issue 14: flats no longer pitted).
+    config.erosion = droplets_only(config.erosion);
+    let got = eroded_hash(&config);
+    let expected = 0x16fc_93a1_abd8_bec9_u64;
+    assert_eq!(
+        got, expected,
+        "droplets only: expected {expected:#018x}, got {got:#018x}"
+    );
 }
 
 #[test]
@@ -273,6 +295,19 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             thermal_rate: c.4,
             height_unit: c.5,
             fill_pits: c.2 % 2 == 1,
+            // A fluvial pass on every third set, over the whole range of its exponents.
+            fill_after: c.0 % 2 == 0,
+            fluvial: FluvialConfig {
+                enabled: c.0 % 3 == 0,
+                cell: 3.0 * f64::from(c.0),
+                years: 100.0 * c.5,
+                steps: 1 + c.2,
+                k: 1e-4 * a.0 + 1e-7,
+                m: 2.0 * b.0,
+                n: 0.5 + 3.5 * c.1,
+                uplift: 1e-3 * a.4,
+                diffusion: a.1,
+            },
         })
 }
 
@@ -284,7 +319,7 @@ proptest! {
         let mut field = noisy_field(40, 36, 3.0, relief);
         let (lo, hi) = field.data().iter().fold((f32::MAX, f32::MIN), |(l, h), &v| (l.min(v), h.max(v)));
         let humidity = vec![0.7f32; 40 * 36];
-        let climate = Climate { humidity: Some(&humidity), erodibility: None };
+        let climate = Climate { humidity: Some(&humidity), ..Climate::default() };
         let maps = erode(&mut field, &config, 5, &climate, &|_| {}).unwrap();
         prop_assert!(maps.eroded.iter().chain(&maps.deposited).all(|v| v.is_finite()));
         // Erosion only moves material: no height leaves the field's range (to rounding).
@@ -318,17 +353,22 @@ fn heavy_rain_stays_on_the_map_and_within_the_world() {
     }
 }
 
-/// Issue 14 (part 1), on the issue's own world (default preset, 1024x1024, 4 m cells, one
-/// droplet a cell): erosion leaves fewer pits than the un-eroded world has, organises the
-/// mountains' drainage into channels (D8 flow accumulation p99 at least doubled) and lets more
-/// of the map drain to its edge. Flat biomes still roughen (plains 3.3x, desert 7.3x their
-/// un-eroded |Laplacian| p99, against the issue's goal of 2x); the bounds below hold today's
-/// level so that it cannot slip back to the 22x and 40x of the first droplet model.
-#[test]
-fn erosion_drains_the_default_world_without_pitting_it() {
+/// Issue 14's measures on the default world (1024x1024, 4 m cells), before and after
+/// `erosion` with `settings`: |Laplacian| p99 of each biome's interior (weight at least 0.99),
+/// D8 flow accumulation p99 on the mountains' interior, pits, and cells whose D8 path reaches
+/// the map's edge.
+struct Drainage {
+    lap_p99: Vec<f32>,
+    mountain_flow: f32,
+    pits: usize,
+    to_edge: usize,
+}
+
+fn default_world_before_and_after(settings: ErosionConfig) -> (Drainage, Drainage) {
     use landform::analyze::{d8, laplacian, p99, pits};
-    use landform::HeightField;
-    let world = World::new(&WorldConfig::preset("default").unwrap()).unwrap();
+    let mut config = WorldConfig::preset("default").unwrap();
+    config.erosion = settings;
+    let world = World::new(&config).unwrap();
     let region = Region::new([0.0, 0.0], 4.0, 1024, 1024).unwrap();
     let mut grid = world.generate(&region);
     let measure = |grid: &landform::WorldGrid| {
@@ -339,31 +379,86 @@ fn erosion_drains_the_default_world_without_pitting_it() {
                 .filter(|&i| grid.weight(b)[i] >= 0.99)
                 .collect()
         };
-        let lap_p99: Vec<f32> = (0..4)
-            .map(|b| p99(interior(b).iter().map(|&i| lap[i]).collect()))
-            .collect();
-        let mountain_flow = p99(interior(0).iter().map(|&i| flow[i] as f32).collect());
-        let pits = pit.iter().filter(|&&p| p).count();
-        let to_edge = edge.iter().filter(|&&e| e).count();
-        (lap_p99, mountain_flow, pits, to_edge)
+        Drainage {
+            lap_p99: (0..4)
+                .map(|b| p99(interior(b).iter().map(|&i| lap[i]).collect()))
+                .collect(),
+            mountain_flow: p99(interior(0).iter().map(|&i| flow[i] as f32).collect()),
+            pits: pit.iter().filter(|&&p| p).count(),
+            to_edge: edge.iter().filter(|&&e| e).count(),
+        }
     };
     let before = measure(&grid);
     world.erode(&mut grid, &|_| {}).unwrap();
-    let after = measure(&grid);
-    assert!(after.2 <= before.2, "pits {} -> {}", before.2, after.2);
+    (before, measure(&grid))
+}
+
+/// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
+/// droplets, thermal steps, last filling): no more pits than the un-eroded world, the
+/// mountains' drainage organised into channels (flow p99 at least doubled), at least as many
+/// cells draining to the edge, and the flat biomes no rougher than twice their un-eroded
+/// |Laplacian| p99 (measured: plains 0.8x, desert 1.8x).
+#[test]
+fn erosion_drains_the_default_world_without_pitting_it() {
+    let (before, after) = default_world_before_and_after(ErosionConfig::default());
     assert!(
-        after.1 >= 2.0 * before.1,
+        after.pits <= before.pits,
+        "pits {} -> {}",
+        before.pits,
+        after.pits
+    );
+    assert!(
+        after.mountain_flow >= 2.0 * before.mountain_flow,
         "mountain flow p99 {} -> {}",
-        before.1,
-        after.1
+        before.mountain_flow,
+        after.mountain_flow
     );
     assert!(
-        after.3 >= before.3,
+        after.to_edge >= before.to_edge,
         "cells draining to the edge {} -> {}",
-        before.3,
-        after.3
+        before.to_edge,
+        after.to_edge
     );
-    let (plains, desert) = (after.0[3] / before.0[3], after.0[1] / before.0[1]);
+    let (plains, desert) = (
+        after.lap_p99[3] / before.lap_p99[3],
+        after.lap_p99[1] / before.lap_p99[1],
+    );
+    assert!(
+        plains <= 2.0 && desert <= 2.0,
+        "roughening: plains {plains}x, desert {desert}x"
+    );
+}
+
+/// The droplets and thermal steps alone, as the explorer's and `tiles`' erosion tiles run
+/// them: fewer pits than the un-eroded world and the mountains' flow p99 doubled, but the flat
+/// biomes still roughen (plains 3.3x, desert 7.3x their un-eroded |Laplacian| p99, against the
+/// issue's 2x); the bounds below hold today's level so that it cannot slip back to the 22x and
+/// 40x of the first droplet model.
+#[test]
+fn droplets_alone_drain_the_mountains_and_roughen_flats_within_bounds() {
+    let (before, after) = default_world_before_and_after(droplets_only(ErosionConfig::default()));
+    assert!(
+        after.pits <= before.pits,
+        "pits {} -> {}",
+        before.pits,
+        after.pits
+    );
+    assert!(
+        after.mountain_flow >= 2.0 * before.mountain_flow,
+        "mountain flow p99 {} -> {}",
+        before.mountain_flow,
+        after.mountain_flow
+    );
+    assert!(
+        after.to_edge >= before.to_edge,
+        "cells draining to the edge {} -> {}",
+        before.to_edge,
+        after.to_edge
+    );
+    let (plains, desert) = (
+        after.lap_p99[3] / before.lap_p99[3],
+        after.lap_p99[1] / before.lap_p99[1],
+    );
     assert!(
         plains <= 4.0 && desert <= 8.0,
         "roughening: plains {plains}x, desert {desert}x"
@@ -393,12 +488,12 @@ fn filling_pits_drains_every_cell_to_the_edge_and_never_lowers_the_ground() {
         "every cell's D8 path reaches the edge"
     );
     // Erosion with `fill_pits` and no droplets or thermal steps is the fill itself.
-    let config = ErosionConfig {
+    let config = droplets_only(ErosionConfig {
         droplets: Some(0),
         thermal_iterations: 0,
         fill_pits: true,
         ..Default::default()
-    };
+    });
     let mut eroded = field.clone();
     landform::erosion::erode(&mut eroded, &config, 1, &Default::default(), &|_| {}).unwrap();
     assert!(eroded.data() == filled.data());

@@ -6,6 +6,7 @@ mod util;
 mod chunk;
 mod config_errors;
 mod erosion;
+mod fluvial;
 mod fuzz;
 mod layers;
 mod mesh;

@@ -57,6 +57,91 @@ pub struct ErosionConfig {
     /// a millimetre a cell, Barnes et al. 2014), so every cell drains to the field's edge.
     /// By default off.
     pub fill_pits: bool,
+    /// Fill the depressions left at the end (sediment settling flat in the hollows the droplets
+    /// leave, within a millimetre a cell), so every cell of the result drains to the field's
+    /// edge. For finite fields (`generate`, `export`); the explorer's and `tiles`' erosion
+    /// tiles, which must agree at their seams, leave it out. By default on.
+    pub fill_after: bool,
+    /// Stream-power fluvial erosion on a coarse grid before the droplets
+    /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
+    /// fields (`generate`, `export`); the erosion tiles of the explorer and `tiles` leave it
+    /// out. On by default.
+    pub fluvial: FluvialConfig,
+}
+
+/// Stream-power fluvial erosion (`[erosion.fluvial]`): `dh/dt = U - K A^m S^n + D ∇²h`,
+/// solved implicitly (Braun and Willett 2013) on a grid of `cell` metres laid over the field;
+/// the change in height is carried back to the field's own cells. Drainage area `A` is in
+/// square metres, slope `S` in metres a metre, time in years.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FluvialConfig {
+    /// Whether the pass runs. By default on.
+    pub enabled: bool,
+    /// Side of the coarse grid's cells in metres, 1 to 10^4 (a field of larger cells is solved
+    /// on its own cells). By default 32 m.
+    pub cell: f64,
+    /// Years simulated, above 0, at most 10^9. By default 200,000.
+    pub years: f64,
+    /// Time steps the years are split into, 1 to 10,000. By default 40.
+    pub steps: u32,
+    /// Erodibility `K` in m^(1-2m) a year, above 0, at most 1 (scaled per cell by the biomes'
+    /// hardness). By default 2 x 10^-5.
+    pub k: f64,
+    /// Drainage area exponent `m`, 0 to 2. By default 0.5.
+    pub m: f64,
+    /// Slope exponent `n`, 0.5 to 4 (1 is solved in closed form, others by Newton's method).
+    /// By default 1.
+    pub n: f64,
+    /// Uplift `U` in metres a year, 0 to 1, added everywhere but at the outlets. By default 0.
+    pub uplift: f64,
+    /// Hillslope diffusivity `D` in square metres a year, 0 to 10^4. By default 0.01.
+    pub diffusion: f64,
+}
+
+impl Default for FluvialConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            cell: 32.0,
+            years: 200_000.0,
+            steps: 40,
+            k: 2e-5,
+            m: 0.5,
+            n: 1.0,
+            uplift: 0.0,
+            diffusion: 0.01,
+        }
+    }
+}
+
+impl FluvialConfig {
+    fn check(&self) -> Result<(), FieldError> {
+        let ranges: [(&'static str, f64, Bound, Bound); 8] = [
+            ("fluvial.cell", self.cell, (1.0, true), (1e4, true)),
+            ("fluvial.years", self.years, (0.0, false), (1e9, true)),
+            (
+                "fluvial.steps",
+                f64::from(self.steps),
+                (1.0, true),
+                (1e4, true),
+            ),
+            ("fluvial.k", self.k, (0.0, false), (1.0, true)),
+            ("fluvial.m", self.m, (0.0, true), (2.0, true)),
+            ("fluvial.n", self.n, (0.5, true), (4.0, true)),
+            ("fluvial.uplift", self.uplift, (0.0, true), (1.0, true)),
+            (
+                "fluvial.diffusion",
+                self.diffusion,
+                (0.0, true),
+                (1e4, true),
+            ),
+        ];
+        for (name, v, (lo, lo_in), (hi, hi_in)) in ranges {
+            range(name, v, lo, lo_in, hi, hi_in)?;
+        }
+        Ok(())
+    }
 }
 
 impl Default for ErosionConfig {
@@ -81,6 +166,8 @@ impl Default for ErosionConfig {
             talus_angle: 40.0,
             thermal_rate: 0.25,
             fill_pits: false,
+            fill_after: true,
+            fluvial: FluvialConfig::default(),
         }
     }
 }
@@ -183,7 +270,7 @@ impl ErosionConfig {
         for (name, v, (lo, lo_in), (hi, hi_in)) in ranges {
             range(name, v, lo, lo_in, hi, hi_in)?;
         }
-        Ok(())
+        self.fluvial.check()
     }
 
     /// Droplets for a field of `cells` cells.

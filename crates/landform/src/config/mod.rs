@@ -12,7 +12,7 @@ mod species;
 mod validate;
 
 pub use biome::{BiomeConfig, BlendConfig, Combine, Rule, MAX_BIOMES};
-pub use erosion::ErosionConfig;
+pub use erosion::{ErosionConfig, FluvialConfig};
 pub use layout::{LayoutConfig, LayoutMap, LayoutMapConfig};
 pub use species::SpeciesConfig;
 

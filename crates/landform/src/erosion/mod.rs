@@ -17,6 +17,7 @@
 
 mod droplet;
 pub mod fill;
+pub mod fluvial;
 mod thermal;
 
 use rayon::prelude::*;
@@ -38,6 +39,9 @@ pub struct Climate<'a> {
     /// How easily each cell wears, a multiplier on what a droplet erodes: 1 is normal, 0.5 rock
     /// twice as hard. [`crate::World::erode`] makes it from the biomes' `hardness`.
     pub erodibility: Option<&'a [f32]>,
+    /// Sea level in metres: the fluvial pass's base level (ground at or below it is sea, an
+    /// outlet whose height stays).
+    pub sea_level: Option<f64>,
 }
 
 /// Totals of one erosion run, in cubic metres.
@@ -147,6 +151,9 @@ pub fn erode(
         fill::fill_depressions(field.data_mut(), w, h, FILL_EPSILON);
     }
     let before = field.data().to_vec();
+    if config.fluvial.enabled {
+        fluvial_pass(field, &config.fluvial, config.humidity_rainfall, climate);
+    }
     if w >= 2 && h >= 2 {
         hydraulic(field, config, seed, climate, &mut maps, progress);
     }
@@ -161,6 +168,10 @@ pub fn erode(
             config.thermal_rate,
             config.thermal_iterations,
         );
+    }
+    // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
+    if config.fill_after && field.data() != before.as_slice() {
+        fill::fill_depressions(field.data_mut(), w, h, FILL_EPSILON);
     }
     // Net masks: what each cell lost or gained over the whole run.
     for (((e, d), &b), &a) in maps
@@ -178,6 +189,127 @@ pub fn erode(
     maps.stats.deposited = maps.deposited.iter().map(|&v| f64::from(v)).sum::<f64>() * area;
     maps.stats.lost *= area;
     Ok(maps)
+}
+
+/// The fluvial pass over `field`: its heights averaged onto a grid of `config.cell` metres
+/// (at least the field's cell) whose nodes sit every `cell` metres from the field's first
+/// sample, [`fluvial::stream_power`] on that grid, and the change in height carried back to
+/// every cell of the field by Catmull-Rom interpolation, so the field keeps its own detail; then
+/// the field's depressions are filled ([`fill::fill_depressions`]). A pass that changes
+/// nothing (flat ground without uplift) leaves the field as it was, bit for bit.
+fn fluvial_pass(
+    field: &mut HeightField,
+    config: &crate::config::FluvialConfig,
+    humidity_rainfall: f64,
+    climate: &Climate<'_>,
+) {
+    let (w, h) = (field.region().width(), field.region().height());
+    if w < 3 || h < 3 {
+        return;
+    }
+    let fine = field.region().cell();
+    let step = (config.cell / fine).max(1.0);
+    let (cw, ch) = (
+        ((w - 1) as f64 / step).ceil() as usize + 1,
+        ((h - 1) as f64 / step).ceil() as usize + 1,
+    );
+    // The mean of the field's cells within half a coarse cell of each node.
+    let average = |plane: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        let mut out = Vec::with_capacity(cw * ch);
+        let span = |k: usize, len: usize| {
+            let centre = k as f64 * step;
+            let lo = (centre - step / 2.0).ceil().max(0.0) as usize;
+            let hi = ((centre + step / 2.0).floor() as usize).min(len - 1);
+            lo.min(len - 1)..=hi.max(lo.min(len - 1))
+        };
+        for r in 0..ch {
+            for c in 0..cw {
+                let (mut sum, mut count) = (0.0, 0.0);
+                for fr in span(r, h) {
+                    for fc in span(c, w) {
+                        sum += plane(fr * w + fc);
+                        count += 1.0;
+                    }
+                }
+                out.push(sum / count);
+            }
+        }
+        out
+    };
+    let data = field.data();
+    let before = average(&|i| f64::from(data[i]));
+    let erodibility = climate.erodibility.map(|e| average(&|i| f64::from(e[i])));
+    let rainfall = climate.humidity.map(|hum| {
+        average(&|i| {
+            ((1.0 - humidity_rainfall) + humidity_rainfall * 2.0 * f64::from(hum[i])).max(0.0)
+        })
+    });
+    let mut grid = fluvial::FluvialGrid {
+        w: cw,
+        h: ch,
+        cell: step * fine,
+        heights: before.clone(),
+    };
+    fluvial::stream_power(
+        &mut grid,
+        config,
+        &fluvial::FluvialInputs {
+            erodibility: erodibility.as_deref(),
+            rainfall: rainfall.as_deref(),
+            sea_level: climate.sea_level,
+        },
+    );
+    let delta: Vec<f64> = grid
+        .heights
+        .iter()
+        .zip(&before)
+        .map(|(a, b)| a - b)
+        .collect();
+    if delta.iter().all(|&d| d == 0.0) {
+        return;
+    }
+    // Catmull-Rom in both directions: the carried change is smooth across the coarse cells'
+    // edges (bilinear interpolation would crease the ground along every one of them).
+    let taps = |t: f64, k: usize, len: usize| -> [(usize, f64); 4] {
+        let (t2, t3) = (t * t, t * t * t);
+        let weights = [
+            0.5 * (-t3 + 2.0 * t2 - t),
+            0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+            0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+            0.5 * (t3 - t2),
+        ];
+        let at = |o: isize| (k as isize + o).clamp(0, len as isize - 1) as usize;
+        [
+            (at(-1), weights[0]),
+            (at(0), weights[1]),
+            (at(1), weights[2]),
+            (at(2), weights[3]),
+        ]
+    };
+    let column_taps: Vec<[(usize, f64); 4]> = (0..w)
+        .map(|c| {
+            let fx = c as f64 / step;
+            let c0 = (fx.floor() as usize).min(cw - 2);
+            taps(fx - c0 as f64, c0, cw)
+        })
+        .collect();
+    let data = field.data_mut();
+    let mut row = vec![0.0f64; cw];
+    for r in 0..h {
+        let fz = r as f64 / step;
+        let r0 = (fz.floor() as usize).min(ch - 2);
+        let rows = taps(fz - r0 as f64, r0, ch);
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = rows.iter().map(|&(rr, wt)| wt * delta[rr * cw + c]).sum();
+        }
+        for (c, taps) in column_taps.iter().enumerate() {
+            let d: f64 = taps.iter().map(|&(cc, wt)| wt * row[cc]).sum();
+            data[r * w + c] += d as f32;
+        }
+    }
+    // Detail finer than the coarse cell still holds hollows along the cut channels' floors:
+    // fill them, so the channels drain at the field's own resolution.
+    fill::fill_depressions(data, w, h, FILL_EPSILON);
 }
 
 fn hydraulic(

@@ -16,6 +16,7 @@ use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use super::JoinError;
+use crate::config::ErosionConfig;
 use crate::grid::WorldGrid;
 use crate::seed::{derive_seed, mix64};
 use crate::world::World;
@@ -185,7 +186,15 @@ impl<'w> ErosionTiles<'w> {
         let base = grid.heights().to_vec();
         let seed =
             mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
-        self.world.erode_seeded(&mut grid, seed, &|_| {})?;
+        // The droplets and thermal erosion only: the fluvial pass and the last filling need the
+        // whole of a finite field (rivers gather from anywhere upstream, a hollow drains over
+        // its lowest rim), which an endless world's tile is not.
+        let mut settings = ErosionConfig {
+            fill_after: false,
+            ..config.erosion.clone()
+        };
+        settings.fluvial.enabled = false;
+        self.world.erode_with(&mut grid, &settings, seed, &|_| {})?;
         Ok(TileWindow {
             first,
             base,
