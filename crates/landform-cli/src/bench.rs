@@ -87,8 +87,8 @@ pub fn landform_erosion(field: &landform::HeightField, config: &WorldConfig, dro
     f.data()[f.data().len() / 2]
 }
 
-/// Landform's fluvial pass alone (the config's `[erosion.fluvial]`, with the filling of the
-/// field it ends with) on `field`.
+/// Landform's fluvial pass alone (the config's `[erosion.fluvial]`: averaging onto its grid,
+/// the solver, the change carried back) on `field`.
 ///
 /// # Panics
 /// Never for valid settings.
@@ -324,7 +324,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     });
     let f = &config.erosion.fluvial;
     println!(
-        "\n(c2) fluvial pass on {big}x{big} ({} m grid, {} steps, then the field's pits filled): {:.0} ms; \
+        "\n(c2) fluvial pass on {big}x{big} ({} m grid, {} steps): {:.0} ms; \
          {cells} droplets on the same field ({threads} threads): {:.0} ms; ratio {:.2}",
         f.cell,
         f.steps,

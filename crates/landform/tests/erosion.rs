@@ -184,7 +184,7 @@ fn eroded_default_world_golden_hash() {
     let got = eroded_hash(&config);
     // Changed from 0x16fc_93a1_abd8_bec9 when the fluvial pass and the last filling became
     // part of the default erosion (issue 14); the droplets' own bytes are held below.
-    let expected = 0x6153_e6f0_052c_b492_u64;
+    let expected = 0xa3ed_884e_9f5a_6999_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets and thermal erosion alone, as the explorer's and `tiles`' erosion tiles
     // run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the

@@ -120,22 +120,6 @@ pub fn stream_power(
     }
 }
 
-/// The neighbours of cell `i` of a `w x h` grid with their distances in cells.
-fn neighbours(w: usize, h: usize, i: usize) -> impl Iterator<Item = (usize, f64)> {
-    let (c, r) = ((i % w) as isize, (i / w) as isize);
-    NEIGHBOURS.iter().filter_map(move |&(dc, dr)| {
-        let (nc, nr) = (c + dc, r + dr);
-        (nc >= 0 && nr >= 0 && nc < w as isize && nr < h as isize).then(|| {
-            let distance = if dc != 0 && dr != 0 {
-                std::f64::consts::SQRT_2
-            } else {
-                1.0
-            };
-            (nr as usize * w + nc as usize, distance)
-        })
-    })
-}
-
 struct Solver {
     w: usize,
     h: usize,
@@ -184,28 +168,45 @@ impl Solver {
                 self.queue.push(Queued(height, i));
             }
         }
+        let (w, h) = (self.w, self.h);
+        // Index offsets and distances of the eight neighbours of a cell off the edge.
+        let offsets: [(isize, f64); 8] = NEIGHBOURS.map(|(dc, dr)| {
+            let distance = if dc != 0 && dr != 0 {
+                std::f64::consts::SQRT_2
+            } else {
+                1.0
+            };
+            (dr * w as isize + dc, distance)
+        });
         while let Some(Queued(level, i)) = self.queue.pop() {
             self.stack.push(i);
             self.stacked[i] = true;
-            if !self.outlet[i] {
-                // Drain to the steepest neighbour below already in the stack; the one that
-                // reached this cell (`receiver[i]`, set when it was queued) otherwise.
-                let mut best = 0.0;
-                for (j, distance) in neighbours(self.w, self.h, i) {
+            let (c, r) = (i % w, i / w);
+            let inside = c > 0 && r > 0 && c < w - 1 && r < h - 1;
+            // The receiver: the steepest neighbour below already in the stack; the one that
+            // reached this cell (`receiver[i]`, set when it was queued) where none is below.
+            let mut best = 0.0;
+            for (k, &(offset, distance)) in offsets.iter().enumerate() {
+                let j = if inside {
+                    (i as isize + offset) as usize
+                } else {
+                    let (nc, nr) = (c as isize + NEIGHBOURS[k].0, r as isize + NEIGHBOURS[k].1);
+                    if nc < 0 || nr < 0 || nc >= w as isize || nr >= h as isize {
+                        continue;
+                    }
+                    nr as usize * w + nc as usize
+                };
+                if self.stacked[j] {
                     let drop = (heights[i] - heights[j]) / distance;
-                    if drop > best && self.stacked[j] {
+                    if drop > best && !self.outlet[i] {
                         best = drop;
                         self.receiver[i] = j;
                     }
+                } else if !self.visited[j] {
+                    self.visited[j] = true;
+                    self.receiver[j] = i;
+                    self.queue.push(Queued(heights[j].max(level), j));
                 }
-            }
-            for (j, _) in neighbours(self.w, self.h, i) {
-                if self.visited[j] {
-                    continue;
-                }
-                self.visited[j] = true;
-                self.receiver[j] = i;
-                self.queue.push(Queued(heights[j].max(level), j));
             }
         }
     }
@@ -248,7 +249,8 @@ impl Solver {
             let k = config.k * erodibility.map_or(1.0, |e| e[i].max(0.0));
             let start = heights[i] + config.uplift * dt;
             let below = heights[r];
-            let power = k * self.area[i].powf(m) * dt;
+            let area = self.area[i];
+            let power = k * if m == 0.5 { area.sqrt() } else { area.powf(m) } * dt;
             heights[i] = if start <= below || (n - 1.0).abs() < 1e-12 {
                 // n = 1, or a cell in a basin rising toward its outlet: the closed form of
                 // (h - start) + f (h - below) = 0, written so that start == below stays exact.

@@ -194,9 +194,10 @@ pub fn erode(
 /// The fluvial pass over `field`: its heights averaged onto a grid of `config.cell` metres
 /// (at least the field's cell) whose nodes sit every `cell` metres from the field's first
 /// sample, [`fluvial::stream_power`] on that grid, and the change in height carried back to
-/// every cell of the field by Catmull-Rom interpolation, so the field keeps its own detail; then
-/// the field's depressions are filled ([`fill::fill_depressions`]). A pass that changes
-/// nothing (flat ground without uplift) leaves the field as it was, bit for bit.
+/// every cell of the field by Catmull-Rom interpolation, so the field keeps its own detail.
+/// Detail finer than the coarse cell still holds hollows along the cut channels' floors: the
+/// last filling (`fill_after`) drains them. A pass that changes nothing (flat ground without
+/// uplift) leaves the field as it was, bit for bit.
 fn fluvial_pass(
     field: &mut HeightField,
     config: &crate::config::FluvialConfig,
@@ -307,9 +308,6 @@ fn fluvial_pass(
             data[r * w + c] += d as f32;
         }
     }
-    // Detail finer than the coarse cell still holds hollows along the cut channels' floors:
-    // fill them, so the channels drain at the field's own resolution.
-    fill::fill_depressions(data, w, h, FILL_EPSILON);
 }
 
 fn hydraulic(
