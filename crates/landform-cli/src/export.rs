@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use anyhow::anyhow;
-use landform::mesh::{build_mesh, MeshOptions, Shading, Winding};
+use landform::mesh::{build_mesh, HeightBands, MeshOptions, Shading, Winding};
 use landform::World;
 use landform_io::{
     quantize_heights, write_glb, write_obj, write_png16, write_r16, write_splat_maps, BiomeInfo,
@@ -84,7 +84,7 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
         },
         color_mode: args.color_mode,
         skirts: args.skirts,
-        ..MeshOptions::default()
+        bands: HeightBands::for_sea_level(config.sea_level),
     };
     let meshing = wants(Format::Glb) || wants(Format::Obj);
     if meshing && ((region.width() - 1) % stride != 0 || (region.height() - 1) % stride != 0) {
@@ -212,6 +212,7 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
         "cell": region.cell(),
         "origin": region.origin(),
         "eroded": args.world_erosion,
+        "sea_level": config.sea_level,
         "height_range": range,
         "height_step": range.step(),
         "biomes": BiomeInfo::list(&config, wants(Format::Splat)),

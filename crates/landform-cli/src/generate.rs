@@ -98,7 +98,8 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let erosion = match &eroded {
         Some((maps, seconds)) => {
             let (erosion_max, deposition_max) =
-                write_erosion_files(&out, &grid, maps, &mut files).map_err(Failure::other)?;
+                write_erosion_files(&out, &grid, maps, config.sea_level, &mut files)
+                    .map_err(Failure::other)?;
             Some(ErosionInfo {
                 droplets: maps.stats.droplets,
                 droplets_per_second: maps.stats.droplets as f64 / seconds.max(1e-9),
@@ -121,6 +122,7 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         origin: region.origin(),
         height_range: written.range,
         height_step: written.range.step(),
+        sea_level: config.sea_level,
         biomes: written.biomes,
         files,
         timings,

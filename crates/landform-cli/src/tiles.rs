@@ -286,6 +286,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         "tile_origin": "tile (x, z) starts at world metres (x * tile_metres, z * tile_metres); neighbours share their edge samples",
         "height_range": range,
         "height_step": range.step(),
+        "sea_level": config.sea_level,
         "eroded": args.erosion,
         "erosion_tile_cells": args.erosion.then_some(EROSION_TILE),
         "files": {

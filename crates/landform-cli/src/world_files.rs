@@ -27,6 +27,7 @@ pub fn write_erosion_files(
     out: &OutputDir,
     grid: &WorldGrid,
     maps: &landform::ErosionMaps,
+    sea_level: Option<f64>,
     files: &mut Vec<(String, String)>,
 ) -> Result<(f32, f32), IoError> {
     let (w, h) = (grid.region().width(), grid.region().height());
@@ -61,17 +62,29 @@ pub fn write_erosion_files(
     let field = landform::HeightField::new(*grid.region(), grid.heights().to_vec())
         .expect("a grid's heights match its region");
     let area = analyze::upstream_area(&field);
-    write_png16(&out.file("rivers.png"), w, h, &analyze::rivers_png(&area))?;
+    let sea = sea_level.map(|s| s as f32);
+    write_png16(
+        &out.file("rivers.png"),
+        w,
+        h,
+        &analyze::rivers_png(&area, grid.heights(), sea),
+    )?;
     files.push((
         "rivers.png".into(),
         "D8 upstream area of the eroded heights, 16-bit log scale: v is 10^(12 v / 65535) m2 \
-         (a square kilometre is 32768)"
+         (a square kilometre is 32768); 0 in the sea"
             .into(),
     ));
-    write_gray8(&out.file("wetness.png"), w, h, analyze::wetness(&area))?;
+    write_gray8(
+        &out.file("wetness.png"),
+        w,
+        h,
+        analyze::wetness(&area, grid.heights(), sea),
+    )?;
     files.push((
         "wetness.png".into(),
-        "8-bit wetness for splat maps: log10 of the upstream area in m2 from 2 (0) to 6 (255)"
+        "8-bit wetness for splat maps: log10 of the upstream area in m2 from 2 (0) to 6 (255); \
+         255 in the sea"
             .into(),
     ));
     Ok((maxima[0], maxima[1]))
@@ -147,10 +160,15 @@ pub fn write_world_files(
         );
     }
 
-    write_rgb8(&out.file("relief.png"), w, h, relief(grid, &colours))?;
+    write_rgb8(
+        &out.file("relief.png"),
+        w,
+        h,
+        relief(grid, &colours, config.sea_level.map(|s| s as f32)),
+    )?;
     note(
         "relief.png",
-        "hill-shaded terrain in weight-blended biome colours",
+        "hill-shaded terrain in weight-blended biome colours, the sea blue below sea_level",
     );
     Ok(Written {
         range,

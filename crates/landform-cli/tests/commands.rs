@@ -226,6 +226,67 @@ fn generate_with_erosion_writes_masks_and_changes_the_heights() {
     assert!(meta["erosion"]["droplets_per_second"].as_f64().unwrap() > 0.0);
 }
 
+/// The islands' sea: recorded in world.json and terrain.json, and drawn in the relief over
+/// the ground below it and nowhere else.
+#[test]
+fn the_sea_level_is_recorded_and_drawn_in_the_relief() {
+    let dir = tempfile::tempdir().unwrap();
+    let (sea, dry) = (dir.path().join("sea"), dir.path().join("dry"));
+    let args = [
+        "generate", "--preset", "islands", "--size", "200", "--cell", "20",
+    ];
+    let o = landform(&[&args[..], &["--out", sea.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = landform(
+        &[
+            &args[..],
+            &["--set", "sea_level=-10000", "--out", dry.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sea.join("world.json")).unwrap()).unwrap();
+    assert_eq!(meta["sea_level"], 0.0);
+    let (lo, hi) = (
+        meta["height_range"]["min"].as_f64().unwrap(),
+        meta["height_range"]["max"].as_f64().unwrap(),
+    );
+    let (_, _, q) = read_png16(&sea.join("heightmap.png"));
+    let height = |v: u16| lo + (hi - lo) * f64::from(v) / 65535.0;
+    let rgb = |d: &std::path::Path| decode(&d.join("relief.png")).1;
+    let (wet, dry) = (rgb(&sea), rgb(&dry));
+    let (mut under, mut blue) = (0, 0);
+    for (i, &v) in q.iter().enumerate() {
+        let (a, b) = (&wet[3 * i..3 * i + 3], &dry[3 * i..3 * i + 3]);
+        let h = height(v);
+        if h > 0.5 {
+            assert_eq!(a, b, "dry land at {h} m is drawn as without a sea");
+        } else if h < -0.5 {
+            under += 1;
+            blue += usize::from(a[2] > a[0] + 40 && a[2] > a[1]);
+        }
+    }
+    assert!(under > 1000, "{under} samples under the sea");
+    assert_eq!(blue, under, "every sample under the sea is blue");
+    let o = landform(&[
+        "export",
+        "--preset",
+        "islands",
+        "--size",
+        "65",
+        "--cell",
+        "20",
+        "--out",
+        dir.path().join("ex").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("ex/terrain.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["sea_level"], 0.0);
+}
+
 #[test]
 fn export_writes_every_format_with_metadata() {
     let dir = tempfile::tempdir().unwrap();

@@ -124,6 +124,8 @@ pub struct WorldMetadata {
     pub height_range: HeightRange,
     /// Metres per 16-bit step.
     pub height_step: f64,
+    /// The world's sea level in metres (`null`: no sea).
+    pub sea_level: Option<f64>,
     /// The biomes in config order.
     pub biomes: Vec<BiomeInfo>,
     /// Files written, with what each holds.

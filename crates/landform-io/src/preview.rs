@@ -32,11 +32,15 @@ pub fn biome_map(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
         .collect()
 }
 
+/// The relief's sea colour (before darkening by depth).
+const SEA: [f32; 3] = [38.0, 92.0, 170.0];
+
 /// A hill-shaded relief: biome colours blended by weight, lit by a sun from the north-west at
 /// 45 degrees. Normals come from central differences of the heights in metres, so the shading
-/// shows true slopes at the grid's cell size.
+/// shows true slopes at the grid's cell size. Ground below `sea_level` is under the sea's blue,
+/// darker with depth (to 30 m).
 #[must_use]
-pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
+pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]], sea_level: Option<f32>) -> Vec<u8> {
     let (w, h) = (grid.region().width(), grid.region().height());
     let cell = grid.region().cell() as f32;
     let light = {
@@ -65,7 +69,20 @@ pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]]) -> Vec<u8> {
                     rgb[k] += wgt * f32::from(col[k]);
                 }
             }
-            out.extend(rgb.map(|v| (v * shade).clamp(0.0, 255.0).round() as u8));
+            let mut lit = rgb.map(|v| v * shade);
+            if let Some(sea) = sea_level {
+                let depth = sea - grid.heights()[i];
+                if depth > 0.0 {
+                    // Under water: the sea's colour over the lit ground, opaque and darker
+                    // with depth.
+                    let deep = (depth / 30.0).min(1.0);
+                    let t = 0.7 + 0.3 * deep;
+                    for (v, water) in lit.iter_mut().zip(SEA) {
+                        *v += (water * (1.0 - 0.4 * deep) - *v) * t;
+                    }
+                }
+            }
+            out.extend(lit.map(|v| v.clamp(0.0, 255.0).round() as u8));
         }
     }
     out

@@ -136,6 +136,7 @@ impl App {
     /// first while the old ones stay drawn.
     fn apply_world(&mut self, world: Arc<World>) {
         self.world = world.clone();
+        self.look.water_level = world.config().sea_level;
         let assets = Assets::load(&world, self.config_dir.as_deref());
         if let Some(gpu) = &mut self.gpu {
             gpu.renderer.set_ground(&assets.ground);

@@ -208,9 +208,10 @@ fn start_camera(args: &Args, world: &World, pitch: f32) -> Camera {
     }
 }
 
-/// Fog, sun and shading from the flags.
-fn look(args: &Args) -> Look {
+/// Fog, sun and shading from the flags; the water plane at `world`'s sea level.
+fn look(args: &Args, world: &World) -> Look {
     Look {
+        water_level: world.config().sea_level,
         fog_density: args.fog,
         sun_azimuth: args.sun.0,
         sun_elevation: args.sun.1,
@@ -247,7 +248,7 @@ fn screenshot(
 ) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let mut camera = start_camera(args, &world, -12.0);
-    let look = look(args);
+    let look = look(args, &world);
     let assets = assets(args, &world);
     let renderer = renderer_with(args, &assets)?;
     let settings = StreamSettings {
@@ -361,7 +362,7 @@ fn fly(
     frames: u32,
 ) -> anyhow::Result<Flight> {
     let start = start_camera(args, world, -8.0);
-    let look = look(args);
+    let look = look(args, world);
     let target = renderer.device().create_texture(&wgpu::TextureDescriptor {
         label: Some("bench"),
         size: wgpu::Extent3d {
@@ -575,7 +576,7 @@ fn bench_edit(args: &Args, world: World, edits: u32) -> anyhow::Result<()> {
 fn explore(args: &Args, world: World, declared: bool) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let camera = start_camera(args, &world, -12.0);
-    let look = look(args);
+    let look = look(args, &world);
     let settings = stream_settings(args, declared);
     let assets = assets(args, &world);
     landform_view::app::App::new(world, camera, look, settings)

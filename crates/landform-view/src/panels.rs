@@ -591,6 +591,42 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             &at.path("thermal_iterations"),
             DragValue::new(&mut e.thermal_iterations).range(0..=10_000),
         );
+        ui.label("fill pits last");
+        ui.checkbox(&mut e.fill_after, "");
+        ui.end_row();
+        let f = &mut e.fluvial;
+        ui.label("fluvial pass");
+        ui.checkbox(&mut f.enabled, "(finite exports only)");
+        ui.end_row();
+        let fluvial = |ui: &mut Ui, name: &str, key: &str, v: &mut f64, speed: f64| {
+            grid_value(
+                ui,
+                at,
+                name,
+                &at.path(&format!("fluvial.{key}")),
+                DragValue::new(v).speed(speed),
+            );
+        };
+        fluvial(ui, "fluvial cell (m)", "cell", &mut f.cell, 1.0);
+        fluvial(ui, "fluvial years", "years", &mut f.years, 1000.0);
+        grid_value(
+            ui,
+            at,
+            "fluvial steps",
+            &at.path("fluvial.steps"),
+            DragValue::new(&mut f.steps).range(1..=10_000),
+        );
+        fluvial(ui, "erodibility K", "k", &mut f.k, 1e-6);
+        fluvial(ui, "area exponent m", "m", &mut f.m, 0.01);
+        fluvial(ui, "slope exponent n", "n", &mut f.n, 0.01);
+        fluvial(ui, "uplift (m/yr)", "uplift", &mut f.uplift, 1e-5);
+        fluvial(
+            ui,
+            "diffusion (m2/yr)",
+            "diffusion",
+            &mut f.diffusion,
+            0.001,
+        );
     });
 }
 
@@ -709,6 +745,21 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                     "elevation_height",
                     DragValue::new(&mut c.elevation_height).speed(1.0),
                 );
+                ui.label("sea level (m)");
+                ui.horizontal(|ui| {
+                    let mut sea = c.sea_level.is_some();
+                    ui.checkbox(&mut sea, "");
+                    match (sea, c.sea_level) {
+                        (true, None) => c.sea_level = Some(0.0),
+                        (false, Some(_)) => c.sea_level = None,
+                        _ => {}
+                    }
+                    if let Some(level) = &mut c.sea_level {
+                        ui.add(DragValue::new(level).speed(0.5));
+                    }
+                });
+                ui.end_row();
+                at.grid_note(ui, "sea_level");
                 grid_value(
                     ui,
                     at,

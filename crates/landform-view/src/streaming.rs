@@ -15,7 +15,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use landform::join::ErosionTiles;
-use landform::mesh::{ColorMode, MeshOptions, Shading};
+use landform::mesh::{ColorMode, HeightBands, MeshOptions, Shading};
 use landform::scatter::Species;
 use landform::{Chunk, ChunkCoord, World};
 
@@ -377,6 +377,7 @@ impl Streamer {
                     Shading::Smooth
                 },
                 skirts: true,
+                bands: HeightBands::for_sea_level(self.state.world.config().sea_level),
                 ..Default::default()
             },
             plants: self.settings.plants_up_to_lod.is_some_and(|l| lod <= l),

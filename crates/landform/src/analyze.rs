@@ -127,21 +127,35 @@ pub fn upstream_area(field: &HeightField) -> Vec<f64> {
 
 /// `rivers.png`'s 16-bit values: `round(65535 · log10(area m²) / 12)`, so a value `v` is
 /// `10^(12 v / 65535)` square metres upstream (one 4 m cell, 16 m², is 6,576; a square
-/// kilometre 32,768).
+/// kilometre 32,768); 0 in the sea (`heights` at or below `sea_level`).
 #[must_use]
-pub fn rivers_png(area: &[f64]) -> Vec<u16> {
+pub fn rivers_png(area: &[f64], heights: &[f32], sea_level: Option<f32>) -> Vec<u16> {
+    let sea = sea_level.unwrap_or(f32::NEG_INFINITY);
     area.iter()
-        .map(|&a| {
-            (65535.0 * (a.max(1.0).log10() / RIVERS_LOG10_MAX).clamp(0.0, 1.0)).round() as u16
+        .zip(heights)
+        .map(|(&a, &h)| {
+            if h <= sea {
+                0
+            } else {
+                (65535.0 * (a.max(1.0).log10() / RIVERS_LOG10_MAX).clamp(0.0, 1.0)).round() as u16
+            }
         })
         .collect()
 }
 
 /// Wetness for splat maps, 8-bit: `log10(area m²)` from 2 (100 m² upstream: dry) to 6
-/// (a square kilometre: a stream) as 0 to 255.
+/// (a square kilometre: a stream) as 0 to 255; 255 in the sea.
 #[must_use]
-pub fn wetness(area: &[f64]) -> Vec<u8> {
+pub fn wetness(area: &[f64], heights: &[f32], sea_level: Option<f32>) -> Vec<u8> {
+    let sea = sea_level.unwrap_or(f32::NEG_INFINITY);
     area.iter()
-        .map(|&a| (255.0 * ((a.max(1.0).log10() - 2.0) / 4.0).clamp(0.0, 1.0)).round() as u8)
+        .zip(heights)
+        .map(|(&a, &h)| {
+            if h <= sea {
+                255
+            } else {
+                (255.0 * ((a.max(1.0).log10() - 2.0) / 4.0).clamp(0.0, 1.0)).round() as u8
+            }
+        })
         .collect()
 }

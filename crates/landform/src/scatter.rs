@@ -5,8 +5,8 @@
 //! metres. Each cell holds at most one candidate, at a position, priority and acceptance draw
 //! hashed from the world seed, the species and the cell's integer coordinates; a candidate
 //! survives the density draw (density times cell area, times its biome's weight there), the
-//! slope limit and the altitude range; then it is kept only if no surviving candidate within
-//! `min_spacing` has a higher priority. Kept points are therefore never closer than the
+//! slope limit, the altitude range and the sea (no plant stands at or below sea level); then
+//! it is kept only if no surviving candidate within `min_spacing` has a higher priority. Kept points are therefore never closer than the
 //! spacing, and whether a point is kept depends only on the world near it: any chunk, made in
 //! any order, finds the same instances, and an instance belongs to the one chunk whose
 //! half-open square holds it.
@@ -37,6 +37,8 @@ pub struct Species {
     pub name: String,
     /// The config.
     pub config: SpeciesConfig,
+    /// The world's sea level: the species stands only on ground above it.
+    pub sea_level: Option<f64>,
     seed: u64,
 }
 
@@ -53,7 +55,11 @@ struct Candidate {
 }
 
 impl Species {
-    pub(crate) fn prepare(world_seed: u64, biomes: &[BiomeConfig]) -> Vec<Species> {
+    pub(crate) fn prepare(
+        world_seed: u64,
+        biomes: &[BiomeConfig],
+        sea_level: Option<f64>,
+    ) -> Vec<Species> {
         let mut out = Vec::new();
         for (b, biome) in biomes.iter().enumerate() {
             for s in &biome.species {
@@ -63,6 +69,7 @@ impl Species {
                     seed: derive_seed(world_seed, &format!("scatter/{name}")),
                     name,
                     config: s.clone(),
+                    sea_level,
                 });
             }
         }
@@ -150,6 +157,7 @@ pub fn scatter_species(
                 let (h, w) = ground.height_and_weight(cand.x, cand.z, sp.biome);
                 let fits = draw < accept * f64::from(w)
                     && (c.altitude[0]..=c.altitude[1]).contains(&h)
+                    && sp.sea_level.is_none_or(|sea| h > sea)
                     && ground.slope_degrees(cand.x, cand.z) <= c.max_slope;
                 fits.then_some((cand, h))
             } else {

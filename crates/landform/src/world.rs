@@ -261,7 +261,7 @@ impl World {
             let climate = Climate {
                 humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
                 erodibility: Some(&erodibility),
-                sea_level: None,
+                sea_level: self.config.sea_level,
             };
             erosion::erode(&mut field, settings, seed, &climate, progress)
         };
@@ -285,7 +285,7 @@ impl World {
     /// Every species of every biome, in config order.
     #[must_use]
     pub fn species(&self) -> Vec<Species> {
-        Species::prepare(self.config().seed, self.biomes())
+        Species::prepare(self.config().seed, self.biomes(), self.config().sea_level)
     }
 
     /// The instances standing in `[x0, x1) x [z0, z1)` metres on the un-eroded world.

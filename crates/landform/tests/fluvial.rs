@@ -33,6 +33,7 @@ fn steady_state_slopes_follow_the_slope_area_law() {
             m: 0.5,
             n,
             uplift: 5e-4,
+            channel_area: 0.0,
             diffusion: 0.0,
         };
         let mut rng = SplitMix64::new(9);
@@ -137,6 +138,8 @@ fn a_tilted_noisy_plane_forms_channels_downhill() {
         thermal_iterations: 0,
         fluvial: FluvialConfig {
             cell: 16.0,
+            // Channels from 0.005 km² on this 1 km² plane.
+            channel_area: 5e3,
             ..FluvialConfig::default()
         },
         ..ErosionConfig::default()

@@ -11,4 +11,5 @@ mod fuzz;
 mod layers;
 mod mesh;
 mod noise_reference;
+mod sea;
 mod world;

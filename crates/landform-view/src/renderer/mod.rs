@@ -42,8 +42,9 @@ pub struct Look {
     pub sun_elevation: f32,
     /// Flat shading (a normal per face).
     pub flat: bool,
-    /// Water level in metres; below it the water plane shows.
-    pub water_level: f64,
+    /// Sea level in metres (the world's `sea_level`): the water plane lies there; `None`
+    /// draws no water.
+    pub water_level: Option<f64>,
     /// Sky colour overhead (linear RGB).
     pub zenith: [f32; 3],
     /// Sky colour at the horizon, also the fog colour (linear RGB).
@@ -63,7 +64,7 @@ impl Default for Look {
             sun_azimuth: 135.0,
             sun_elevation: 35.0,
             flat: false,
-            water_level: 6.0,
+            water_level: None,
             zenith: [0.12, 0.30, 0.75],
             horizon: [0.62, 0.72, 0.85],
             ambient: 0.35,
@@ -480,7 +481,7 @@ impl Renderer {
             horizon: [look.horizon[0], look.horizon[1], look.horizon[2], 1.0],
             params: [
                 if look.flat { 1.0 } else { 0.0 },
-                (look.water_level - origin.y) as f32,
+                (look.water_level.unwrap_or(-1e9) - origin.y) as f32,
                 look.ambient,
                 if look.textured { 1.0 } else { 0.0 },
             ],
@@ -599,8 +600,10 @@ impl Renderer {
                 stats.plants = count;
                 stats.plant_triangles = triangles;
             }
-            pass.set_pipeline(&self.water);
-            pass.draw(0..6, 0..1);
+            if look.water_level.is_some() {
+                pass.set_pipeline(&self.water);
+                pass.draw(0..6, 0..1);
+            }
         }
         self.queue.submit([encoder.finish()]);
         stats

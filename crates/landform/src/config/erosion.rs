@@ -42,7 +42,10 @@ pub struct ErosionConfig {
     pub initial_water: f64,
     /// Speed of a new droplet in cells per step, 0 to 10^6. By default 1.
     pub initial_speed: f64,
-    /// Radius of the erosion brush in cells, 1 to 8. By default 3.
+    /// Radius of the erosion brush in cells, 1 to 8. By default 5 (20 m at the default 4 m
+    /// cell): a narrower brush cuts rills a cell or two wide that roughen flat ground (at 3,
+    /// the default world's desert and plains reach 7.3x and 3.3x their un-eroded |Laplacian|
+    /// p99; at 5, 3.4x and 2.2x, for 1.4x the droplets' time).
     pub radius: u32,
     /// How strongly the humidity map scales rainfall, in [0, 1]: 0 rains evenly, 1 makes a
     /// droplet's water proportional to humidity (mean 1). By default 0.5.
@@ -57,11 +60,15 @@ pub struct ErosionConfig {
     /// a millimetre a cell, Barnes et al. 2014), so every cell drains to the field's edge.
     /// By default off.
     pub fill_pits: bool,
-    /// Fill the depressions left at the end (sediment settling flat in the hollows the droplets
-    /// leave, within a millimetre a cell), so every cell of the result drains to the field's
-    /// edge. For finite fields (`generate`, `export`); the explorer's and `tiles`' erosion
-    /// tiles, which must agree at their seams, leave it out. By default on.
+    /// Fill the shallow depressions left at the end (sediment settling flat, within a
+    /// millimetre a cell, in the hollows the droplets leave), so that they drain; hollows
+    /// deeper than `fill_depth` keep their shape. For finite fields (`generate`, `export`); the
+    /// explorer's and `tiles`' erosion tiles, which must agree at their seams, leave it out.
+    /// By default on.
     pub fill_after: bool,
+    /// The deepest depression `fill_after` fills, metres, 0 to 10^6 (10^6 fills every one).
+    /// By default 2 m.
+    pub fill_depth: f64,
     /// Stream-power fluvial erosion on a coarse grid before the droplets
     /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
     /// fields (`generate`, `export`); the erosion tiles of the explorer and `tiles` leave it
@@ -95,6 +102,10 @@ pub struct FluvialConfig {
     pub n: f64,
     /// Uplift `U` in metres a year, 0 to 1, added everywhere but at the outlets. By default 0.
     pub uplift: f64,
+    /// Least drainage area of a channel, square metres, 0 to 10^12: cells with less upstream
+    /// are hillslopes, shaped by diffusion only (stream power there would wear every slope
+    /// away). By default 10^5 m² (a tenth of a square kilometre).
+    pub channel_area: f64,
     /// Hillslope diffusivity `D` in square metres a year, 0 to 10^4. By default 0.01.
     pub diffusion: f64,
 }
@@ -110,6 +121,7 @@ impl Default for FluvialConfig {
             m: 0.5,
             n: 1.0,
             uplift: 0.0,
+            channel_area: 1e5,
             diffusion: 0.01,
         }
     }
@@ -117,7 +129,13 @@ impl Default for FluvialConfig {
 
 impl FluvialConfig {
     fn check(&self) -> Result<(), FieldError> {
-        let ranges: [(&'static str, f64, Bound, Bound); 8] = [
+        let ranges: [(&'static str, f64, Bound, Bound); 9] = [
+            (
+                "fluvial.channel_area",
+                self.channel_area,
+                (0.0, true),
+                (1e12, true),
+            ),
             ("fluvial.cell", self.cell, (1.0, true), (1e4, true)),
             ("fluvial.years", self.years, (0.0, false), (1e9, true)),
             (
@@ -160,13 +178,14 @@ impl Default for ErosionConfig {
             max_lifetime: 30,
             initial_water: 1.0,
             initial_speed: 1.0,
-            radius: 3,
+            radius: 5,
             humidity_rainfall: 0.5,
             thermal_iterations: 20,
             talus_angle: 40.0,
             thermal_rate: 0.25,
             fill_pits: false,
             fill_after: true,
+            fill_depth: 2.0,
             fluvial: FluvialConfig::default(),
         }
     }
@@ -213,7 +232,8 @@ impl ErosionConfig {
     pub(crate) fn check(&self) -> Result<(), FieldError> {
         // Upper bounds keep the droplet physics finite in f32; `true` includes the bound.
         const BIG: f64 = 1e6;
-        let ranges: [(&'static str, f64, Bound, Bound); 17] = [
+        let ranges: [(&'static str, f64, Bound, Bound); 18] = [
+            ("fill_depth", self.fill_depth, (0.0, true), (BIG, true)),
             (
                 "droplets_per_cell",
                 self.droplets_per_cell,

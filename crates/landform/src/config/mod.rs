@@ -36,6 +36,11 @@ pub struct WorldConfig {
     pub elevation_base: f64,
     /// Metres the elevation term rises from elevation 0 to elevation 1. By default 150 m.
     pub elevation_height: f64,
+    /// Sea level in metres, within ±10^6 m: ground below it is under water. The explorer's
+    /// water plane, the relief preview and the height bands follow it; no plant stands below
+    /// it; erosion takes it as base level (droplets reaching the sea lay their sediment there,
+    /// rivers of the fluvial pass end there). Not set by default: no sea.
+    pub sea_level: Option<f64>,
     /// How biomes blend.
     pub blend: BlendConfig,
     /// The layout maps.
@@ -55,6 +60,7 @@ impl Default for WorldConfig {
             chunk_size: 128,
             elevation_base: 0.0,
             elevation_height: 150.0,
+            sea_level: None,
             blend: BlendConfig::default(),
             layout: LayoutConfig::default(),
             erosion: ErosionConfig::default(),

@@ -20,6 +20,9 @@ pub(super) fn world(c: &WorldConfig) -> Result<(), ConfigError> {
     }
     height("elevation_base", c.elevation_base)?;
     height("elevation_height", c.elevation_height)?;
+    if let Some(sea) = c.sea_level {
+        height("sea_level", sea)?;
+    }
     above_zero_to("blend.factor", c.blend.factor, MAX_BLEND_FACTOR)?;
     c.erosion
         .check()

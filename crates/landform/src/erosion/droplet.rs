@@ -58,10 +58,12 @@ pub(crate) struct Params {
     /// Metres of one height unit of the droplet physics, and its inverse.
     unit: f32,
     inv_unit: f32,
+    /// Sea level in metres (-inf without a sea): a droplet reaching it lays its sediment there.
+    sea: f32,
 }
 
 impl Params {
-    pub(crate) fn new(c: &ErosionConfig) -> Self {
+    pub(crate) fn new(c: &ErosionConfig, sea_level: Option<f64>) -> Self {
         Self {
             inertia: c.inertia as f32,
             capacity: c.capacity as f32,
@@ -74,6 +76,7 @@ impl Params {
             initial_speed: c.initial_speed as f32,
             unit: c.height_unit as f32,
             inv_unit: (1.0 / c.height_unit) as f32,
+            sea: sea_level.map_or(f32::NEG_INFINITY, |s| s as f32),
         }
     }
 }
@@ -300,6 +303,13 @@ impl Droplet {
         }
         let (nc, nr) = cell_of(x, z);
         let (new_h, _, _) = patch.height_gradient(nc, nr, x - nc as f32, z - nr as f32);
+        if new_h <= p.sea {
+            // The sea is base level: the sediment settles where the droplet reaches it, up to
+            // the sea's surface, and the water joins the sea.
+            let laid = patch.deposit_spread(brush, c, r, self.sediment, p.sea.min(h));
+            patch.lost += f64::from(self.sediment - laid);
+            return false;
+        }
         let dh = new_h - h;
         // The drop of this step in height units: the published algorithm's slope term.
         let slope = -dh * p.inv_unit;
@@ -392,7 +402,7 @@ mod tests {
     #[test]
     fn droplet_on_a_tilted_plane_runs_downhill_and_picks_up_sediment() {
         let config = ErosionConfig::default();
-        let p = Params::new(&config);
+        let p = Params::new(&config, None);
         let brush = Brush::new(config.radius);
         let mut patch = tilted(64, 0.5);
         let bounds = Bounds {

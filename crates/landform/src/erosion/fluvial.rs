@@ -11,7 +11,8 @@
 //!    visiting order is the stack: every cell comes after the cell it drains to.
 //! 2. **Drainage area** `A`, in square metres of rain (a cell's area times its rainfall),
 //!    summed from the top of the stack down.
-//! 3. **Stream power**, `dh/dt = U - K A^m S^n`, implicit in `h`: taken in stack order, each
+//! 3. **Stream power**, `dh/dt = U - K A^m S^n` where `A` is at least the channel area
+//!    (hillslopes below it only rise with `U`), implicit in `h`: taken in stack order, each
 //!    cell's receiver is already updated, so for `n = 1`
 //!    `h = (h_old + U dt + F h_receiver) / (1 + F)` with `F = K A^m dt / distance`, which is
 //!    stable at any `dt` and O(n). Other `n` solve the same equation by Newton's method. A
@@ -250,6 +251,10 @@ impl Solver {
             let start = heights[i] + config.uplift * dt;
             let below = heights[r];
             let area = self.area[i];
+            if area < config.channel_area {
+                heights[i] = start; // a hillslope: uplift and diffusion only
+                continue;
+            }
             let power = k * if m == 0.5 { area.sqrt() } else { area.powf(m) } * dt;
             heights[i] = if start <= below || (n - 1.0).abs() < 1e-12 {
                 // n = 1, or a cell in a basin rising toward its outlet: the closed form of

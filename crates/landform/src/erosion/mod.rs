@@ -39,8 +39,8 @@ pub struct Climate<'a> {
     /// How easily each cell wears, a multiplier on what a droplet erodes: 1 is normal, 0.5 rock
     /// twice as hard. [`crate::World::erode`] makes it from the biomes' `hardness`.
     pub erodibility: Option<&'a [f32]>,
-    /// Sea level in metres: the fluvial pass's base level (ground at or below it is sea, an
-    /// outlet whose height stays).
+    /// Sea level in metres, base level: droplets reaching it lay their sediment there, and the
+    /// fluvial pass takes ground at or below it as sea (an outlet whose height stays).
     pub sea_level: Option<f64>,
 }
 
@@ -141,6 +141,7 @@ pub fn erode(
             return Err(ErosionError::ClimateSize(name));
         }
     }
+    let sea = climate.sea_level.map(|s| s as f32);
     let mut maps = ErosionMaps {
         eroded: vec![0.0; n],
         deposited: vec![0.0; n],
@@ -148,7 +149,7 @@ pub fn erode(
         stats: ErosionStats::default(),
     };
     if config.fill_pits {
-        fill::fill_depressions(field.data_mut(), w, h, FILL_EPSILON);
+        fill::fill_depressions_to(field.data_mut(), w, h, FILL_EPSILON, sea);
     }
     let before = field.data().to_vec();
     if config.fluvial.enabled {
@@ -171,7 +172,14 @@ pub fn erode(
     }
     // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
     if config.fill_after && field.data() != before.as_slice() {
-        fill::fill_depressions(field.data_mut(), w, h, FILL_EPSILON);
+        fill::fill_shallow(
+            field.data_mut(),
+            w,
+            h,
+            FILL_EPSILON,
+            sea,
+            config.fill_depth as f32,
+        );
     }
     // Net masks: what each cell lost or gained over the whole run.
     for (((e, d), &b), &a) in maps
@@ -345,7 +353,7 @@ fn hydraulic(
     for t in tiles.iter_mut().take((total - assigned) as usize) {
         t.droplets += 1;
     }
-    let params = Params::new(config);
+    let params = Params::new(config, climate.sea_level);
     let brush = Brush::new(config.radius);
     let droplet_seed = mix64(seed ^ derive_seed(0, "erosion/droplets"));
     let water0 = config.initial_water as f32;

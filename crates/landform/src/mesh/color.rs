@@ -99,6 +99,32 @@ impl Default for HeightBands {
     }
 }
 
+impl HeightBands {
+    /// The bands of a world with sea level `sea_level` metres: water below the sea, sand to
+    /// 8 m above it, grass to 114 m, rock to 294 m, snow above (the defaults, moved with the
+    /// sea). Without a sea there is no water band: sand from the lowest ground to 14 m.
+    #[must_use]
+    pub fn for_sea_level(sea_level: Option<f64>) -> Self {
+        match sea_level {
+            Some(sea) => {
+                let sea = sea as f32;
+                let d = Self::default();
+                let rise = sea - d.water;
+                Self {
+                    water: sea,
+                    sand: d.sand + rise,
+                    grass: d.grass + rise,
+                    rock: d.rock + rise,
+                }
+            }
+            None => Self {
+                water: f32::MIN,
+                ..Self::default()
+            },
+        }
+    }
+}
+
 /// The band colours: water, sand, grass, rock, snow.
 pub const BAND_COLOURS: [[u8; 3]; 5] = [
     [38, 92, 170],
@@ -202,5 +228,41 @@ impl ColorMode {
             }
             Self::Slope => grey(f.normal_y.clamp(-1.0, 1.0).acos() / std::f32::consts::FRAC_PI_2),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn band_at(bands: &HeightBands, height: f32) -> [u8; 3] {
+        ColorMode::HeightBands.colour(
+            VertexFacts {
+                height,
+                normal_y: 1.0,
+                weights: &[1.0],
+            },
+            &[[0, 0, 0]],
+            bands,
+        )
+    }
+
+    #[test]
+    fn the_height_bands_follow_the_sea_level() {
+        let sea = HeightBands::for_sea_level(Some(-20.0));
+        assert_eq!(band_at(&sea, -20.5), BAND_COLOURS[0], "water below the sea");
+        assert_eq!(band_at(&sea, -19.5), BAND_COLOURS[1], "sand above it");
+        assert_eq!(
+            band_at(&sea, 90.0),
+            BAND_COLOURS[2],
+            "grass to 114 m above the sea"
+        );
+        assert_eq!(band_at(&sea, 280.0), BAND_COLOURS[4], "snow 294 m above it");
+        let dry = HeightBands::for_sea_level(None);
+        assert_eq!(band_at(&dry, -500.0), BAND_COLOURS[1], "no sea, no water");
+        assert_eq!(
+            HeightBands::for_sea_level(Some(6.0)),
+            HeightBands::default()
+        );
     }
 }
