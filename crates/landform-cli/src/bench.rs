@@ -289,7 +289,14 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
 
     let droplets = (n * n) as u64;
     let (config, field) = erosion_field(n);
-    let baseline = crate::erosion_baseline::LagueErosion::new(n, Default::default());
+    // The port with the same brush as the config's droplets, side by side.
+    let baseline = crate::erosion_baseline::LagueErosion::new(
+        n,
+        crate::erosion_baseline::LagueParams {
+            radius: config.erosion.radius as _,
+            ..Default::default()
+        },
+    );
     let repeat = args.repeat.min(3);
     let t_base = median_seconds(repeat, || {
         std::hint::black_box(baseline_erosion(&baseline, &field, &config, droplets));
@@ -297,7 +304,10 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     let t_ours = median_seconds(repeat, || {
         std::hint::black_box(landform_erosion(&field, &config, droplets));
     });
-    println!("\n(c) hydraulic erosion, {droplets} droplets on {n}x{n}; median of {repeat}");
+    println!(
+        "\n(c) hydraulic erosion, {droplets} droplets on {n}x{n}, brush radius {} cells; median of {repeat}",
+        config.erosion.radius
+    );
     println!("{:<44} {:>12} {:>8}", "contender", "droplets/s", "ratio");
     let base_rate = droplets as f64 / t_base;
     println!(

@@ -310,6 +310,55 @@ fn screenshot_and_bench_frames_from_the_command_line() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The water plane lies at the world's sea level: over the islands' sea (0 m) the view down
+/// is water; with the sea lowered below the sea floor the same view shows the ground.
+#[test]
+fn the_water_plane_follows_the_sea_level() {
+    if renderer().is_none() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("landform-view-sea-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = |name: &str, extra: &[&str]| {
+        let path = dir.join(name);
+        let mut args = vec![
+            "--preset",
+            "islands",
+            "--screenshot",
+            path.to_str().unwrap(),
+            "--size",
+            "160x90",
+            "--camera",
+            "1900,80,480,0,-70",
+            "--vegetation",
+            "off",
+            "--erosion",
+            "off",
+            "--view-distance",
+            "1500",
+        ];
+        args.extend_from_slice(extra);
+        let o = view_bin(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        image::open(&path).unwrap().to_rgba8()
+    };
+    let sea = shot("sea.png", &[]);
+    let dry = shot("dry.png", &["--set", "sea_level=-1000"]);
+    let watery = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p.0[2] > p.0[0] + 25 && p.0[2] > p.0[1])
+            .count()
+    };
+    let (w, d) = (watery(&sea), watery(&dry));
+    let all = (sea.width() * sea.height()) as usize;
+    assert!(w > all / 2, "{w} of {all} pixels are water over the sea");
+    assert!(
+        d < all / 10,
+        "{d} of {all} pixels look like water without it"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_skybox_replaces_the_procedural_sky() {
     let Some(mut r) = renderer() else { return };
