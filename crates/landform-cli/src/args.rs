@@ -37,6 +37,10 @@ pub enum Command {
     Preset(PresetCommand),
     /// Measure noise and world generation speed against peer libraries, side by side.
     Bench(BenchArgs),
+    /// Measure a world's biome borders: slope and curvature of each blend zone against the
+    /// interiors of the biomes it joins, the worst places, continuity; optionally
+    /// `analyze.json` and `borders.png`.
+    Analyze(AnalyzeArgs),
 }
 
 /// `landform preset ...`
@@ -103,6 +107,20 @@ impl OutputArgs {
     pub fn create(&self) -> Result<landform_io::OutputDir, Failure> {
         landform_io::OutputDir::create(&self.out, self.overwrite).map_err(Failure::io)
     }
+}
+
+/// `landform analyze`
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// The world and region.
+    #[command(flatten)]
+    pub world: WorldArgs,
+    /// Folder for `analyze.json` and `borders.png`; without it the report is only printed.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace `--out` even if it holds files Landform did not write (they are deleted).
+    #[arg(long, requires = "out")]
+    pub overwrite: bool,
 }
 
 /// `landform generate`

@@ -3,6 +3,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod analyze;
 pub mod args;
 pub mod bench;
 pub mod budget;

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use landform::WorldConfig;
 use landform_cli::args::{Cli, Command, PresetCommand};
-use landform_cli::{bench, export, generate, tiles, Failure};
+use landform_cli::{analyze, bench, export, generate, tiles, Failure};
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
@@ -36,6 +36,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Bench(args) => bench::run(&args),
+        Command::Analyze(args) => analyze::run(&args),
     }
 }
 

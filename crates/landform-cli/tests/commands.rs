@@ -404,3 +404,60 @@ fn tiles_reassemble_into_one_world_and_share_one_height_range() {
         &bad,
     );
 }
+
+/// `landform analyze` prints the border table, writes `analyze.json` and `borders.png`, and
+/// refuses bad input without writing anything.
+#[test]
+fn analyze_reports_the_borders_and_draws_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("an");
+    let o = landform(&[
+        "analyze",
+        "--size",
+        "256",
+        "--cell",
+        "16",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for needle in [
+        "interior",
+        "blend zone",
+        "mountains",
+        "worst 1:",
+        "continuity",
+    ] {
+        assert!(text.contains(needle), "{needle:?} missing from {text}");
+    }
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("analyze.json")).unwrap()).unwrap();
+    assert_eq!(meta["interiors"].as_array().unwrap().len(), 4);
+    let pairs = meta["pairs"].as_array().unwrap();
+    assert!(!pairs.is_empty());
+    assert!(pairs
+        .iter()
+        .all(|p| p["zone"]["cells"].as_u64().unwrap() > 0));
+    let jump = meta["largest_change_over_1mm_m"].as_f64().unwrap();
+    assert!(jump < 0.02, "a jump of {jump} m over 1 mm");
+    let (info, _) = decode(&out.join("borders.png"));
+    assert_eq!((info.width, info.height), (256, 256));
+    // Without --out only the table; bad input is refused and writes nothing.
+    let o = landform(&["analyze", "--size", "64", "--cell", "16"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bad = dir.path().join("bad");
+    assert_refused(
+        &[
+            "analyze",
+            "--size",
+            "64",
+            "--set",
+            "blend.factor=-1",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        "blend.factor",
+        &bad,
+    );
+}

@@ -159,3 +159,258 @@ pub fn wetness(area: &[f64], heights: &[f32], sea_level: Option<f32>) -> Vec<u8>
         })
         .collect()
 }
+
+/// Slope in degrees at every cell, from central differences of the heights (one-sided at the
+/// field's border).
+#[must_use]
+pub fn slope_degrees(heights: &[f32], w: usize, h: usize, cell: f64) -> Vec<f32> {
+    let cell = cell as f32;
+    let mut out = Vec::with_capacity(w * h);
+    for r in 0..h {
+        for c in 0..w {
+            let (c0, c1) = (c.saturating_sub(1), (c + 1).min(w - 1));
+            let (r0, r1) = (r.saturating_sub(1), (r + 1).min(h - 1));
+            let dx = (heights[r * w + c1] - heights[r * w + c0]) / (cell * (c1 - c0).max(1) as f32);
+            let dz = (heights[r1 * w + c] - heights[r0 * w + c]) / (cell * (r1 - r0).max(1) as f32);
+            out.push(dx.hypot(dz).atan().to_degrees());
+        }
+    }
+    out
+}
+
+/// Where on the biome map a cell lies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum BorderClass {
+    /// Inside biome `b`: its weight is at least [`INTERIOR_WEIGHT`].
+    Interior(usize),
+    /// In the blend zone of biomes `a < b`, the two heaviest: the largest weight is below
+    /// [`ZONE_WEIGHT`].
+    Zone(usize, usize),
+    /// Neither (largest weight between the two thresholds).
+    Edge,
+}
+
+/// A biome's weight from which a cell is inside it.
+pub const INTERIOR_WEIGHT: f32 = 0.99;
+/// The largest weight below which a cell is in a blend zone.
+pub const ZONE_WEIGHT: f32 = 0.9;
+/// Cells a class needs for its figures to count.
+pub const MIN_CLASS_CELLS: usize = 200;
+
+/// The class of cell `i` from the weight planes.
+#[must_use]
+pub fn border_class(weights: &[Vec<f32>], i: usize) -> BorderClass {
+    let (mut first, mut second) = ((0usize, f32::MIN), (usize::MAX, f32::MIN));
+    for (b, plane) in weights.iter().enumerate() {
+        let w = plane[i];
+        if w > first.1 {
+            second = first;
+            first = (b, w);
+        } else if w > second.1 {
+            second = (b, w);
+        }
+    }
+    if first.1 >= INTERIOR_WEIGHT {
+        BorderClass::Interior(first.0)
+    } else if first.1 < ZONE_WEIGHT && second.0 != usize::MAX {
+        BorderClass::Zone(first.0.min(second.0), first.0.max(second.0))
+    } else {
+        BorderClass::Edge
+    }
+}
+
+/// Figures of one class of cells.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ClassFigures {
+    /// Cells in the class.
+    pub cells: usize,
+    /// Slope p99, degrees.
+    pub slope_p99: f32,
+    /// Steepest slope, degrees.
+    pub slope_max: f32,
+    /// |Laplacian| p99, 1/m.
+    pub laplacian_p99: f32,
+}
+
+impl ClassFigures {
+    fn of(cells: &[usize], slope: &[f32], lap: &[f32]) -> Self {
+        Self {
+            cells: cells.len(),
+            slope_p99: p99(cells.iter().map(|&i| slope[i]).collect()),
+            slope_max: cells.iter().map(|&i| slope[i]).fold(f32::NAN, f32::max),
+            laplacian_p99: p99(cells.iter().map(|&i| lap[i]).collect()),
+        }
+    }
+
+    /// Whether the class has enough cells for its figures to count.
+    #[must_use]
+    pub fn counts(&self) -> bool {
+        self.cells >= MIN_CLASS_CELLS
+    }
+}
+
+/// The border of two biomes: its blend zone's figures against their interiors'.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairFigures {
+    /// Biome indices, `a < b`.
+    pub a: usize,
+    /// See `a`.
+    pub b: usize,
+    /// The blend zone.
+    pub zone: ClassFigures,
+    /// Zone slope p99 over the rougher interior's (the larger of the two); NaN when the zone
+    /// or both interiors have too few cells.
+    pub slope_score: f32,
+    /// The same for |Laplacian| p99.
+    pub laplacian_score: f32,
+}
+
+impl PairFigures {
+    /// Whether the zone is no steeper and no rougher than the rougher biome it joins.
+    #[must_use]
+    pub fn meets_goal(&self) -> bool {
+        !(self.slope_score > 1.0 || self.laplacian_score > 1.0)
+    }
+}
+
+/// A place in a blend zone where the ground is steepest against the biomes it joins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorstPlace {
+    /// Column and row of the cell.
+    pub cell: (usize, usize),
+    /// The pair.
+    pub pair: (usize, usize),
+    /// Slope there, degrees.
+    pub slope: f32,
+    /// Slope over the rougher interior's p99.
+    pub score: f32,
+}
+
+/// Border figures of a field: per biome interior, per pair's blend zone, and the worst places.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Borders {
+    /// Per biome, its interior's figures.
+    pub interiors: Vec<ClassFigures>,
+    /// Per pair with a blend zone, sorted by pair.
+    pub pairs: Vec<PairFigures>,
+    /// Up to [`WORST_PLACES`] steepest zone cells against their pair's rougher interior, at
+    /// least [`WORST_SPACING`] cells apart, worst first.
+    pub worst: Vec<WorstPlace>,
+    /// Per cell, its class.
+    pub classes: Vec<BorderClass>,
+    /// Per cell, slope in degrees.
+    pub slope: Vec<f32>,
+}
+
+/// How many worst places [`borders`] keeps.
+pub const WORST_PLACES: usize = 8;
+/// Least distance between two worst places, cells.
+pub const WORST_SPACING: usize = 16;
+
+/// Measures the borders of a `w x h` field of `cell` metres with biome `weights` planes.
+///
+/// # Panics
+/// If a plane's length is not `w * h`.
+#[must_use]
+pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: f64) -> Borders {
+    assert!(weights.iter().all(|p| p.len() == w * h) && heights.len() == w * h);
+    let region = crate::Region::new([0.0, 0.0], cell, w, h).expect("a valid field");
+    let field = HeightField::new(region, heights.to_vec()).expect("one height a cell");
+    let lap = laplacian(&field);
+    let slope = slope_degrees(heights, w, h, cell);
+    let classes: Vec<BorderClass> = (0..w * h).map(|i| border_class(weights, i)).collect();
+    let mut members: std::collections::BTreeMap<BorderClass, Vec<usize>> = Default::default();
+    for (i, &class) in classes.iter().enumerate() {
+        // The field's border has no Laplacian: leave it out.
+        let (c, r) = (i % w, i / w);
+        if c > 0 && r > 0 && c + 1 < w && r + 1 < h {
+            members.entry(class).or_default().push(i);
+        }
+    }
+    let interiors: Vec<ClassFigures> = (0..weights.len())
+        .map(|b| {
+            members
+                .get(&BorderClass::Interior(b))
+                .map_or_else(ClassFigures::default, |m| ClassFigures::of(m, &slope, &lap))
+        })
+        .collect();
+    let rougher = |a: usize, b: usize, f: fn(&ClassFigures) -> f32| {
+        [interiors[a], interiors[b]]
+            .iter()
+            .filter(|c| c.counts())
+            .map(f)
+            .fold(f32::NAN, f32::max)
+    };
+    let mut pairs = Vec::new();
+    let mut candidates = Vec::new();
+    for (class, cells) in &members {
+        let BorderClass::Zone(a, b) = *class else {
+            continue;
+        };
+        let zone = ClassFigures::of(cells, &slope, &lap);
+        let (s, l) = (
+            rougher(a, b, |c| c.slope_p99),
+            rougher(a, b, |c| c.laplacian_p99),
+        );
+        let counts = zone.counts();
+        pairs.push(PairFigures {
+            a,
+            b,
+            zone,
+            slope_score: if counts { zone.slope_p99 / s } else { f32::NAN },
+            laplacian_score: if counts {
+                zone.laplacian_p99 / l
+            } else {
+                f32::NAN
+            },
+        });
+        if s > 0.0 {
+            candidates.extend(cells.iter().map(|&i| (slope[i] / s, i, (a, b))));
+        }
+    }
+    candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    let mut worst: Vec<WorstPlace> = Vec::new();
+    for (score, i, pair) in candidates {
+        if worst.len() == WORST_PLACES {
+            break;
+        }
+        let cell = (i % w, i / w);
+        let near = worst
+            .iter()
+            .any(|p| p.cell.0.abs_diff(cell.0).max(p.cell.1.abs_diff(cell.1)) < WORST_SPACING);
+        if !near {
+            worst.push(WorstPlace {
+                cell,
+                pair,
+                slope: slope[i],
+                score,
+            });
+        }
+    }
+    Borders {
+        interiors,
+        pairs,
+        worst,
+        classes,
+        slope,
+    }
+}
+
+/// The largest change in height over `step` metres (1 mm in the tests) at `samples` points
+/// of a row through `(x0, z)`..`(x1, z)`: a jump shows as a change far above what the slope
+/// gives over that step.
+#[must_use]
+pub fn largest_step(
+    world: &crate::World,
+    [x0, x1]: [f64; 2],
+    z: f64,
+    samples: usize,
+    step: f64,
+) -> f32 {
+    (0..samples)
+        .map(|k| {
+            let x = x0 + (x1 - x0) * k as f64 / samples.max(1) as f64;
+            (world.height_at(x + step, z) - world.height_at(x, z)).abs()
+        })
+        .fold(0.0, f32::max)
+}

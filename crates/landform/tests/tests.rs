@@ -3,6 +3,7 @@
 
 mod util;
 
+mod borders;
 mod chunk;
 mod config_errors;
 mod erosion;

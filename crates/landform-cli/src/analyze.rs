@@ -1,0 +1,262 @@
+//! `landform analyze`: how a config's biome borders behave, in numbers and a picture.
+
+use std::path::Path;
+
+use anyhow::anyhow;
+use landform::analyze::{borders, largest_step, BorderClass, Borders};
+use landform::World;
+use serde_json::json;
+
+use crate::args::AnalyzeArgs;
+use crate::Failure;
+
+/// Samples along each row the continuity check reads, and the step between two readings.
+const CONTINUITY_SAMPLES: usize = 2000;
+const CONTINUITY_STEP_M: f64 = 1e-3;
+
+/// Runs `landform analyze`.
+///
+/// # Errors
+/// Bad input (exit code 2) or a failed write (exit code 1).
+pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
+    let config = args.world.config()?;
+    let region = args.world.region_with(
+        &config,
+        crate::args::bytes_per_sample(config.biomes.len()) + 12,
+    )?;
+    let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
+    let out = args
+        .out
+        .as_ref()
+        .map(|dir| landform_io::OutputDir::create(dir, args.overwrite).map_err(Failure::io))
+        .transpose()?;
+    let grid = world.generate(&region);
+    let (w, h) = (region.width(), region.height());
+    let report = borders(grid.heights(), grid.weights(), w, h, region.cell());
+    let names: Vec<&str> = config.biomes.iter().map(|b| b.name.as_str()).collect();
+    // Continuity through each worst place: a row of a hundred metres, read every 5 cm and
+    // 1 mm further on.
+    let steps: Vec<f32> = report
+        .worst
+        .iter()
+        .map(|p| {
+            let x = region.x_at(p.cell.0);
+            let z = region.z_at(p.cell.1);
+            largest_step(
+                &world,
+                [x - 50.0, x + 50.0],
+                z,
+                CONTINUITY_SAMPLES,
+                CONTINUITY_STEP_M,
+            )
+        })
+        .collect();
+    let jump = steps.iter().copied().fold(0.0f32, f32::max);
+    print!("{}", table(&report, &names, &region, jump));
+    if let Some(out) = out {
+        let meta = report_json(&report, &names, &region, jump, &config);
+        std::fs::write(
+            out.file("analyze.json"),
+            serde_json::to_string_pretty(&meta).expect("json") + "\n",
+        )
+        .map_err(|e| Failure::other(anyhow!("analyze.json: {e}")))?;
+        write_picture(&out.file("borders.png"), &grid, &config, &report)?;
+        let target = out.commit().map_err(Failure::io)?;
+        eprintln!("wrote analyze.json and borders.png to {}", target.display());
+    }
+    Ok(())
+}
+
+fn pair_name(names: &[&str], a: usize, b: usize) -> String {
+    format!("{}-{}", names[a], names[b])
+}
+
+fn figure(v: f32, digits: usize) -> String {
+    if v.is_nan() {
+        "-".into()
+    } else {
+        format!("{v:.digits$}")
+    }
+}
+
+/// The printed report.
+fn table(r: &Borders, names: &[&str], region: &landform::Region, jump: f32) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "borders of {}x{} samples of {} m at {},{} (interior: weight >= 0.99; blend zone: \
+         largest weight < 0.9; p99 over the class's cells)",
+        region.width(),
+        region.height(),
+        region.cell(),
+        region.origin()[0],
+        region.origin()[1]
+    );
+    let _ = writeln!(
+        s,
+        "{:<24} {:>9} {:>11} {:>11} {:>11}",
+        "interior", "cells", "slope p99", "slope max", "|Lap| p99"
+    );
+    for (b, f) in r.interiors.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{:<24} {:>9} {:>10}° {:>10}° {:>11}",
+            names[b],
+            f.cells,
+            figure(f.slope_p99, 1),
+            figure(f.slope_max, 1),
+            figure(f.laplacian_p99, 3)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "{:<24} {:>9} {:>11} {:>11} {:>11} {:>8} {:>8}",
+        "blend zone", "cells", "slope p99", "slope max", "|Lap| p99", "slope x", "|Lap| x"
+    );
+    for p in &r.pairs {
+        let _ = writeln!(
+            s,
+            "{:<24} {:>9} {:>10}° {:>10}° {:>11} {:>8} {:>8}{}",
+            pair_name(names, p.a, p.b),
+            p.zone.cells,
+            figure(p.zone.slope_p99, 1),
+            figure(p.zone.slope_max, 1),
+            figure(p.zone.laplacian_p99, 3),
+            figure(p.slope_score, 2),
+            figure(p.laplacian_score, 2),
+            if p.slope_score.is_nan() {
+                "  (too few cells)"
+            } else if p.meets_goal() {
+                ""
+            } else {
+                "  steeper or rougher than the biomes it joins"
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "(x: the zone's p99 over the rougher interior's; above 1, the border is a wall)"
+    );
+    for (k, p) in r.worst.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "worst {}: {:.0},{:.0} m ({}), slope {:.1}°, {:.2}x",
+            k + 1,
+            region.x_at(p.cell.0),
+            region.z_at(p.cell.1),
+            pair_name(names, p.pair.0, p.pair.1),
+            p.slope,
+            p.score
+        );
+    }
+    let _ = writeln!(
+        s,
+        "continuity: largest change over 1 mm on rows through the worst places: {jump:.2e} m"
+    );
+    s
+}
+
+fn report_json(
+    r: &Borders,
+    names: &[&str],
+    region: &landform::Region,
+    jump: f32,
+    config: &landform::WorldConfig,
+) -> serde_json::Value {
+    let class = |f: &landform::analyze::ClassFigures| {
+        json!({
+            "cells": f.cells,
+            "slope_p99_deg": f.slope_p99,
+            "slope_max_deg": f.slope_max,
+            "laplacian_p99_per_m": f.laplacian_p99,
+        })
+    };
+    json!({
+        "generator": format!("landform {}", env!("CARGO_PKG_VERSION")),
+        "config_digest": crate::world_files::config_digest(config),
+        "size": [region.width(), region.height()],
+        "cell": region.cell(),
+        "origin": region.origin(),
+        "interior_weight": landform::analyze::INTERIOR_WEIGHT,
+        "zone_weight": landform::analyze::ZONE_WEIGHT,
+        "min_class_cells": landform::analyze::MIN_CLASS_CELLS,
+        "interiors": r.interiors.iter().enumerate().map(|(b, f)| {
+            let mut v = class(f);
+            v["biome"] = json!(names[b]);
+            v
+        }).collect::<Vec<_>>(),
+        "pairs": r.pairs.iter().map(|p| json!({
+            "pair": [names[p.a], names[p.b]],
+            "zone": class(&p.zone),
+            "slope_score": (!p.slope_score.is_nan()).then_some(p.slope_score),
+            "laplacian_score": (!p.laplacian_score.is_nan()).then_some(p.laplacian_score),
+            "meets_goal": (!p.slope_score.is_nan()).then_some(p.meets_goal()),
+        })).collect::<Vec<_>>(),
+        "worst": r.worst.iter().map(|p| json!({
+            "x": region.x_at(p.cell.0),
+            "z": region.z_at(p.cell.1),
+            "pair": [names[p.pair.0], names[p.pair.1]],
+            "slope_deg": p.slope,
+            "score": p.score,
+        })).collect::<Vec<_>>(),
+        "largest_change_over_1mm_m": jump,
+    })
+}
+
+/// `borders.png`: the relief, blend zones tinted by how steep each cell is against the rougher
+/// interior of its pair (violet at or below it, through orange to red at twice it and more),
+/// and the worst places ringed in white.
+fn write_picture(
+    path: &Path,
+    grid: &landform::WorldGrid,
+    config: &landform::WorldConfig,
+    r: &Borders,
+) -> Result<(), Failure> {
+    let (w, h) = (grid.region().width(), grid.region().height());
+    let colours: Vec<[u8; 3]> = config.biomes.iter().map(|b| b.color).collect();
+    let mut rgb = landform_io::relief(grid, &colours, None);
+    let rougher: std::collections::HashMap<(usize, usize), f32> = r
+        .pairs
+        .iter()
+        .map(|p| {
+            let s = [r.interiors[p.a], r.interiors[p.b]]
+                .iter()
+                .filter(|c| c.counts())
+                .map(|c| c.slope_p99)
+                .fold(f32::NAN, f32::max);
+            ((p.a, p.b), s)
+        })
+        .collect();
+    for (i, class) in r.classes.iter().enumerate() {
+        let BorderClass::Zone(a, b) = *class else {
+            continue;
+        };
+        let limit = rougher.get(&(a, b)).copied().unwrap_or(f32::NAN);
+        let score = r.slope[i] / limit;
+        let (tint, strength) = if score.is_nan() || score <= 1.0 {
+            ([150.0, 90.0, 220.0], 0.35)
+        } else {
+            let t = (score - 1.0).min(1.0);
+            ([255.0, 200.0 * (1.0 - t), 40.0], 0.45 + 0.4 * t)
+        };
+        for k in 0..3 {
+            let v = f32::from(rgb[3 * i + k]);
+            rgb[3 * i + k] = (v + (tint[k] - v) * strength).round() as u8;
+        }
+    }
+    for p in &r.worst {
+        let (cx, cz) = (p.cell.0 as f64, p.cell.1 as f64);
+        for k in 0..96 {
+            let a = f64::from(k) / 96.0 * std::f64::consts::TAU;
+            for radius in [6.0, 7.0] {
+                let (x, z) = (cx + radius * a.cos(), cz + radius * a.sin());
+                if x >= 0.0 && z >= 0.0 && (x as usize) < w && (z as usize) < h {
+                    let i = z as usize * w + x as usize;
+                    rgb[3 * i..3 * i + 3].copy_from_slice(&[255, 255, 255]);
+                }
+            }
+        }
+    }
+    landform_io::write_rgb8(path, w, h, rgb).map_err(Failure::other)
+}
