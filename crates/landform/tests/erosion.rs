@@ -397,15 +397,12 @@ fn default_world_before_and_after(settings: ErosionConfig) -> (Drainage, Drainag
     (before, measure(&grid))
 }
 
-/// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
-/// droplets, thermal steps, last filling): no more pits than the un-eroded world, the
-/// mountains' drainage organised into channels (flow p99 at least doubled), at least as many
-/// cells draining to the edge. The flat biomes still roughen more than the issue's 2x
-/// (measured: plains 2.3x, desert 4.0x their un-eroded |Laplacian| p99); the bounds hold that
-/// level.
-#[test]
-fn erosion_drains_the_default_world_without_pitting_it() {
-    let (before, after) = default_world_before_and_after(ErosionConfig::default());
+/// Erosion with `settings` on the default world leaves no more pits than the un-eroded world,
+/// at least doubles the mountains' flow p99, lets at least as many cells drain to the edge, and
+/// roughens the plains and the desert by at most `plains` and `desert` times their un-eroded
+/// |Laplacian| p99.
+fn assert_drains_without_pitting(settings: ErosionConfig, plains: f32, desert: f32) {
+    let (before, after) = default_world_before_and_after(settings);
     assert!(
         after.pits <= before.pits,
         "pits {} -> {}",
@@ -424,51 +421,31 @@ fn erosion_drains_the_default_world_without_pitting_it() {
         before.to_edge,
         after.to_edge
     );
-    let (plains, desert) = (
+    let (p, d) = (
         after.lap_p99[3] / before.lap_p99[3],
         after.lap_p99[1] / before.lap_p99[1],
     );
     assert!(
-        plains <= 2.6 && desert <= 4.5,
-        "roughening: plains {plains}x, desert {desert}x"
+        p <= plains && d <= desert,
+        "roughening: plains {p}x, desert {d}x"
     );
 }
 
+/// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
+/// droplets, thermal steps, last filling). The flat biomes still roughen more than the issue's
+/// 2x (measured: plains 2.3x, desert 4.0x); the bounds hold that level.
+#[test]
+fn erosion_drains_the_default_world_without_pitting_it() {
+    assert_drains_without_pitting(ErosionConfig::default(), 2.6, 4.5);
+}
+
 /// The droplets and thermal steps alone, as the explorer's and `tiles`' erosion tiles run
-/// them: fewer pits than the un-eroded world and the mountains' flow p99 doubled, but the flat
-/// biomes still roughen (with the preset's 5-cell brush plains 2.2x, desert 3.4x their
-/// un-eroded |Laplacian| p99, against the issue's 2x; 3.3x and 7.3x with the 3-cell brush it
-/// had); the bounds below hold today's level so that it cannot slip back to the 22x and 40x of
-/// the first droplet model.
+/// them. The flat biomes roughen by 2.2x (plains) and 3.4x (desert) with the preset's 5-cell
+/// brush (3.3x and 7.3x with the 3-cell brush it had); the bounds hold that level, so that it
+/// cannot slip back to the 22x and 40x of the first droplet model.
 #[test]
 fn droplets_alone_drain_the_mountains_and_roughen_flats_within_bounds() {
-    let (before, after) = default_world_before_and_after(droplets_only(ErosionConfig::default()));
-    assert!(
-        after.pits <= before.pits,
-        "pits {} -> {}",
-        before.pits,
-        after.pits
-    );
-    assert!(
-        after.mountain_flow >= 2.0 * before.mountain_flow,
-        "mountain flow p99 {} -> {}",
-        before.mountain_flow,
-        after.mountain_flow
-    );
-    assert!(
-        after.to_edge >= before.to_edge,
-        "cells draining to the edge {} -> {}",
-        before.to_edge,
-        after.to_edge
-    );
-    let (plains, desert) = (
-        after.lap_p99[3] / before.lap_p99[3],
-        after.lap_p99[1] / before.lap_p99[1],
-    );
-    assert!(
-        plains <= 2.5 && desert <= 4.0,
-        "roughening: plains {plains}x, desert {desert}x"
-    );
+    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 2.5, 4.0);
 }
 
 #[test]

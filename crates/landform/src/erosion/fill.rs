@@ -7,27 +7,9 @@
 //! drain to the edge instead of ending in pits. O(n log n); ties are broken by cell index, so
 //! the result does not depend on anything but the heights.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-/// A queued cell: its height and index, ordered lowest height first, then lowest index.
-#[derive(Clone, Copy, PartialEq)]
-struct Queued(f32, usize);
-
-impl Eq for Queued {}
-
-impl Ord for Queued {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // BinaryHeap pops the greatest: reverse both keys.
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
-impl PartialOrd for Queued {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
+use super::queue::Lowest;
 
 /// Fills the depressions of the `w x h` row-major `heights` (metres) so that every cell drains
 /// to the edge, raising cells by the least that does it plus `epsilon` metres a cell along the
@@ -56,11 +38,12 @@ pub fn fill_depressions_to(
         let (c, r) = (i % w, i / w);
         if c == 0 || r == 0 || c == w - 1 || r == h - 1 || height <= sea {
             taken[i] = true;
-            queue.push(Queued(height, i));
+            queue.push(Lowest(f64::from(height), i));
         }
     }
     let mut raised = 0;
-    while let Some(Queued(level, i)) = queue.pop() {
+    while let Some(Lowest(level, i)) = queue.pop() {
+        let level = level as f32;
         let (c, r) = ((i % w) as isize, (i / w) as isize);
         for (dc, dr) in [
             (-1, -1),
@@ -88,7 +71,7 @@ pub fn fill_depressions_to(
                 heights[n] = floor;
                 raised += 1;
             }
-            queue.push(Queued(heights[n], n));
+            queue.push(Lowest(f64::from(heights[n]), n));
         }
     }
     raised

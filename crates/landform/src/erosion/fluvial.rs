@@ -24,9 +24,9 @@
 //! Everything runs in f64 on one thread in a fixed order: the result depends only on the
 //! heights and the parameters.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use super::queue::Lowest;
 use crate::config::FluvialConfig;
 
 /// The eight neighbours: column and row offsets.
@@ -40,24 +40,6 @@ const NEIGHBOURS: [(isize, isize); 8] = [
     (0, 1),
     (1, 1),
 ];
-
-/// A queued cell, lowest height first, then lowest index.
-#[derive(Clone, Copy, PartialEq)]
-struct Queued(f64, usize);
-
-impl Eq for Queued {}
-
-impl Ord for Queued {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
-impl PartialOrd for Queued {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
 
 /// A grid for the solver: `w x h` cells of `cell` metres, row-major heights in metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -132,7 +114,7 @@ struct Solver {
     visited: Vec<bool>,
     /// Taken off the queue: in the stack.
     stacked: Vec<bool>,
-    queue: BinaryHeap<Queued>,
+    queue: BinaryHeap<Lowest>,
 }
 
 impl Solver {
@@ -166,7 +148,7 @@ impl Solver {
             if self.outlet[i] {
                 self.visited[i] = true;
                 self.receiver[i] = i;
-                self.queue.push(Queued(height, i));
+                self.queue.push(Lowest(height, i));
             }
         }
         let (w, h) = (self.w, self.h);
@@ -179,7 +161,7 @@ impl Solver {
             };
             (dr * w as isize + dc, distance)
         });
-        while let Some(Queued(level, i)) = self.queue.pop() {
+        while let Some(Lowest(level, i)) = self.queue.pop() {
             self.stack.push(i);
             self.stacked[i] = true;
             let (c, r) = (i % w, i / w);
@@ -206,7 +188,7 @@ impl Solver {
                 } else if !self.visited[j] {
                     self.visited[j] = true;
                     self.receiver[j] = i;
-                    self.queue.push(Queued(heights[j].max(level), j));
+                    self.queue.push(Lowest(heights[j].max(level), j));
                 }
             }
         }

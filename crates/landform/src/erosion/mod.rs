@@ -18,6 +18,7 @@
 mod droplet;
 pub mod fill;
 pub mod fluvial;
+mod queue;
 mod thermal;
 
 use rayon::prelude::*;
