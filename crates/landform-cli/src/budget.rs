@@ -12,6 +12,10 @@ pub const MEMORY_LIMIT: u64 = 2 << 30;
 /// the build machine (some 40 million steps a second).
 pub const EROSION_STEP_BUDGET: f64 = 2e10;
 
+/// Cell steps (cells of the fluvial pass's grid times its time steps) one run may take unless
+/// `--force`: about ten minutes on the build machine (some 200 ns a cell and step).
+pub const FLUVIAL_STEP_BUDGET: f64 = 3e9;
+
 /// Droplet steps one erosion tile of `landform tiles` may take unless `--force`: about half a
 /// minute on one core. A tile's window grows with the droplets' lifetime (its apron is their
 /// reach), so long lifetimes make every tile slow.
@@ -75,6 +79,37 @@ pub fn check_erosion_steps(
              to {steps:.1e} droplet steps, over the budget of {budget:.0e}; lower \
              erosion.max_lifetime or erosion.droplets_per_cell, erode less, or pass --force",
             config.max_lifetime
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a fluvial pass over a `width x height` field of `cell` metres whose grid times its
+/// steps exceeds [`FLUVIAL_STEP_BUDGET`], unless `force` or the pass is off.
+///
+/// # Errors
+/// Exit code 2, naming the parameters that set the cost.
+pub fn check_fluvial_steps(
+    config: &landform::ErosionConfig,
+    (width, height): (usize, usize),
+    cell: f64,
+    force: bool,
+) -> Result<(), Failure> {
+    let f = &config.fluvial;
+    if !f.enabled || force {
+        return Ok(());
+    }
+    let step = (f.cell / cell).max(1.0);
+    let side = |n: usize| (n.saturating_sub(1) as f64 / step).ceil() + 1.0;
+    let cells = side(width) * side(height);
+    let work = cells * f64::from(f.steps);
+    if work > FLUVIAL_STEP_BUDGET {
+        return Err(Failure::input(anyhow!(
+            "erosion.fluvial.steps: {} steps on a grid of {cells:.0} cells of {} m is {work:.1e} \
+             cell steps, over the budget of {FLUVIAL_STEP_BUDGET:.0e}; raise erosion.fluvial.cell, \
+             lower erosion.fluvial.steps, erode less, or pass --force",
+            f.steps,
+            f.cell.max(cell)
         )));
     }
     Ok(())

@@ -96,6 +96,20 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
             (region.width() - 1).div_ceil(stride) * stride + 1
         )));
     }
+    if args.world_erosion {
+        crate::budget::check_erosion_steps(
+            &config.erosion,
+            region.len() as u64,
+            crate::budget::EROSION_STEP_BUDGET,
+            args.world.force,
+        )?;
+        crate::budget::check_fluvial_steps(
+            &config.erosion,
+            (region.width(), region.height()),
+            region.cell(),
+            args.world.force,
+        )?;
+    }
     let out = args.output.create()?;
     let started = Instant::now();
 

@@ -56,6 +56,12 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
             crate::budget::EROSION_STEP_BUDGET,
             args.world.force,
         )?;
+        crate::budget::check_fluvial_steps(
+            &config.erosion,
+            (region.width(), region.height()),
+            region.cell(),
+            args.world.force,
+        )?;
     }
     let out = args.output.create()?;
 

@@ -232,6 +232,25 @@ fn configs_that_cost_too_much_are_refused_by_field() {
         "erosion.max_lifetime",
         &out,
     );
+    // A fluvial pass on the field's own 4 m cells for 10,000 steps: 10^10 cell steps.
+    for command in ["generate", "export"] {
+        assert_refused(
+            &[
+                command,
+                "--size",
+                "1025",
+                "--erosion",
+                "--set",
+                "erosion.fluvial.cell=4",
+                "--set",
+                "erosion.fluvial.steps=10000",
+                "--out",
+                o,
+            ],
+            "erosion.fluvial.steps",
+            &out,
+        );
+    }
     let huge = dir.path().join("huge.toml");
     std::fs::write(&huge, "[[biome]]\nname = \"b\"\n".repeat(2_200_000)).unwrap();
     assert_refused(
