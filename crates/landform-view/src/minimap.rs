@@ -1,4 +1,5 @@
-//! The minimap: the biome map (or one layout map) around the camera, with the camera's
+//! The minimap: the biome map (the sea blue, where the world has one) or one layout map around
+//! the camera, with the camera's
 //! marker, a readout of the weights and layout values under the pointer, and a click to move
 //! there. The picture is sampled from the world on the render thread at a coarse spacing
 //! (96 x 96 points), again only when the camera has moved an eighth of the map or the world
@@ -12,6 +13,9 @@ use landform::World;
 
 /// Samples a side of the map.
 const SIDE: usize = 96;
+
+/// The sea on the biome map (ground at or below the world's sea level).
+const SEA: Color32 = Color32::from_rgb(38, 92, 170);
 
 /// What the map shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +59,7 @@ impl Minimap {
 
     fn image(&self, world: &World, (cx, cz): (f64, f64)) -> ColorImage {
         let colours: Vec<[u8; 3]> = world.biomes().iter().map(|b| b.color).collect();
+        let sea = world.config().sea_level.map(|s| s as f32);
         let step = self.span / SIDE as f64;
         let mut pixels = Vec::with_capacity(SIDE * SIDE);
         for r in 0..SIDE {
@@ -63,6 +68,7 @@ impl Minimap {
                 let z = cz - self.span / 2.0 + (r as f64 + 0.5) * step;
                 let s = world.sample(x, z);
                 pixels.push(match self.layer {
+                    MapLayer::Biomes if sea.is_some_and(|sea| s.height <= sea) => SEA,
                     MapLayer::Biomes => {
                         let mut rgb = [0.0f32; 3];
                         for (w, col) in s.weights.iter().zip(&colours) {

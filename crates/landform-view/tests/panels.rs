@@ -317,3 +317,29 @@ fn the_minimap_shows_the_world_reads_it_out_and_moves_the_camera() {
         "moves to the clicked point: {gx}, {gz}"
     );
 }
+
+#[test]
+fn the_minimap_draws_the_sea_blue() {
+    let world = Arc::new(World::new(&WorldConfig::preset("islands").unwrap()).unwrap());
+    let mut map = Minimap::default();
+    let camera = (1900.0, 480.0);
+    let mut frames = Frames::new();
+    let first = frames.run(vec![], |ui| {
+        map.ui(ui, &world, camera, 0.0);
+    });
+    let image = first.images.iter().find(|i| i.size == [96, 96]).unwrap();
+    let step = map.span / 96.0;
+    let (mut sea, mut checked) = (0, 0);
+    for (k, pixel) in image.pixels.iter().enumerate() {
+        let (px, pz) = (k % 96, k / 96);
+        let h = world.height_at(
+            camera.0 - map.span / 2.0 + (px as f64 + 0.5) * step,
+            camera.1 - map.span / 2.0 + (pz as f64 + 0.5) * step,
+        );
+        let blue = [pixel.r(), pixel.g(), pixel.b()] == [38, 92, 170];
+        assert_eq!(blue, h <= 0.0, "pixel {px},{pz} at {h} m");
+        sea += usize::from(blue);
+        checked += 1;
+    }
+    assert!(sea > checked / 20, "{sea} of {checked} pixels are sea");
+}
