@@ -219,14 +219,7 @@ fn write_picture(
     let rougher: std::collections::HashMap<(usize, usize), f32> = r
         .pairs
         .iter()
-        .map(|p| {
-            let s = [r.interiors[p.a], r.interiors[p.b]]
-                .iter()
-                .filter(|c| c.counts())
-                .map(|c| c.slope_p99)
-                .fold(f32::NAN, f32::max);
-            ((p.a, p.b), s)
-        })
+        .map(|p| ((p.a, p.b), p.rougher_slope_p99))
         .collect();
     for (i, class) in r.classes.iter().enumerate() {
         let BorderClass::Zone(a, b) = *class else {

@@ -258,6 +258,9 @@ pub struct PairFigures {
     pub b: usize,
     /// The blend zone.
     pub zone: ClassFigures,
+    /// Slope p99 of the rougher interior (the larger of the two with enough cells), degrees;
+    /// NaN when neither has enough.
+    pub rougher_slope_p99: f32,
     /// Zone slope p99 over the rougher interior's (the larger of the two); NaN when the zone
     /// or both interiors have too few cells.
     pub slope_score: f32,
@@ -357,6 +360,7 @@ pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: 
             a,
             b,
             zone,
+            rougher_slope_p99: s,
             slope_score: if counts { zone.slope_p99 / s } else { f32::NAN },
             laplacian_score: if counts {
                 zone.laplacian_p99 / l
