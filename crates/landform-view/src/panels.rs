@@ -594,6 +594,13 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
         ui.label("fill pits last");
         ui.checkbox(&mut e.fill_after, "");
         ui.end_row();
+        grid_value(
+            ui,
+            at,
+            "deepest filled (m)",
+            &at.path("fill_depth"),
+            DragValue::new(&mut e.fill_depth).speed(0.1),
+        );
         let f = &mut e.fluvial;
         ui.label("fluvial pass");
         ui.checkbox(&mut f.enabled, "(finite exports only)");
@@ -620,6 +627,13 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
         fluvial(ui, "area exponent m", "m", &mut f.m, 0.01);
         fluvial(ui, "slope exponent n", "n", &mut f.n, 0.01);
         fluvial(ui, "uplift (m/yr)", "uplift", &mut f.uplift, 1e-5);
+        fluvial(
+            ui,
+            "channel area (m2)",
+            "channel_area",
+            &mut f.channel_area,
+            1000.0,
+        );
         fluvial(
             ui,
             "diffusion (m2/yr)",
