@@ -114,3 +114,22 @@ pub fn check_fluvial_steps(
     }
     Ok(())
 }
+
+/// Both erosion budgets of a finite run over `region` ([`check_erosion_steps`] against
+/// [`EROSION_STEP_BUDGET`] and [`check_fluvial_steps`]), as `generate` and `export` check them.
+///
+/// # Errors
+/// As those.
+pub fn check_erosion_budgets(
+    config: &landform::ErosionConfig,
+    region: &landform::Region,
+    force: bool,
+) -> Result<(), Failure> {
+    check_erosion_steps(config, region.len() as u64, EROSION_STEP_BUDGET, force)?;
+    check_fluvial_steps(
+        config,
+        (region.width(), region.height()),
+        region.cell(),
+        force,
+    )
+}

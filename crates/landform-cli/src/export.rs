@@ -97,18 +97,7 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
         )));
     }
     if args.world_erosion {
-        crate::budget::check_erosion_steps(
-            &config.erosion,
-            region.len() as u64,
-            crate::budget::EROSION_STEP_BUDGET,
-            args.world.force,
-        )?;
-        crate::budget::check_fluvial_steps(
-            &config.erosion,
-            (region.width(), region.height()),
-            region.cell(),
-            args.world.force,
-        )?;
+        crate::budget::check_erosion_budgets(&config.erosion, &region, args.world.force)?;
     }
     let out = args.output.create()?;
     let started = Instant::now();

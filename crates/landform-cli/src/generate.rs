@@ -50,18 +50,7 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     )?;
     let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
     if args.erosion {
-        crate::budget::check_erosion_steps(
-            &config.erosion,
-            region.len() as u64,
-            crate::budget::EROSION_STEP_BUDGET,
-            args.world.force,
-        )?;
-        crate::budget::check_fluvial_steps(
-            &config.erosion,
-            (region.width(), region.height()),
-            region.cell(),
-            args.world.force,
-        )?;
+        crate::budget::check_erosion_budgets(&config.erosion, &region, args.world.force)?;
     }
     let out = args.output.create()?;
 

@@ -9,7 +9,7 @@
 
 use std::collections::BinaryHeap;
 
-use super::queue::Lowest;
+use super::queue::{Lowest, NEIGHBOURS};
 
 /// Fills the depressions of the `w x h` row-major `heights` (metres) so that every cell drains
 /// to the edge, raising cells by the least that does it plus `epsilon` metres a cell along the
@@ -45,16 +45,7 @@ pub fn fill_depressions_to(
     while let Some(Lowest(level, i)) = queue.pop() {
         let level = level as f32;
         let (c, r) = ((i % w) as isize, (i / w) as isize);
-        for (dc, dr) in [
-            (-1, -1),
-            (0, -1),
-            (1, -1),
-            (-1, 0),
-            (1, 0),
-            (-1, 1),
-            (0, 1),
-            (1, 1),
-        ] {
+        for (dc, dr) in NEIGHBOURS {
             let (nc, nr) = (c + dc, r + dr);
             if nc < 0 || nr < 0 || nc >= w as isize || nr >= h as isize {
                 continue;

@@ -26,20 +26,8 @@
 
 use std::collections::BinaryHeap;
 
-use super::queue::Lowest;
+use super::queue::{Lowest, NEIGHBOURS};
 use crate::config::FluvialConfig;
-
-/// The eight neighbours: column and row offsets.
-const NEIGHBOURS: [(isize, isize); 8] = [
-    (-1, -1),
-    (0, -1),
-    (1, -1),
-    (-1, 0),
-    (1, 0),
-    (-1, 1),
-    (0, 1),
-    (1, 1),
-];
 
 /// A grid for the solver: `w x h` cells of `cell` metres, row-major heights in metres.
 #[derive(Debug, Clone, PartialEq)]

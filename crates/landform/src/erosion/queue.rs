@@ -1,5 +1,6 @@
-//! The priority queue entry of the Priority-Flood passes: a cell's level and index, popped
-//! lowest level first, then lowest index, so ties never depend on anything but the heights.
+//! What the Priority-Flood passes share: the priority queue entry (a cell's level and index,
+//! popped lowest level first, then lowest index, so ties never depend on anything but the
+//! heights) and the order in which a cell's eight neighbours are visited.
 
 use std::cmp::Ordering;
 
@@ -21,3 +22,15 @@ impl PartialOrd for Lowest {
         Some(self.cmp(other))
     }
 }
+
+/// The eight neighbours of a cell, column and row offsets, in the order they are visited.
+pub(crate) const NEIGHBOURS: [(isize, isize); 8] = [
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+    (-1, 0),
+    (1, 0),
+    (-1, 1),
+    (0, 1),
+    (1, 1),
+];
