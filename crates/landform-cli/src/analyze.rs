@@ -19,7 +19,18 @@ const CONTINUITY_STEP_M: f64 = 1e-3;
 /// # Errors
 /// Bad input (exit code 2) or a failed write (exit code 1).
 pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
-    let config = args.world.config()?;
+    let mut config = args.world.config()?;
+    if let Some(method) = &args.method {
+        config.blend.method =
+            landform::config::BlendMethod::from_name(method).ok_or_else(|| {
+                Failure::input(anyhow!(
+                    "--method: unknown blending method `{method}` (one of: {})",
+                    landform::config::BlendMethod::ALL
+                        .map(|m| m.name())
+                        .join(", ")
+                ))
+            })?;
+    }
     let region = args.world.region_with(
         &config,
         crate::args::bytes_per_sample(config.biomes.len()) + 12,
@@ -79,6 +90,17 @@ fn figure(v: f32, digits: usize) -> String {
     }
 }
 
+/// What the table says after a zone's scores.
+fn verdict(score: f32, meets_goal: bool) -> &'static str {
+    if score.is_nan() {
+        "  (too few cells)"
+    } else if meets_goal {
+        ""
+    } else {
+        "  steeper or rougher than the biomes it joins"
+    }
+}
+
 /// The printed report.
 fn table(r: &Borders, names: &[&str], region: &landform::Region, jump: f32) -> String {
     use std::fmt::Write;
@@ -125,26 +147,37 @@ fn table(r: &Borders, names: &[&str], region: &landform::Region, jump: f32) -> S
             figure(p.zone.laplacian_p99, 3),
             figure(p.slope_score, 2),
             figure(p.laplacian_score, 2),
-            if p.slope_score.is_nan() {
-                "  (too few cells)"
-            } else if p.meets_goal() {
-                ""
-            } else {
-                "  steeper or rougher than the biomes it joins"
-            }
+            verdict(p.slope_score, p.meets_goal()),
+        );
+    }
+    if let Some(j) = &r.junction {
+        let _ = writeln!(
+            s,
+            "{:<24} {:>9} {:>10}° {:>10}° {:>11} {:>8} {:>8}{}",
+            "junctions (3+ biomes)",
+            j.zone.cells,
+            figure(j.zone.slope_p99, 1),
+            figure(j.zone.slope_max, 1),
+            figure(j.zone.laplacian_p99, 3),
+            figure(j.slope_score, 2),
+            figure(j.laplacian_score, 2),
+            verdict(j.slope_score, j.meets_goal()),
         );
     }
     let _ = writeln!(
         s,
-        "(x: the zone's p99 over the rougher interior's; above 1, the border is a wall)"
+        "(x: the zone's p99 over the rougher interior's; at junctions, the p99 of each cell's \
+         figure over the roughest interior of the biomes with weight there; above 1, \
+         the border is a wall)"
     );
     for (k, p) in r.worst.iter().enumerate() {
         let _ = writeln!(
             s,
-            "worst {}: {:.0},{:.0} m ({}), slope {:.1}°, {:.2}x",
+            "worst {}: {:.0},{:.0} m ({}{}), slope {:.1}°, {:.2}x",
             k + 1,
             region.x_at(p.cell.0),
             region.z_at(p.cell.1),
+            if p.junction { "junction, mostly " } else { "" },
             pair_name(names, p.pair.0, p.pair.1),
             p.slope,
             p.score
@@ -193,10 +226,19 @@ fn report_json(
             "laplacian_score": (!p.laplacian_score.is_nan()).then_some(p.laplacian_score),
             "meets_goal": (!p.slope_score.is_nan()).then_some(p.meets_goal()),
         })).collect::<Vec<_>>(),
+        "junction": r.junction.as_ref().map(|j| json!({
+            "zone": class(&j.zone),
+            "slope_score": (!j.slope_score.is_nan()).then_some(j.slope_score),
+            "laplacian_score": (!j.laplacian_score.is_nan()).then_some(j.laplacian_score),
+            "meets_goal": (!j.slope_score.is_nan()).then_some(j.meets_goal()),
+        })),
+        "junction_weight": landform::analyze::JUNCTION_WEIGHT,
+        "blend_method": config.blend.method.name(),
         "worst": r.worst.iter().map(|p| json!({
             "x": region.x_at(p.cell.0),
             "z": region.z_at(p.cell.1),
             "pair": [names[p.pair.0], names[p.pair.1]],
+            "junction": p.junction,
             "slope_deg": p.slope,
             "score": p.score,
         })).collect::<Vec<_>>(),
@@ -204,8 +246,9 @@ fn report_json(
     })
 }
 
-/// `borders.png`: the relief, blend zones tinted by how steep each cell is against the rougher
-/// interior of its pair (violet at or below it, through orange to red at twice it and more),
+/// `borders.png`: the relief, blend zones and junctions tinted by how steep each cell is against
+/// the rougher interior it is held to (violet at or below it, through orange to red at twice it
+/// and more),
 /// and the worst places ringed in white.
 fn write_picture(
     path: &Path,
@@ -216,17 +259,10 @@ fn write_picture(
     let (w, h) = (grid.region().width(), grid.region().height());
     let colours: Vec<[u8; 3]> = config.biomes.iter().map(|b| b.color).collect();
     let mut rgb = landform_io::relief(grid, &colours, None);
-    let rougher: std::collections::HashMap<(usize, usize), f32> = r
-        .pairs
-        .iter()
-        .map(|p| ((p.a, p.b), p.rougher_slope_p99))
-        .collect();
-    for (i, class) in r.classes.iter().enumerate() {
-        let BorderClass::Zone(a, b) = *class else {
+    for (i, &score) in r.score.iter().enumerate() {
+        if !matches!(r.classes[i], BorderClass::Zone(..) | BorderClass::Junction) {
             continue;
-        };
-        let limit = rougher.get(&(a, b)).copied().unwrap_or(f32::NAN);
-        let score = r.slope[i] / limit;
+        }
         let (tint, strength) = if score.is_nan() || score <= 1.0 {
             ([150.0, 90.0, 220.0], 0.35)
         } else {

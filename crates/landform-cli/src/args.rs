@@ -115,6 +115,10 @@ pub struct AnalyzeArgs {
     /// The world and region.
     #[command(flatten)]
     pub world: WorldArgs,
+    /// Blending method to measure (`heights`, `parameters`, `smoothed`, `adaptive`), in place of
+    /// the config's `blend.method`.
+    #[arg(long, value_name = "M")]
+    pub method: Option<String>,
     /// Folder for `analyze.json` and `borders.png`; without it the report is only printed.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,

@@ -28,7 +28,8 @@ pub const MAX_TILES: u64 = 1 << 20;
 
 /// The ground of one eroded tile: heights from its grid (bilinear), weights from the world.
 struct TileGround<'a> {
-    world: &'a World,
+    /// The world's weights, with the blur lattice (if any) over the tile prepared.
+    world: landform::Sampler<'a>,
     grid: &'a WorldGrid,
 }
 
@@ -127,7 +128,18 @@ fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64, digest: &str) -> Result<(), F
         scatter(
             job.species,
             &TileGround {
-                world: job.world,
+                world: {
+                    let margin = job
+                        .species
+                        .iter()
+                        .map(landform::scatter::reach)
+                        .fold(0.0, f64::max)
+                        + cell;
+                    job.world.sampler(
+                        [x[0] - margin, x[1] + margin],
+                        [z[0] - margin, z[1] + margin],
+                    )
+                },
                 grid: &grid,
             },
             x,

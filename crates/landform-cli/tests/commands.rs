@@ -460,4 +460,36 @@ fn analyze_reports_the_borders_and_draws_them() {
         "blend.factor",
         &bad,
     );
+    // `--method` measures another blending method and says which; an unknown one is refused.
+    let smoothed = dir.path().join("smoothed");
+    let o = landform(&[
+        "analyze",
+        "--size",
+        "128",
+        "--cell",
+        "16",
+        "--method",
+        "smoothed",
+        "--out",
+        smoothed.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(smoothed.join("analyze.json")).unwrap())
+            .unwrap();
+    assert_eq!(meta["blend_method"], "smoothed");
+    assert!(meta["junction"]["zone"]["cells"].as_u64().is_some());
+    assert_refused(
+        &[
+            "analyze",
+            "--size",
+            "64",
+            "--method",
+            "sharpened",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        "--method",
+        &bad,
+    );
 }

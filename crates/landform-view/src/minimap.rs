@@ -61,6 +61,8 @@ impl Minimap {
         let colours: Vec<[u8; 3]> = world.biomes().iter().map(|b| b.color).collect();
         let sea = world.config().sea_level.map(|s| s as f32);
         let step = self.span / SIDE as f64;
+        let half = self.span / 2.0;
+        let world = world.sampler([cx - half, cx + half], [cz - half, cz + half]);
         let mut pixels = Vec::with_capacity(SIDE * SIDE);
         for r in 0..SIDE {
             for c in 0..SIDE {

@@ -184,8 +184,13 @@ pub enum BorderClass {
     /// Inside biome `b`: its weight is at least [`INTERIOR_WEIGHT`].
     Interior(usize),
     /// In the blend zone of biomes `a < b`, the two heaviest: the largest weight is below
-    /// [`ZONE_WEIGHT`].
+    /// [`ZONE_WEIGHT`] and no third biome weighs [`JUNCTION_WEIGHT`] or more.
     Zone(usize, usize),
+    /// Where three or more biomes meet: the largest weight is below [`ZONE_WEIGHT`] and a third
+    /// biome weighs at least [`JUNCTION_WEIGHT`]. Its cells are scored each against the rougher
+    /// interior of every biome weighing that much there (a cell where the mountains fade out is
+    /// held to the mountains' slopes, not to the two heavier biomes').
+    Junction,
     /// Neither (largest weight between the two thresholds).
     Edge,
 }
@@ -194,24 +199,34 @@ pub enum BorderClass {
 pub const INTERIOR_WEIGHT: f32 = 0.99;
 /// The largest weight below which a cell is in a blend zone.
 pub const ZONE_WEIGHT: f32 = 0.9;
+/// The weight from which a third biome makes a zone cell a [`BorderClass::Junction`]: any
+/// weight that is not rounding dust, because a biome fading out shapes the ground through the
+/// change of its weight (height difference times weight gradient), however small the weight.
+pub const JUNCTION_WEIGHT: f32 = 1e-3;
 /// Cells a class needs for its figures to count.
 pub const MIN_CLASS_CELLS: usize = 200;
 
 /// The class of cell `i` from the weight planes.
 #[must_use]
 pub fn border_class(weights: &[Vec<f32>], i: usize) -> BorderClass {
-    let (mut first, mut second) = ((0usize, f32::MIN), (usize::MAX, f32::MIN));
+    let (mut first, mut second, mut third) = ((0usize, f32::MIN), (usize::MAX, f32::MIN), f32::MIN);
     for (b, plane) in weights.iter().enumerate() {
         let w = plane[i];
         if w > first.1 {
+            third = second.1;
             second = first;
             first = (b, w);
         } else if w > second.1 {
+            third = second.1;
             second = (b, w);
+        } else if w > third {
+            third = w;
         }
     }
     if first.1 >= INTERIOR_WEIGHT {
         BorderClass::Interior(first.0)
+    } else if first.1 < ZONE_WEIGHT && third >= JUNCTION_WEIGHT {
+        BorderClass::Junction
     } else if first.1 < ZONE_WEIGHT && second.0 != usize::MAX {
         BorderClass::Zone(first.0.min(second.0), first.0.max(second.0))
     } else {
@@ -276,13 +291,35 @@ impl PairFigures {
     }
 }
 
+/// The figures of the cells where three or more biomes meet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JunctionFigures {
+    /// Slope and curvature over the junction's cells.
+    pub zone: ClassFigures,
+    /// p99 over the cells of each cell's slope against the rougher slope p99 of the interiors
+    /// of the biomes weighing at least [`JUNCTION_WEIGHT`] there; NaN with too few cells.
+    pub slope_score: f32,
+    /// The same for |Laplacian|.
+    pub laplacian_score: f32,
+}
+
+impl JunctionFigures {
+    /// Whether the junctions are no steeper and no rougher than the biomes meeting there.
+    #[must_use]
+    pub fn meets_goal(&self) -> bool {
+        !(self.slope_score > 1.0 || self.laplacian_score > 1.0)
+    }
+}
+
 /// A place in a blend zone where the ground is steepest against the biomes it joins.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorstPlace {
     /// Column and row of the cell.
     pub cell: (usize, usize),
-    /// The pair.
+    /// The pair (at a junction, its two heaviest biomes).
     pub pair: (usize, usize),
+    /// Whether the place is where three or more biomes meet ([`BorderClass::Junction`]).
+    pub junction: bool,
     /// Slope there, degrees.
     pub slope: f32,
     /// Slope over the rougher interior's p99.
@@ -296,6 +333,8 @@ pub struct Borders {
     pub interiors: Vec<ClassFigures>,
     /// Per pair with a blend zone, sorted by pair.
     pub pairs: Vec<PairFigures>,
+    /// Where three or more biomes meet (none where no cell is a junction).
+    pub junction: Option<JunctionFigures>,
     /// Up to [`WORST_PLACES`] steepest zone cells against their pair's rougher interior, at
     /// least [`WORST_SPACING`] cells apart, worst first.
     pub worst: Vec<WorstPlace>,
@@ -303,6 +342,9 @@ pub struct Borders {
     pub classes: Vec<BorderClass>,
     /// Per cell, slope in degrees.
     pub slope: Vec<f32>,
+    /// Per zone or junction cell, its slope over the rougher interior slope p99 it is held to
+    /// (above 1: steeper than the biomes it joins); NaN elsewhere and where no interior counts.
+    pub score: Vec<f32>,
 }
 
 /// How many worst places [`borders`] keeps.
@@ -346,6 +388,7 @@ pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: 
     };
     let mut pairs = Vec::new();
     let mut candidates = Vec::new();
+    let mut score = vec![f32::NAN; w * h];
     for (class, cells) in &members {
         let BorderClass::Zone(a, b) = *class else {
             continue;
@@ -369,9 +412,48 @@ pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: 
             },
         });
         if s > 0.0 {
-            candidates.extend(cells.iter().map(|&i| (slope[i] / s, i, (a, b))));
+            for &i in cells {
+                score[i] = slope[i] / s;
+                candidates.push((score[i], i, (a, b)));
+            }
         }
     }
+    let junction = members.get(&BorderClass::Junction).map(|cells| {
+        // Per cell, the rougher interior figures of the biomes weighing enough there.
+        let reference = |i: usize, f: fn(&ClassFigures) -> f32| {
+            (0..weights.len())
+                .filter(|&b| weights[b][i] >= JUNCTION_WEIGHT && interiors[b].counts())
+                .map(|b| f(&interiors[b]))
+                .fold(f32::NAN, f32::max)
+        };
+        let zone = ClassFigures::of(cells, &slope, &lap);
+        let mut slope_ratio = Vec::with_capacity(cells.len());
+        let mut lap_ratio = Vec::with_capacity(cells.len());
+        for &i in cells {
+            let (s, l) = (
+                reference(i, |c| c.slope_p99),
+                reference(i, |c| c.laplacian_p99),
+            );
+            if s > 0.0 {
+                score[i] = slope[i] / s;
+                slope_ratio.push(score[i]);
+                candidates.push((score[i], i, heaviest_two(weights, i)));
+            }
+            if l > 0.0 {
+                lap_ratio.push(lap[i] / l);
+            }
+        }
+        let counts = zone.counts() && !slope_ratio.is_empty();
+        JunctionFigures {
+            zone,
+            slope_score: if counts { p99(slope_ratio) } else { f32::NAN },
+            laplacian_score: if counts && !lap_ratio.is_empty() {
+                p99(lap_ratio)
+            } else {
+                f32::NAN
+            },
+        }
+    });
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut worst: Vec<WorstPlace> = Vec::new();
     for (score, i, pair) in candidates {
@@ -386,6 +468,7 @@ pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: 
             worst.push(WorstPlace {
                 cell,
                 pair,
+                junction: classes[i] == BorderClass::Junction,
                 slope: slope[i],
                 score,
             });
@@ -394,10 +477,20 @@ pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: 
     Borders {
         interiors,
         pairs,
+        junction,
         worst,
         classes,
         slope,
+        score,
     }
+}
+
+/// The two heaviest biomes at cell `i`, lower index first.
+fn heaviest_two(weights: &[Vec<f32>], i: usize) -> (usize, usize) {
+    let mut order: Vec<usize> = (0..weights.len()).collect();
+    order.sort_by(|&a, &b| weights[b][i].total_cmp(&weights[a][i]).then(a.cmp(&b)));
+    let (a, b) = (order[0], order.get(1).copied().unwrap_or(order[0]));
+    (a.min(b), a.max(b))
 }
 
 /// The largest change in height over `step` metres (1 mm in the tests) at `samples` points

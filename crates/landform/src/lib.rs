@@ -63,7 +63,7 @@ pub use grid::{HeightField, Region, RegionError, WorldGrid};
 pub use join::{Chunk, ChunkCoord, ErosionTiles, JoinError};
 pub use layout::LayoutValues;
 pub use noise::NoiseSettings;
-pub use world::{Sample, World};
+pub use world::{Sample, Sampler, World};
 
 /// The README's code blocks, compiled and run as doc tests so that they stay true.
 #[cfg(doctest)]

@@ -37,6 +37,10 @@ pub const MAX_SCALE: f64 = 1e9;
 /// Largest blending factor (the power presences are raised to).
 pub const MAX_BLEND_FACTOR: f64 = 16.0;
 
+/// Range of `blend.radius`, metres: above 10 m the weight lattice (half the radius apart) never
+/// holds more nodes than a grid of 5 m cells would samples, and 100 km is wider than any biome.
+pub const BLEND_RADIUS_RANGE: (f64, f64) = (10.0, 1e5);
+
 /// The minimum weight must stay this far below `1 / biome count`, relatively, so that some
 /// weight survives the threshold in f32 even where every biome is equally present.
 pub const MIN_WEIGHT_MARGIN: f64 = 1e-3;

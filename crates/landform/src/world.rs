@@ -8,7 +8,7 @@
 use rayon::prelude::*;
 
 use crate::biome::BiomeWeights;
-use crate::config::{BiomeConfig, ConfigError, LayoutMap, WorldConfig, MAX_BIOMES};
+use crate::config::{BiomeConfig, BlendMethod, ConfigError, LayoutMap, WorldConfig, MAX_BIOMES};
 use crate::curve::Curve;
 use crate::erosion::{self, Climate, ErosionError, ErosionMaps};
 use crate::grid::{HeightField, Region, RegionError, WorldGrid};
@@ -64,6 +64,11 @@ pub struct World {
     layout: Layout,
     weights: BiomeWeights,
     shapes: Vec<BiomeShape>,
+    method: BlendMethod,
+    /// Metres between the nodes of the blurred-weight lattice (`smoothed`, `adaptive`).
+    spacing: f64,
+    /// `1 / blend.relief`, for `adaptive`.
+    inv_relief: f64,
 }
 
 impl World {
@@ -94,6 +99,9 @@ impl World {
             weights: BiomeWeights::new(&config.biomes, &config.blend),
             config: config.clone(),
             shapes,
+            method: config.blend.method,
+            spacing: config.blend.radius / 2.0,
+            inv_relief: 1.0 / config.blend.relief,
         })
     }
 
@@ -109,25 +117,79 @@ impl World {
         &self.config.biomes
     }
 
-    /// Heights along a row from the elevation map, the weights (`weights[b][i]`) and each
-    /// biome's remapped noise (`noise[b * n + i]`, read only where the weight is above 0).
-    /// `acc` is scratch. The single definition that points (rows of one) and
-    /// grids share:
-    /// `elevation_base + elevation_height * e + Σ_b w_b (baseline_b + multiplier_b * curve_b(noise_b))`.
-    fn blend_row(
+    /// The first stage of every method along a row: the weights the method blends by, into
+    /// `out[b][i]`, from the layout planes `maps[m][i]` at `(xs[i], z)`. `adaptive` also leaves
+    /// the rules' own weights in `raw` (it mixes the two once the heights are known); the other
+    /// methods leave `raw` alone. `nodes` holds the blurred-weight lattice around the row for
+    /// the methods that read it.
+    fn row_weights(
+        &self,
+        kernel: Kernel,
+        maps: [&[f32]; 4],
+        (xs, z): (&[f64], f64),
+        nodes: Option<&WeightNodes>,
+        out: &mut [&mut [f32]],
+        raw: &mut [Vec<f32>],
+    ) {
+        let w = xs.len();
+        let (mut sum, mut kept) = (vec![0.0; w], vec![0.0; w]);
+        match self.method {
+            BlendMethod::Heights | BlendMethod::Parameters => {
+                self.weights
+                    .weights_row_with(kernel, maps, out, &mut sum, &mut kept);
+            }
+            BlendMethod::Smoothed | BlendMethod::Adaptive => {
+                let nodes = nodes.expect("a smoothing method has its lattice");
+                nodes.interpolate_row(xs, z, out);
+                if self.method == BlendMethod::Adaptive {
+                    let mut planes: Vec<&mut [f32]> = raw.iter_mut().map(|p| &mut p[..w]).collect();
+                    self.weights
+                        .weights_row_with(kernel, maps, &mut planes, &mut sum, &mut kept);
+                }
+            }
+        }
+    }
+
+    /// Whether biome `b`'s noise is needed at sample `i` (its weight, or for `adaptive` its raw
+    /// or blurred weight, above 0).
+    fn needs_noise(&self, weights: &[&mut [f32]], raw: &[Vec<f32>], b: usize, i: usize) -> bool {
+        weights[b][i] > 0.0 || (self.method == BlendMethod::Adaptive && raw[b][i] > 0.0)
+    }
+
+    /// The last stage along a row: heights from the elevation map, the weights and each biome's
+    /// noise (`noise[b * n + i]`, read only where [`Self::needs_noise`]; remapped by its curve
+    /// except for `parameters`, which takes the fBm value and applies the curves itself).
+    /// `adaptive` rewrites `weights` to the mix it blends by. The single definition that points
+    /// (rows of one) and grids share.
+    fn finish_row(
         &self,
         kernel: Kernel,
         elevation: &[f32],
-        weights: &[&[f32]],
-        noise: &[f32],
-        acc: &mut [f64],
+        weights: &mut [&mut [f32]],
+        raw: &[Vec<f32>],
+        noise: &mut [f32],
         out: &mut [f32],
     ) {
+        let n = out.len();
+        let mut acc = vec![0.0f64; n];
+        match self.method {
+            BlendMethod::Heights | BlendMethod::Smoothed => {}
+            BlendMethod::Adaptive => simd::with_kernel(kernel, || {
+                self.adapt_row_body(weights, raw, noise, &mut acc);
+            }),
+            BlendMethod::Parameters => {
+                self.parameters_row(kernel, elevation, weights, noise, &mut acc, out);
+                return;
+            }
+        }
+        let weights: Vec<&[f32]> = weights.iter().map(|p| &**p).collect();
         simd::with_kernel(kernel, || {
-            self.blend_row_body(elevation, weights, noise, acc, out);
+            self.blend_row_body(elevation, &weights, noise, &mut acc, out);
         });
     }
 
+    /// `elevation_base + elevation_height * e + Σ_b w_b (baseline_b + multiplier_b * v_b)` along
+    /// a row, `v_b` the biome's remapped noise.
     #[inline(always)]
     fn blend_row_body(
         &self,
@@ -151,23 +213,188 @@ impl World {
         }
     }
 
-    /// Weights, noise and height at one point, through the row functions (a row of one).
-    fn point(&self, x: f64, z: f64, layout: &LayoutValues, weights: &mut [f32]) -> f32 {
-        self.weights.weights(layout, weights);
-        let mut noise = [0.0f32; MAX_BIOMES];
-        for (b, shape) in self.shapes.iter().enumerate() {
-            if weights[b] > 0.0 {
-                noise[b] = shape.shaped(x, z);
+    /// `adaptive`: the blurred weights' mean height `H` and spread `S = Σ w_b |h_b - H|` (each
+    /// biome's own height `h_b`), then `a = smoothstep(S / relief)` and the weights
+    /// `(1 - a) raw + a blurred`. Where the biomes' heights agree the rules' zone stays as
+    /// drawn; where a tall biome meets a low one the zone widens to the blur's.
+    #[inline(always)]
+    fn adapt_row_body(
+        &self,
+        weights: &mut [&mut [f32]],
+        raw: &[Vec<f32>],
+        noise: &[f32],
+        mean: &mut [f64],
+    ) {
+        let n = mean.len();
+        let own = |shape: &BiomeShape, v: f32| shape.baseline + shape.multiplier * f64::from(v);
+        mean.fill(0.0);
+        for ((shape, wb), nb) in self.shapes.iter().zip(weights.iter()).zip(noise.chunks(n)) {
+            for ((m, &w), &v) in mean.iter_mut().zip(wb.iter()).zip(nb.iter()) {
+                *m += if w > 0.0 {
+                    f64::from(w) * own(shape, v)
+                } else {
+                    0.0
+                };
             }
         }
-        let planes: Vec<&[f32]> = weights.chunks(1).collect();
+        let mut spread = vec![0.0f64; n];
+        for ((shape, wb), nb) in self.shapes.iter().zip(weights.iter()).zip(noise.chunks(n)) {
+            for (((s, &m), &w), &v) in spread.iter_mut().zip(mean.iter()).zip(wb.iter()).zip(nb) {
+                *s += if w > 0.0 {
+                    f64::from(w) * (own(shape, v) - m).abs()
+                } else {
+                    0.0
+                };
+            }
+        }
+        for s in &mut spread {
+            let t = (*s * self.inv_relief).min(1.0);
+            *s = t * t * (3.0 - 2.0 * t);
+        }
+        for (wb, rb) in weights.iter_mut().zip(raw) {
+            for ((w, &r), &a) in wb.iter_mut().zip(rb.iter()).zip(spread.iter()) {
+                *w = ((1.0 - a) * f64::from(r) + a * f64::from(*w)) as f32;
+            }
+        }
+        mean.fill(0.0);
+    }
+
+    /// `parameters`: `elevation + B + M * C(N)` with `B`, `M`, `N` and `C` the weight blends of
+    /// the baselines, multipliers, fBm values (`noise`, before any curve) and curves.
+    fn parameters_row(
+        &self,
+        kernel: Kernel,
+        elevation: &[f32],
+        weights: &[&mut [f32]],
+        noise: &[f32],
+        acc: &mut [f64],
+        out: &mut [f32],
+    ) {
+        let n = out.len();
+        let mut mixed = vec![0.0f32; n];
+        simd::with_kernel(kernel, || {
+            acc.fill(0.0);
+            for (wb, nb) in weights.iter().zip(noise.chunks(n)) {
+                for ((a, &w), &v) in acc.iter_mut().zip(wb.iter()).zip(nb.iter()) {
+                    *a += if w > 0.0 {
+                        f64::from(w) * f64::from(v)
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            for (m, &a) in mixed.iter_mut().zip(acc.iter()) {
+                *m = a as f32;
+            }
+        });
+        // C(N): each weighted biome's curve at the blended noise.
+        let mut value = vec![0.0f64; n];
+        let (mut base, mut mult) = (vec![0.0f64; n], vec![0.0f64; n]);
+        let mut remapped = vec![0.0f32; n];
+        for (shape, wb) in self.shapes.iter().zip(weights) {
+            remapped.copy_from_slice(&mixed);
+            if let Some(c) = &shape.curve {
+                c.remap_slice_with(kernel, &mut remapped, f32::MIN, f32::MAX);
+            }
+            simd::with_kernel(kernel, || {
+                for i in 0..n {
+                    let w = f64::from(wb[i]);
+                    if w > 0.0 {
+                        value[i] += w * f64::from(remapped[i]);
+                        base[i] += w * shape.baseline;
+                        mult[i] += w * shape.multiplier;
+                    }
+                }
+            });
+        }
+        let (b0, height) = (self.config.elevation_base, self.config.elevation_height);
+        simd::with_kernel(kernel, || {
+            for i in 0..n {
+                out[i] =
+                    (b0 + height * f64::from(elevation[i]) + base[i] + mult[i] * value[i]) as f32;
+            }
+        });
+    }
+
+    /// Each biome's noise as the method blends it: remapped by its curve, or the bare fBm for
+    /// `parameters`.
+    fn noise_at(&self, shape: &BiomeShape, x: f64, z: f64) -> f32 {
+        if self.method == BlendMethod::Parameters {
+            shape.fbm.sample(x, z)
+        } else {
+            shape.shaped(x, z)
+        }
+    }
+
+    /// [`Self::noise_at`] along (part of) a row, bit for bit.
+    fn noise_row(
+        &self,
+        shape: &BiomeShape,
+        xs: &[f64],
+        z: f64,
+        out: &mut [f32],
+        scratch: &mut RowScratch,
+    ) {
+        if self.method == BlendMethod::Parameters {
+            shape.fbm.sample_row(xs, z, out, scratch);
+        } else {
+            shape.shaped_row(xs, z, out, scratch);
+        }
+    }
+
+    /// The blurred-weight lattice a point or grid at `xs` x `zs` reads, if the method reads one.
+    fn nodes(&self, xs: &[f64], zs: &[f64]) -> Option<WeightNodes> {
+        self.method
+            .smooths()
+            .then(|| WeightNodes::new(self, xs, zs))
+    }
+
+    /// Weights, noise and height at one point, through the row functions (a row of one).
+    /// `prepared` is a lattice read where it covers the point (a [`Sampler`]'s); elsewhere the
+    /// point makes the nodes it reads.
+    fn point(
+        &self,
+        x: f64,
+        z: f64,
+        layout: &LayoutValues,
+        weights: &mut [f32],
+        prepared: Option<&WeightNodes>,
+    ) -> f32 {
+        let kernel = Kernel::detect();
+        let nb = self.shapes.len();
+        let maps = layout.values();
+        let maps = [&maps[0..1], &maps[1..2], &maps[2..3], &maps[3..4]];
+        let own;
+        let nodes = match prepared {
+            Some(n) if n.covers(x, z) => Some(n),
+            _ => {
+                own = self.nodes(&[x], &[z]);
+                own.as_ref()
+            }
+        };
+        let mut raw = vec![
+            vec![0.0f32; 1];
+            if self.method == BlendMethod::Adaptive {
+                nb
+            } else {
+                0
+            }
+        ];
+        let mut planes: Vec<&mut [f32]> = weights.chunks_mut(1).take(nb).collect();
+        self.row_weights(kernel, maps, (&[x], z), nodes, &mut planes, &mut raw);
+        let mut noise = [0.0f32; MAX_BIOMES];
+        for (b, shape) in self.shapes.iter().enumerate() {
+            if self.needs_noise(&planes, &raw, b, 0) {
+                noise[b] = self.noise_at(shape, x, z);
+            }
+        }
         let mut out = [0.0f32];
-        self.blend_row(
-            Kernel::detect(),
+        self.finish_row(
+            kernel,
             &[layout.get(LayoutMap::Elevation)],
-            &planes,
-            &noise[..self.shapes.len()],
-            &mut [0.0],
+            &mut planes,
+            &raw,
+            &mut noise[..nb],
             &mut out,
         );
         out[0]
@@ -176,9 +403,13 @@ impl World {
     /// Height, weights and layout at world point `(x, z)` in metres.
     #[must_use]
     pub fn sample(&self, x: f64, z: f64) -> Sample {
+        self.sample_with(x, z, None)
+    }
+
+    fn sample_with(&self, x: f64, z: f64, nodes: Option<&WeightNodes>) -> Sample {
         let layout = self.layout.sample(x, z);
         let mut weights = vec![0.0; self.shapes.len()];
-        let height = self.point(x, z, &layout, &mut weights);
+        let height = self.point(x, z, &layout, &mut weights, nodes);
         Sample {
             height,
             weights,
@@ -189,9 +420,39 @@ impl World {
     /// Height in metres at world point `(x, z)`; equal to `sample(x, z).height`.
     #[must_use]
     pub fn height_at(&self, x: f64, z: f64) -> f32 {
+        self.height_with(x, z, None)
+    }
+
+    fn height_with(&self, x: f64, z: f64, nodes: Option<&WeightNodes>) -> f32 {
         let layout = self.layout.sample(x, z);
         let mut weights = [0.0; MAX_BIOMES];
-        self.point(x, z, &layout, &mut weights[..self.shapes.len()])
+        self.point(x, z, &layout, &mut weights[..self.shapes.len()], nodes)
+    }
+
+    /// A point sampler for many points inside `[x0, x1] x [z0, z1]` metres: the same values as
+    /// [`Self::sample`] bit for bit, anywhere, but for the blurring methods (`smoothed`,
+    /// `adaptive`) it prepares the weight lattice over the area once instead of for each point
+    /// (sixteen layout samples a point). Scatter and the explorer's minimap read through one.
+    #[must_use]
+    pub fn sampler(&self, [x0, x1]: [f64; 2], [z0, z1]: [f64; 2]) -> Sampler<'_> {
+        let nodes = self.method.smooths().then(|| {
+            let span = |a: f64, b: f64| {
+                let (lo, hi) = (
+                    WeightNodes::locate(a.min(b), self.spacing).0,
+                    WeightNodes::locate(a.max(b), self.spacing).0,
+                );
+                // A huge area is not worth preparing: its points make their own nodes.
+                (hi - lo < 4096).then(|| (lo - 1..=hi + 2).collect::<Vec<i64>>())
+            };
+            match (span(x0, x1), span(z0, z1)) {
+                (Some(cols), Some(rows)) => Some(WeightNodes::from_indices(self, cols, rows)),
+                _ => None,
+            }
+        });
+        Sampler {
+            world: self,
+            nodes: nodes.flatten(),
+        }
     }
 
     /// The mesh of `region` (generated with its one-sample apron for edge normals).
@@ -291,7 +552,22 @@ impl World {
     /// The instances standing in `[x0, x1) x [z0, z1)` metres on the un-eroded world.
     #[must_use]
     pub fn scatter(&self, x: [f64; 2], z: [f64; 2]) -> Vec<Instance> {
-        scatter::scatter(&self.species(), self, x, z)
+        let species = self.species();
+        // Candidates lie up to two spacings outside the area, and slopes are read 0.5 m around.
+        let margin = species.iter().map(scatter::reach).fold(0.0, f64::max) + 1.0;
+        let ground = self.sampler(
+            [x[0] - margin, x[1] + margin],
+            [z[0] - margin, z[1] + margin],
+        );
+        scatter::scatter(&species, &ground, x, z)
+    }
+
+    /// A sampler that prepares nothing: each point makes what it reads.
+    fn point_sampler(&self) -> Sampler<'_> {
+        Sampler {
+            world: self,
+            nodes: None,
+        }
     }
 
     /// Fills `region` on the rayon thread pool. Every value equals [`Self::sample`] at
@@ -382,58 +658,241 @@ impl World {
                 layout: layout_rows.each_mut().map(|it| it.next().expect("row")),
             })
             .collect();
-        rows.into_par_iter().for_each_init(
-            || RowScratch::new(kernel),
-            |scratch, mut row| {
-                self.fill_row(xs, &mut row, scratch);
-                progress(1);
-            },
-        );
+        if !self.method.smooths() {
+            rows.into_par_iter().for_each_init(
+                || RowScratch::new(kernel),
+                |scratch, mut row| {
+                    self.fill_row(xs, &mut row, None, scratch);
+                    progress(1);
+                },
+            );
+            return grid;
+        }
+        // Bands of rows, each with the lattice it reads (one band unless the grid is far
+        // coarser than the lattice).
+        let cols = WeightNodes::indices(xs, self.spacing).len();
+        let most_rows = (MAX_BAND_VALUES / (cols * self.shapes.len()).max(1)).max(4);
+        let mut rows = rows.into_iter().peekable();
+        while rows.peek().is_some() {
+            let mut band = Vec::new();
+            let mut node_rows = std::collections::BTreeSet::new();
+            while let Some(row) = rows.peek() {
+                let j = WeightNodes::locate(row.z, self.spacing).0;
+                let mut grown = node_rows.clone();
+                grown.extend(j - 1..=j + 2);
+                if !band.is_empty() && grown.len() > most_rows {
+                    break;
+                }
+                node_rows = grown;
+                band.push(rows.next().expect("peeked"));
+            }
+            let band_zs: Vec<f64> = band.iter().map(|r| r.z).collect();
+            let nodes = WeightNodes::new(self, xs, &band_zs);
+            band.into_par_iter().for_each_init(
+                || RowScratch::new(kernel),
+                |scratch, mut row| {
+                    self.fill_row(xs, &mut row, Some(&nodes), scratch);
+                    progress(1);
+                },
+            );
+        }
         grid
     }
 
-    fn fill_row(&self, xs: &[f64], row: &mut RowTarget<'_>, scratch: &mut RowScratch) {
+    fn fill_row(
+        &self,
+        xs: &[f64],
+        row: &mut RowTarget<'_>,
+        nodes: Option<&WeightNodes>,
+        scratch: &mut RowScratch,
+    ) {
         let (w, z) = (xs.len(), row.z);
         let n_biomes = self.shapes.len();
         for (m, out) in LayoutMap::ALL.into_iter().zip(row.layout.iter_mut()) {
             self.layout.sample_row(m, xs, z, out, scratch);
         }
-        let (mut sum, mut kept) = (vec![0.0; w], vec![0.0; w]);
         let maps = row.layout.each_ref().map(|p| &**p);
-        self.weights.weights_row_with(
+        let adaptive = self.method == BlendMethod::Adaptive;
+        let mut raw = vec![vec![0.0f32; w]; if adaptive { n_biomes } else { 0 }];
+        self.row_weights(
             scratch.kernel(),
             maps,
+            (xs, z),
+            nodes,
             &mut row.weights,
-            &mut sum,
-            &mut kept,
+            &mut raw,
         );
-        // Each biome's noise only over the runs of samples where its weight is not 0.
+        // Each biome's noise only over the runs of samples where it is needed.
         let mut noise = vec![0.0f32; n_biomes * w];
-        for (b, (wb, nb)) in row.weights.iter().zip(noise.chunks_mut(w)).enumerate() {
+        for (b, nb) in noise.chunks_mut(w).enumerate() {
             let mut start = 0;
             while start < w {
-                if wb[start] <= 0.0 {
+                if !self.needs_noise(&row.weights, &raw, b, start) {
                     start += 1;
                     continue;
                 }
-                let end = wb[start..]
-                    .iter()
-                    .position(|&x| x <= 0.0)
-                    .map_or(w, |e| start + e);
-                self.shapes[b].shaped_row(&xs[start..end], z, &mut nb[start..end], scratch);
+                let end = (start..w)
+                    .find(|&i| !self.needs_noise(&row.weights, &raw, b, i))
+                    .unwrap_or(w);
+                self.noise_row(
+                    &self.shapes[b],
+                    &xs[start..end],
+                    z,
+                    &mut nb[start..end],
+                    scratch,
+                );
                 start = end;
             }
         }
-        let weights: Vec<&[f32]> = row.weights.iter().map(|p| &**p).collect();
-        let mut acc = vec![0.0f64; w];
-        self.blend_row(
+        self.finish_row(
             scratch.kernel(),
             row.layout[LayoutMap::Elevation.index()],
-            &weights,
-            &noise,
-            &mut acc,
+            &mut row.weights,
+            &raw,
+            &mut noise,
             row.heights,
         );
+    }
+}
+
+/// The most lattice values (nodes times biomes) one band of a grid computes at once: a grid far
+/// coarser than the lattice reads few nodes of each node row, so it goes in bands of rows.
+const MAX_BAND_VALUES: usize = 1 << 22;
+
+/// The blurred-weight lattice around a point or grid: node `(i, j)` lies at
+/// `(i * spacing, j * spacing)` metres and holds the rules' weights there. Only the node columns
+/// and rows some sample reads are kept; a node's values are the same whichever grid or point
+/// asks, so every region reads one field.
+#[derive(Debug)]
+struct WeightNodes {
+    spacing: f64,
+    /// `blend.min_weight`, cut from the blurred weights as from the rules' own.
+    min_weight: f64,
+    cols: Vec<i64>,
+    rows: Vec<i64>,
+    biomes: usize,
+    /// `values[(r * cols.len() + c) * biomes + b]`.
+    values: Vec<f32>,
+}
+
+impl WeightNodes {
+    /// The lattice index below `v` metres and the fraction past it.
+    fn locate(v: f64, spacing: f64) -> (i64, f64) {
+        let u = v / spacing;
+        let i = u.floor();
+        (i as i64, u - i)
+    }
+
+    /// The four node indices each of `coords` reads, sorted, once each.
+    fn indices(coords: &[f64], spacing: f64) -> Vec<i64> {
+        let mut v: Vec<i64> = coords
+            .iter()
+            .flat_map(|&c| {
+                let i = Self::locate(c, spacing).0;
+                i - 1..=i + 2
+            })
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
+
+    fn new(world: &World, xs: &[f64], zs: &[f64]) -> Self {
+        let spacing = world.spacing;
+        Self::from_indices(
+            world,
+            Self::indices(xs, spacing),
+            Self::indices(zs, spacing),
+        )
+    }
+
+    /// The nodes of columns `cols` and rows `rows` (each sorted, once each).
+    fn from_indices(world: &World, cols: Vec<i64>, rows: Vec<i64>) -> Self {
+        let spacing = world.spacing;
+        let biomes = world.shapes.len();
+        let mut values = vec![0.0f32; cols.len() * rows.len() * biomes];
+        let fill = |(plane, &j): (&mut [f32], &i64)| {
+            for (out, &i) in plane.chunks_mut(biomes).zip(&cols) {
+                let layout = world.layout.sample(i as f64 * spacing, j as f64 * spacing);
+                world.weights.weights(&layout, out);
+            }
+        };
+        let row_len = cols.len() * biomes;
+        if rows.len() * cols.len() <= 16 {
+            values.chunks_mut(row_len).zip(&rows).for_each(fill);
+        } else {
+            values.par_chunks_mut(row_len).zip(&rows).for_each(fill);
+        }
+        Self {
+            spacing,
+            min_weight: world.config.blend.min_weight,
+            cols,
+            rows,
+            biomes,
+            values,
+        }
+    }
+
+    /// Position in `list` of the first of the four nodes a sample at lattice index `i` reads,
+    /// if `list` holds all four.
+    fn first_tap(list: &[i64], i: i64) -> Option<usize> {
+        let at = list.binary_search(&(i - 1)).ok()?;
+        (list.get(at + 3) == Some(&(i + 2))).then_some(at)
+    }
+
+    /// Whether the lattice holds every node the point `(x, z)` reads.
+    fn covers(&self, x: f64, z: f64) -> bool {
+        let (i, j) = (
+            Self::locate(x, self.spacing).0,
+            Self::locate(z, self.spacing).0,
+        );
+        Self::first_tap(&self.cols, i).is_some() && Self::first_tap(&self.rows, j).is_some()
+    }
+
+    /// Position in `list` of the first of the four nodes `v` reads, and their cubic B-spline
+    /// weights (which sum to 1 and make the field twice continuously differentiable).
+    fn taps(list: &[i64], v: f64, spacing: f64) -> (usize, [f64; 4]) {
+        let (i, t) = Self::locate(v, spacing);
+        let at = Self::first_tap(list, i).expect("the lattice holds every node a sample reads");
+        let (t2, t3) = (t * t, t * t * t);
+        let u = 1.0 - t;
+        let b = [
+            u * u * u / 6.0,
+            (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+            (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
+            t3 / 6.0,
+        ];
+        (at, b)
+    }
+
+    /// The blurred weights along the row at `z`, into `out[b][i]` for the sample at `xs[i]`.
+    fn interpolate_row(&self, xs: &[f64], z: f64, out: &mut [&mut [f32]]) {
+        let (r0, bz) = Self::taps(&self.rows, z, self.spacing);
+        let stride = self.cols.len() * self.biomes;
+        let mut blurred = [0.0f64; MAX_BIOMES];
+        for (i, &x) in xs.iter().enumerate() {
+            let (c0, bx) = Self::taps(&self.cols, x, self.spacing);
+            let mut kept = 0.0f64;
+            for (b, v) in blurred[..self.biomes].iter_mut().enumerate() {
+                let mut sum = 0.0f64;
+                for (j, &wz) in bz.iter().enumerate() {
+                    let base = (r0 + j) * stride + c0 * self.biomes + b;
+                    let mut across = 0.0f64;
+                    for (k, &wx) in bx.iter().enumerate() {
+                        across += wx * f64::from(self.values[base + k * self.biomes]);
+                    }
+                    sum += wz * across;
+                }
+                // The blur's thin tails cut as the rules' weights are: biomes this weak drop
+                // out without a jump, so a biome's core keeps its own shape.
+                *v = (sum - self.min_weight).max(0.0);
+                kept += *v;
+            }
+            // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0.
+            for (plane, &v) in out.iter_mut().zip(&blurred) {
+                plane[i] = (v / kept) as f32;
+            }
+        }
     }
 }
 
@@ -445,7 +904,28 @@ struct RowTarget<'a> {
     layout: [&'a mut [f32]; 4],
 }
 
-impl Ground for World {
+/// Points of one area of a world, with what they share prepared ([`World::sampler`]).
+#[derive(Debug)]
+pub struct Sampler<'a> {
+    world: &'a World,
+    nodes: Option<WeightNodes>,
+}
+
+impl Sampler<'_> {
+    /// [`World::sample`], bit for bit.
+    #[must_use]
+    pub fn sample(&self, x: f64, z: f64) -> Sample {
+        self.world.sample_with(x, z, self.nodes.as_ref())
+    }
+
+    /// [`World::height_at`], bit for bit.
+    #[must_use]
+    pub fn height_at(&self, x: f64, z: f64) -> f32 {
+        self.world.height_with(x, z, self.nodes.as_ref())
+    }
+}
+
+impl Ground for Sampler<'_> {
     fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
         let s = self.sample(x, z);
         (f64::from(s.height), s.weights[biome])
@@ -456,5 +936,15 @@ impl Ground for World {
         let dx = f64::from(self.height_at(x + d, z) - self.height_at(x - d, z)) / (2.0 * d);
         let dz = f64::from(self.height_at(x, z + d) - self.height_at(x, z - d)) / (2.0 * d);
         (dx * dx + dz * dz).sqrt().atan().to_degrees()
+    }
+}
+
+impl Ground for World {
+    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
+        self.point_sampler().height_and_weight(x, z, biome)
+    }
+
+    fn slope_degrees(&self, x: f64, z: f64) -> f64 {
+        self.point_sampler().slope_degrees(x, z)
     }
 }

@@ -49,3 +49,79 @@ fn a_cliff_planted_in_the_blend_zone_is_found_within_a_cell() {
     // Interiors are gentle: the cliff is what the zone is scored on.
     assert!(r.interiors.iter().all(|i| i.slope_p99 < 2.0));
 }
+
+/// The default preset meets issue 13's goal on the issue's world (1024x1024 samples of 4 m):
+/// every blend zone with enough cells, and the junctions, no steeper and no rougher than the
+/// rougher interior they join, slope p99 and |Laplacian| p99; and the biomes keep their looks:
+/// each interior's slope p99 within 10 % of what the first document's blend (`heights`) gives,
+/// and no interior rougher than it by more than 10 % (the interiors are smoother: the heights
+/// blend's interiors reach into the foot of its walls). A change that brings the walls back
+/// fails here.
+#[test]
+fn the_default_preset_meets_the_border_goal() {
+    use landform::config::BlendMethod;
+    use landform::{Region, World, WorldConfig};
+    let region = Region::new([0.0, 0.0], 4.0, 1024, 1024).expect("valid region");
+    let report = |config: &WorldConfig| {
+        let grid = World::new(config).expect("valid").generate(&region);
+        borders(grid.heights(), grid.weights(), 1024, 1024, 4.0)
+    };
+    let config = WorldConfig::preset("default").unwrap();
+    assert_eq!(config.blend.method, BlendMethod::Adaptive);
+    let r = report(&config);
+    let counted: Vec<_> = r.pairs.iter().filter(|p| p.zone.counts()).collect();
+    assert!(
+        counted.len() >= 4,
+        "the default world's four pairs: {counted:?}"
+    );
+    for p in &counted {
+        assert!(
+            p.meets_goal(),
+            "zone {}-{}: slope {:.2}x, |Laplacian| {:.2}x its rougher interior",
+            p.a,
+            p.b,
+            p.slope_score,
+            p.laplacian_score
+        );
+    }
+    let junction = r.junction.expect("the default world has junctions");
+    assert!(
+        junction.zone.counts() && junction.meets_goal(),
+        "{junction:?}"
+    );
+    let mut heights = config.clone();
+    heights.blend.method = BlendMethod::Heights;
+    let before = report(&heights);
+    // The first document's blend fails the goal on this world (the issue's table): the test
+    // would hold nothing if it passed.
+    assert!(before
+        .pairs
+        .iter()
+        .any(|p| p.zone.counts() && !p.meets_goal()));
+    for (b, (now, then)) in r.interiors.iter().zip(&before.interiors).enumerate() {
+        assert!(now.counts() && then.counts(), "biome {b} keeps an interior");
+        let slope = now.slope_p99 / then.slope_p99;
+        assert!(
+            (0.9..=1.1).contains(&slope),
+            "biome {b}: interior slope p99 {} against {} with heights",
+            now.slope_p99,
+            then.slope_p99
+        );
+        assert!(
+            now.laplacian_p99 <= 1.1 * then.laplacian_p99,
+            "biome {b}: interior |Laplacian| p99 {} against {} with heights",
+            now.laplacian_p99,
+            then.laplacian_p99
+        );
+    }
+}
+
+/// A cell where a third biome has weight is a junction, scored against the rougher interior of
+/// every biome present there.
+#[test]
+fn a_third_biome_makes_a_junction() {
+    let weights = vec![vec![0.5f32], vec![0.45], vec![0.05]];
+    assert_eq!(border_class(&weights, 0), BorderClass::Junction);
+    let weights = vec![vec![0.5f32], vec![0.5], vec![0.0]];
+    assert_eq!(border_class(&weights, 0), BorderClass::Zone(0, 1));
+}

@@ -82,6 +82,18 @@ fn wrong_type_is_an_error() {
 }
 
 #[test]
+fn unknown_blend_method_is_an_error_naming_the_methods() {
+    let text = edited("method = \"adaptive\"", "method = \"sharpened\"");
+    let (message, line, _) = parse_error(&text);
+    assert!(message.contains("sharpened"), "{message}");
+    assert!(
+        message.contains("heights") && message.contains("adaptive"),
+        "{message}"
+    );
+    assert_eq!(line, 14, "{message}");
+}
+
+#[test]
 fn rule_on_unknown_map_is_an_error() {
     let text = edited(
         "{ map = \"temperature\", min = 0.0, max = 0.45, softness = 0.15 },\n]\nspecies = [\n  { name = \"pine\"",
@@ -109,6 +121,9 @@ fn values_out_of_range_name_their_field() {
         ("factor = 2.0", "factor = 0.0", "blend.factor"),
         ("min_weight = 0.04", "min_weight = 0.25", "blend.min_weight"),
         ("min_weight = 0.04", "min_weight = -0.1", "blend.min_weight"),
+        ("radius = 400.0", "radius = 5.0", "blend.radius"),
+        ("radius = 400.0", "radius = nan", "blend.radius"),
+        ("relief = 40.0", "relief = 0.0", "blend.relief"),
         ("name = \"desert\"", "name = \"mountains\"", "biome[1].name"),
         ("name = \"plains\"", "name = \" \"", "biome[3].name"),
         (

@@ -184,18 +184,21 @@ fn eroded_default_world_golden_hash() {
     let got = eroded_hash(&config);
     // Changed from 0x16fc_93a1_abd8_bec9 when the fluvial pass and the last filling became
     // part of the default erosion and the preset's brush grew from 3 to 5 cells (issue 14:
-    // flats roughened by rills a cell or two wide); the droplets' own bytes are held below.
-    let expected = 0xaf05_ab16_3305_1ecc_u64;
+    // flats roughened by rills a cell or two wide), and from 0xaf05_ab16_3305_1ecc when the
+    // default preset's blend became `adaptive` (issue 13: its ground changed where biomes
+    // meet); the droplets' own bytes are held below.
+    let expected = 0x93a0_69b7_c852_ba73_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets and thermal erosion alone, as the explorer's and `tiles`' erosion tiles
     // run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
     // ground they run on to and stopped depositing above their own surface (issue 12: runaway
     // heights), and from 0xb80b_8fa7_2e14_5785 when deposits spread through the brush and the
     // default minimum slope became 0 (issue 14: flats no longer pitted), and from
-    // 0x16fc_93a1_abd8_bec9 when the preset's brush grew from 3 to 5 cells (issue 14).
+    // 0x16fc_93a1_abd8_bec9 when the preset's brush grew from 3 to 5 cells (issue 14), and
+    // from 0x5e13_5754_9d57_c845 when the preset's blend became `adaptive` (issue 13).
     config.erosion = droplets_only(config.erosion);
     let got = eroded_hash(&config);
-    let expected = 0x5e13_5754_9d57_c845_u64;
+    let expected = 0x7dfc_3815_f352_daec_u64;
     assert_eq!(
         got, expected,
         "droplets only: expected {expected:#018x}, got {got:#018x}"
@@ -433,19 +436,25 @@ fn assert_drains_without_pitting(settings: ErosionConfig, plains: f32, desert: f
 
 /// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
 /// droplets, thermal steps, last filling). The flat biomes still roughen more than the issue's
-/// 2x (measured: plains 2.3x, desert 4.0x); the bounds hold that level.
+/// 2x: measured plains 3.6x, desert 4.6x of their un-eroded |Laplacian| p99 since the
+/// preset's blend became `adaptive` (issue 13), which made the un-eroded interiors smoother
+/// (plains 0.024 -> 0.009 1/m: the heights blend's interiors reached into the foot of its
+/// walls) while the eroded ones are smoother too (plains 0.055 -> 0.033, desert 0.059 ->
+/// 0.049); before, 2.3x and 4.0x. The bounds hold that level.
 #[test]
 fn erosion_drains_the_default_world_without_pitting_it() {
-    assert_drains_without_pitting(ErosionConfig::default(), 2.6, 4.5);
+    assert_drains_without_pitting(ErosionConfig::default(), 3.9, 4.9);
 }
 
 /// The droplets and thermal steps alone, as the explorer's and `tiles`' erosion tiles run
-/// them. The flat biomes roughen by 2.2x (plains) and 3.4x (desert) with the preset's 5-cell
-/// brush (3.3x and 7.3x with the 3-cell brush it had); the bounds hold that level, so that it
-/// cannot slip back to the 22x and 40x of the first droplet model.
+/// them. The flat biomes roughen by 3.3x (plains) and 3.9x (desert) of their un-eroded
+/// |Laplacian| p99 with the preset's 5-cell brush and `adaptive` blend (2.2x and 3.4x with the
+/// `heights` blend, whose rougher interiors made the ratio smaller; 3.3x and 7.3x with the
+/// 3-cell brush); the bounds hold that level, so that it cannot slip back to the 22x and 40x
+/// of the first droplet model.
 #[test]
 fn droplets_alone_drain_the_mountains_and_roughen_flats_within_bounds() {
-    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 2.5, 4.0);
+    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 3.6, 4.2);
 }
 
 #[test]

@@ -5,13 +5,21 @@ use landform::seed::{fnv1a64, SplitMix64};
 use landform::simd::Kernel;
 use landform::{Region, World, WorldConfig};
 
+use landform::config::BlendMethod;
+
 use crate::util::{default_world, preset_world};
 
+/// Every preset, with each blending method (the contract holds for all of them).
 fn presets() -> Vec<World> {
-    landform::config::PRESETS
-        .iter()
-        .map(|(name, _)| preset_world(name))
-        .collect()
+    let mut worlds = Vec::new();
+    for (name, _) in landform::config::PRESETS {
+        for method in BlendMethod::ALL {
+            let mut config = WorldConfig::preset(name).expect("a shipped preset");
+            config.blend.method = method;
+            worlds.push(World::new(&config).expect("the presets are valid with every method"));
+        }
+    }
+    worlds
 }
 
 fn grid_hash(world: &World, region: &Region) -> u64 {
@@ -119,7 +127,9 @@ fn other_seeds_give_other_worlds() {
 fn default_world_golden_hash() {
     let region = Region::new([0.0, 0.0], 16.0, 128, 128).expect("valid region");
     let got = grid_hash(&default_world(), &region);
-    let expected = 0x75ee_9653_0ee9_a8eb_u64;
+    // Changed from 0x75ee_9653_0ee9_a8eb when the preset's blend became `adaptive` (issue 13:
+    // blend zones widened where a tall biome meets a low one).
+    let expected = 0xdc27_ac15_315c_61c5_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
 }
 
@@ -168,8 +178,9 @@ fn weights_and_heights_are_continuous_across_biome_borders() {
             worst_h = worst_h.max((a.height - b.height).abs());
         }
         eprintln!(
-            "{}: worst weight step {worst_w:e}, worst height step {worst_h:e} m per mm",
-            world.config().seed
+            "{} {}: worst weight step {worst_w:e}, worst height step {worst_h:e} m per mm",
+            world.config().seed,
+            world.config().blend.method.name()
         );
         assert!(
             worst_w <= WEIGHT_STEP,
@@ -256,4 +267,27 @@ fn kernels_parse_their_names() {
     }
     assert_eq!(Kernel::from_name("portable"), Some(Kernel::Scalar));
     assert_eq!(Kernel::from_name("neon"), None);
+}
+
+/// A sampler prepared over an area gives [`World::sample`]'s bits, inside the area and outside
+/// it, with every method.
+#[test]
+fn a_sampler_gives_the_worlds_bits_anywhere() {
+    let mut rng = SplitMix64::new(21);
+    for world in presets() {
+        let sampler = world.sampler([-300.0, 700.0], [1200.0, 1900.0]);
+        for _ in 0..400 {
+            let (x, z) = (
+                -600.0 + rng.next_f64() * 1600.0,
+                900.0 + rng.next_f64() * 1300.0,
+            );
+            let (a, b) = (world.sample(x, z), sampler.sample(x, z));
+            assert_eq!(a.height.to_bits(), b.height.to_bits(), "at {x},{z}");
+            assert_eq!(
+                a.weights.iter().map(|w| w.to_bits()).collect::<Vec<_>>(),
+                b.weights.iter().map(|w| w.to_bits()).collect::<Vec<_>>()
+            );
+            assert_eq!(a.height.to_bits(), sampler.height_at(x, z).to_bits());
+        }
+    }
 }

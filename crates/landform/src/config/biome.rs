@@ -96,6 +96,66 @@ fn default_multiplier() -> f64 {
     100.0
 }
 
+/// How the biomes' shapes are joined where their weights overlap (`blend.method`). Every method
+/// gives the same world at a point whatever the region, chunk or order of work; they differ only
+/// inside blend zones (where one biome's weight is 1, all four give that biome's height).
+/// `docs/borders.md` compares them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BlendMethod {
+    /// The first document's: the weights from the rules, then each biome's height
+    /// (`baseline + multiplier * curve(noise)`) blended by weight.
+    Heights,
+    /// Climate-space blending: the biomes' baselines, multipliers, curves and noise values are
+    /// blended by weight and the shape evaluated once,
+    /// `B + M * C(N)` with `B = Σ w baseline`, `M = Σ w multiplier`, `N = Σ w noise`,
+    /// `C(t) = Σ w curve(t)`.
+    Parameters,
+    /// The weights of `heights`, blurred over `radius` metres (a cubic B-spline over a world
+    /// lattice of weights `radius / 2` apart), then the heights blended by them.
+    Smoothed,
+    /// Height-aware: the raw weights where the biomes' heights agree, the blurred ones where
+    /// they differ by `relief` metres or more (eased between), so zones widen only where a tall
+    /// biome meets a low one. The default: on the default world it is the one method whose
+    /// zones are no steeper and no rougher than the biomes they join while keeping most of the
+    /// biomes' interiors (`docs/borders.md`).
+    #[default]
+    Adaptive,
+}
+
+impl BlendMethod {
+    /// Every method, in the order the docs compare them.
+    pub const ALL: [Self; 4] = [
+        Self::Heights,
+        Self::Parameters,
+        Self::Smoothed,
+        Self::Adaptive,
+    ];
+
+    /// The name in a config file.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Heights => "heights",
+            Self::Parameters => "parameters",
+            Self::Smoothed => "smoothed",
+            Self::Adaptive => "adaptive",
+        }
+    }
+
+    /// The method named `name` (as in a config file).
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether the method reads blurred weights (a lattice of weights around each point).
+    #[must_use]
+    pub fn smooths(self) -> bool {
+        matches!(self, Self::Smoothed | Self::Adaptive)
+    }
+}
+
 /// Settings of the blend between biomes (`[blend]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -107,6 +167,14 @@ pub struct BlendConfig {
     /// become 0) and the rest renormalised, so biomes this weak drop out without a jump. At least 0
     /// and below `1 / biome count`. By default 0.05.
     pub min_weight: f64,
+    /// How the biomes' shapes are joined (see [`BlendMethod`]). By default `adaptive`.
+    pub method: BlendMethod,
+    /// Metres the weights are blurred over by `smoothed` and `adaptive` (half the blur kernel's
+    /// width), from 10 m to 100 km. By default 400 m.
+    pub radius: f64,
+    /// Metres of height difference between the blended biomes at which `adaptive` uses the
+    /// blurred weights alone, above 0. By default 40 m.
+    pub relief: f64,
 }
 
 impl Default for BlendConfig {
@@ -114,6 +182,9 @@ impl Default for BlendConfig {
         Self {
             factor: 2.0,
             min_weight: 0.05,
+            method: BlendMethod::Adaptive,
+            radius: 400.0,
+            relief: 40.0,
         }
     }
 }

@@ -11,7 +11,7 @@ mod layout;
 mod species;
 mod validate;
 
-pub use biome::{BiomeConfig, BlendConfig, Combine, Rule, MAX_BIOMES};
+pub use biome::{BiomeConfig, BlendConfig, BlendMethod, Combine, Rule, MAX_BIOMES};
 pub use erosion::{ErosionConfig, FluvialConfig};
 pub use layout::{LayoutConfig, LayoutMap, LayoutMapConfig};
 pub use species::SpeciesConfig;
@@ -185,18 +185,39 @@ impl WorldConfig {
     #[must_use]
     pub fn height_bounds(&self) -> (f64, f64) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        // For `parameters`: the ranges of the blended baseline, multiplier and curve value.
+        let (mut base, mut mult, mut value) = (
+            [f64::INFINITY, f64::NEG_INFINITY],
+            [f64::INFINITY, f64::NEG_INFINITY],
+            [f64::INFINITY, f64::NEG_INFINITY],
+        );
+        let widen = |r: &mut [f64; 2], v: f64| *r = [r[0].min(v), r[1].max(v)];
         for b in &self.biomes {
             let curve = b
                 .curve
                 .as_ref()
                 .map(|k| Curve::new(k).expect("validated curve"));
+            widen(&mut base, b.baseline);
+            widen(&mut mult, b.height_multiplier);
             for k in 0..=1024 {
                 let t = f64::from(k) / 1024.0;
                 let v = curve.as_ref().map_or(t, |c| f64::from(c.eval(t as f32)));
+                widen(&mut value, v);
                 let h = b.baseline + b.height_multiplier * v;
                 lo = lo.min(h);
                 hi = hi.max(h);
             }
+        }
+        if self.blend.method == BlendMethod::Parameters {
+            // B + M * C: every product of the multiplier's and the curve's extremes.
+            let products = [
+                mult[0] * value[0],
+                mult[0] * value[1],
+                mult[1] * value[0],
+                mult[1] * value[1],
+            ];
+            lo = base[0] + products.into_iter().fold(f64::INFINITY, f64::min);
+            hi = base[1] + products.into_iter().fold(f64::NEG_INFINITY, f64::max);
         }
         let (e0, e1) = (
             self.elevation_base,

@@ -24,6 +24,8 @@ pub(super) fn world(c: &WorldConfig) -> Result<(), ConfigError> {
         height("sea_level", sea)?;
     }
     above_zero_to("blend.factor", c.blend.factor, MAX_BLEND_FACTOR)?;
+    within("blend.radius", c.blend.radius, BLEND_RADIUS_RANGE, "m")?;
+    above_zero_to("blend.relief", c.blend.relief, MAX_HEIGHT)?;
     c.erosion
         .check()
         .map_err(|(field, message)| invalid(format!("erosion.{field}"), message))?;
