@@ -2,7 +2,7 @@
 //! and history buttons. The panels change [`Editor::draft`]; the app commits it.
 
 use egui::{Color32, DragValue, Pos2, Sense, Stroke, Ui, Vec2};
-use landform::config::{Combine, LayoutMap, LayoutMapConfig, Rule, SpeciesConfig};
+use landform::config::{BlendMethod, Combine, LayoutMap, LayoutMapConfig, Rule, SpeciesConfig};
 use landform::curve::Curve;
 use landform::noise::NoiseSettings;
 
@@ -789,6 +789,29 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                     DragValue::new(&mut c.blend.min_weight)
                         .speed(0.002)
                         .range(0.0..=0.99),
+                );
+                ui.label("blend method");
+                egui::ComboBox::from_id_salt("blend method")
+                    .selected_text(c.blend.method.name())
+                    .show_ui(ui, |ui| {
+                        for m in BlendMethod::ALL {
+                            ui.selectable_value(&mut c.blend.method, m, m.name());
+                        }
+                    });
+                ui.end_row();
+                grid_value(
+                    ui,
+                    at,
+                    "blend radius (m)",
+                    "blend.radius",
+                    DragValue::new(&mut c.blend.radius).speed(2.0),
+                );
+                grid_value(
+                    ui,
+                    at,
+                    "blend relief (m)",
+                    "blend.relief",
+                    DragValue::new(&mut c.blend.relief).speed(0.5),
                 );
             });
             at.section(ui, "layout maps", "layout", |ui| {

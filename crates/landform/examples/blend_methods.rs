@@ -170,7 +170,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .filter(|p| p.zone.counts())
                     .map(|p| p.zone.slope_p99)
                     .fold(f32::NAN, f32::max);
-                format!("no interiors; zones' slope p99 {steepest:.1}°")
+                if steepest.is_nan() {
+                    "no interiors, no pair zones".to_string()
+                } else {
+                    format!("no interiors; zones' slope p99 {steepest:.1}°")
+                }
             } else {
                 format!("{worst_slope:.2} / {worst_lap:.2}")
             };
@@ -187,7 +191,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let meeting = counted.iter().filter(|p| p.meets_goal()).count();
             let cores: usize = r.interiors.iter().map(|c| c.cells).sum();
             let (kept, against, look) = match &base {
-                Some(b) => {
+                Some(b) if cores > 0 => {
                     let base_cores: usize = b.report.interiors.iter().map(|c| c.cells).sum();
                     let (s, l) = interiors(&m, b);
                     (
@@ -203,7 +207,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         },
                     )
                 }
-                None => (
+                _ => (
                     if cores > 0 { "100 %" } else { "none" }.into(),
                     "-".into(),
                     "-".into(),
