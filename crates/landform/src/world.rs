@@ -866,22 +866,28 @@ impl WeightNodes {
     }
 
     /// The blurred weights along the row at `z`, into `out[b][i]` for the sample at `xs[i]`.
+    ///
+    /// The B-spline is separable: the row first blends each node column's four rows at `z`
+    /// (every column it holds, once), then each sample its four columns; a point (a row of one)
+    /// does the same in the same order.
     fn interpolate_row(&self, xs: &[f64], z: f64, out: &mut [&mut [f32]]) {
         let (r0, bz) = Self::taps(&self.rows, z, self.spacing);
         let stride = self.cols.len() * self.biomes;
+        let mut along = vec![0.0f64; stride];
+        for (j, &wz) in bz.iter().enumerate() {
+            let row = &self.values[(r0 + j) * stride..(r0 + j + 1) * stride];
+            for (a, &v) in along.iter_mut().zip(row) {
+                *a += wz * f64::from(v);
+            }
+        }
         let mut blurred = [0.0f64; MAX_BIOMES];
         for (i, &x) in xs.iter().enumerate() {
             let (c0, bx) = Self::taps(&self.cols, x, self.spacing);
             let mut kept = 0.0f64;
             for (b, v) in blurred[..self.biomes].iter_mut().enumerate() {
                 let mut sum = 0.0f64;
-                for (j, &wz) in bz.iter().enumerate() {
-                    let base = (r0 + j) * stride + c0 * self.biomes + b;
-                    let mut across = 0.0f64;
-                    for (k, &wx) in bx.iter().enumerate() {
-                        across += wx * f64::from(self.values[base + k * self.biomes]);
-                    }
-                    sum += wz * across;
+                for (k, &wx) in bx.iter().enumerate() {
+                    sum += wx * along[(c0 + k) * self.biomes + b];
                 }
                 // The blur's thin tails cut as the rules' weights are: biomes this weak drop
                 // out without a jump, so a biome's core keeps its own shape.
