@@ -101,7 +101,24 @@ pub fn check_fluvial_steps(
     }
     let step = (f.cell / cell).max(1.0);
     let side = |n: usize| (n.saturating_sub(1) as f64 / step).ceil() + 1.0;
-    let cells = side(width) * side(height);
+    check_fluvial_nodes(config, side(width) * side(height), cell, force)
+}
+
+/// Refuses a fluvial pass over a coarse grid of `cells` nodes (a tiled range's valleys) whose
+/// nodes times steps exceed [`FLUVIAL_STEP_BUDGET`], unless `force` or the pass is off.
+///
+/// # Errors
+/// Exit code 2, naming the parameters that set the cost.
+pub fn check_fluvial_nodes(
+    config: &landform::ErosionConfig,
+    cells: f64,
+    cell: f64,
+    force: bool,
+) -> Result<(), Failure> {
+    let f = &config.fluvial;
+    if !f.enabled || force {
+        return Ok(());
+    }
     let work = cells * f64::from(f.steps);
     if work > FLUVIAL_STEP_BUDGET {
         return Err(Failure::input(anyhow!(

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use anyhow::anyhow;
 use landform::join::erosion_tiles::ErosionTiles;
+use landform::join::Valleys;
 use landform::limits::MAX_COORDINATE;
 use landform::scatter::{scatter, Ground, Instance, Species};
 use landform::{World, WorldConfig, WorldGrid};
@@ -128,25 +129,14 @@ fn write_tile(job: &TileJob<'_>, tx: i64, tz: i64, digest: &str) -> Result<(), F
         scatter(
             job.species,
             &TileGround {
-                world: {
-                    let margin = job
-                        .species
-                        .iter()
-                        .map(landform::scatter::reach)
-                        .fold(0.0, f64::max)
-                        + cell;
-                    job.world.sampler(
-                        [x[0] - margin, x[1] + margin],
-                        [z[0] - margin, z[1] + margin],
-                    )
-                },
+                world: job.world.sampler_for_scatter(job.species, x, z),
                 grid: &grid,
             },
             x,
             z,
         )
     } else {
-        scatter(job.species, job.world, x, z)
+        job.world.scatter_species(job.species, x, z)
     };
     write_instances(&dir.join("instances.csv"), job.species, &instances)
         .map_err(|e| Failure::other(anyhow!("{}: {e}", dir.display())))?;
@@ -202,6 +192,9 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     }
     let threads = rayon::current_num_threads() as u64;
     let samples = ((n + 1) * (n + 1)) as u64;
+    // The range in lattice cells: its tiles' samples, shared edges included.
+    let range_first = [xs.start * n as i64, zs.start * n as i64];
+    let range_cells = [width * n as u64 + 1, height * n as u64 + 1];
     // Per tile at work: its grid and files, and the scatter's candidate cells of the species
     // with the smallest spacing (64 bytes a candidate).
     let spacing = config.smallest_spacing().unwrap_or(f64::INFINITY);
@@ -225,6 +218,21 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             window.saturating_mul((crate::args::bytes_per_sample(config.biomes.len()) + 16) as u64),
         );
         shared = (4 * threads + 8).saturating_mul(window).saturating_mul(4);
+        if config.erosion.fluvial.enabled {
+            // The valleys: one fluvial pass over the range plus a margin, on a coarse grid.
+            let ([w, h], _) = Valleys::nodes_of(&world, range_first, range_cells);
+            let nodes = (w as u64).saturating_mul(h as u64);
+            crate::budget::check_fluvial_nodes(
+                &config.erosion,
+                nodes as f64,
+                config.cell,
+                args.world.force,
+            )?;
+            shared =
+                shared.saturating_add(nodes.saturating_mul(
+                    (crate::args::bytes_per_sample(config.biomes.len()) + 64) as u64,
+                ));
+        }
     }
     crate::budget::check_memory(
         &format!("--tile-size {n} on {threads} threads"),
@@ -238,9 +246,29 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         max: hi as f32,
     };
     let species = world.species();
-    let tiles = args
-        .erosion
-        .then(|| ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8));
+    // Every run over this range (every `--part`) cuts the same valleys: the fluvial pass is a
+    // pure function of the config and the range.
+    let valleys = if args.erosion && config.erosion.fluvial.enabled {
+        let v = Valleys::new(&world, range_first, range_cells)
+            .map_err(|e| Failure::input(anyhow!("--range: {e}")))?;
+        eprintln!(
+            "valleys: the fluvial pass over {}x{} nodes of {} m (the range and {} nodes of margin)",
+            v.nodes()[0],
+            v.nodes()[1],
+            v.step() as f64 * cell,
+            landform::join::valleys::VALLEY_MARGIN
+        );
+        Some(std::sync::Arc::new(v))
+    } else {
+        None
+    };
+    let tiles = args.erosion.then(|| {
+        let tiles = ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8);
+        match &valleys {
+            Some(v) => tiles.with_valleys(v.clone()),
+            None => tiles,
+        }
+    });
     let out = crate::args::OutputArgs {
         out: args
             .out
@@ -301,6 +329,13 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         "sea_level": config.sea_level,
         "eroded": args.erosion,
         "erosion_tile_cells": args.erosion.then_some(EROSION_TILE),
+        "valleys": valleys.as_ref().map(|v| json!({
+            "about": "the fluvial pass over the range plus a margin, on a coarse grid: a tile's heights depend on the range it was made with",
+            "coarse_cell_m": v.step() as f64 * cell,
+            "nodes": v.nodes(),
+            "first_node": v.first_node(),
+            "margin_nodes": landform::join::valleys::VALLEY_MARGIN,
+        })),
         "files": {
             "heightmap": "tile_{x}_{z}/heightmap.png (16-bit) and heightmap.r16 (u16 LE), over height_range",
             "splat": "tile_{x}_{z}/splat.png: biome weights as RGBA, channels sum to 255",

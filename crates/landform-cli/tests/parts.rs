@@ -141,3 +141,42 @@ fn four_shares_made_concurrently_merge_into_one_run_that_verifies() {
         assert_eq!(o.status.code(), Some(2), "{bad}");
     }
 }
+
+/// Eroded tiles carry the range's valleys (the fluvial pass over the range plus a margin):
+/// the manifest says so, two shares made apart still merge into one run byte for byte and
+/// verify, and the valleys are in the heights (the same run without the pass differs).
+#[test]
+fn eroded_shares_cut_the_same_valleys() {
+    let dir = tempfile::tempdir().unwrap();
+    let range = format!("{RANGE} --erosion --set erosion.droplets_per_cell=0.3");
+    let whole = dir.path().join("whole");
+    landform_ok(&range, &whole);
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&files(&whole)["manifest.json"]).unwrap();
+    assert_eq!(manifest["valleys"]["coarse_cell_m"], 32.0);
+    assert_eq!(manifest["valleys"]["margin_nodes"], 16);
+    let merged = dir.path().join("merged");
+    for i in 0..2 {
+        let part = dir.path().join(format!("part{i}"));
+        landform_ok(&format!("{range} --part {i}/2"), &part);
+        copy_into(&part, &merged);
+    }
+    assert!(
+        files(&merged) == files(&whole),
+        "the union of the shares is one run, byte for byte"
+    );
+    let o = landform(&["tiles", "verify", merged.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let flat = dir.path().join("without");
+    landform_ok(
+        &format!("{range} --set erosion.fluvial.enabled=false"),
+        &flat,
+    );
+    let without: serde_json::Value =
+        serde_json::from_slice(&files(&flat)["manifest.json"]).unwrap();
+    assert!(without["valleys"].is_null());
+    assert_ne!(
+        files(&flat)["tile_0_0/heightmap.r16"],
+        files(&whole)["tile_0_0/heightmap.r16"]
+    );
+}

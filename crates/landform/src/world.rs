@@ -552,22 +552,32 @@ impl World {
     /// The instances standing in `[x0, x1) x [z0, z1)` metres on the un-eroded world.
     #[must_use]
     pub fn scatter(&self, x: [f64; 2], z: [f64; 2]) -> Vec<Instance> {
-        let species = self.species();
-        // Candidates lie up to two spacings outside the area, and slopes are read 0.5 m around.
-        let margin = species.iter().map(scatter::reach).fold(0.0, f64::max) + 1.0;
-        let ground = self.sampler(
-            [x[0] - margin, x[1] + margin],
-            [z[0] - margin, z[1] + margin],
-        );
-        scatter::scatter(&species, &ground, x, z)
+        self.scatter_species(&self.species(), x, z)
     }
 
-    /// A sampler that prepares nothing: each point makes what it reads.
-    fn point_sampler(&self) -> Sampler<'_> {
-        Sampler {
-            world: self,
-            nodes: None,
-        }
+    /// [`Self::scatter`] for `species` (this world's [`Self::species`], prepared once for many
+    /// areas), through a [`Sampler`] over the area and the candidates' reach.
+    #[must_use]
+    pub fn scatter_species(&self, species: &[Species], x: [f64; 2], z: [f64; 2]) -> Vec<Instance> {
+        let ground = self.sampler_for_scatter(species, x, z);
+        scatter::scatter(species, &ground, x, z)
+    }
+
+    /// A [`Sampler`] over what a scatter of `species` in `[x0, x1) x [z0, z1)` reads: candidates
+    /// lie up to two spacings outside the area, and slopes are read around them.
+    #[must_use]
+    pub fn sampler_for_scatter(
+        &self,
+        species: &[Species],
+        x: [f64; 2],
+        z: [f64; 2],
+    ) -> Sampler<'_> {
+        let margin =
+            species.iter().map(scatter::reach).fold(0.0, f64::max) + self.config.cell.max(1.0);
+        self.sampler(
+            [x[0] - margin, x[1] + margin],
+            [z[0] - margin, z[1] + margin],
+        )
     }
 
     /// Fills `region` on the rayon thread pool. Every value equals [`Self::sample`] at
@@ -942,15 +952,5 @@ impl Ground for Sampler<'_> {
         let dx = f64::from(self.height_at(x + d, z) - self.height_at(x - d, z)) / (2.0 * d);
         let dz = f64::from(self.height_at(x, z + d) - self.height_at(x, z - d)) / (2.0 * d);
         (dx * dx + dz * dz).sqrt().atan().to_degrees()
-    }
-}
-
-impl Ground for World {
-    fn height_and_weight(&self, x: f64, z: f64, biome: usize) -> (f64, f32) {
-        self.point_sampler().height_and_weight(x, z, biome)
-    }
-
-    fn slope_degrees(&self, x: f64, z: f64) -> f64 {
-        self.point_sampler().slope_degrees(x, z)
     }
 }

@@ -186,8 +186,11 @@ fn eroded_default_world_golden_hash() {
     // part of the default erosion and the preset's brush grew from 3 to 5 cells (issue 14:
     // flats roughened by rills a cell or two wide), and from 0xaf05_ab16_3305_1ecc when the
     // default preset's blend became `adaptive` (issue 13: its ground changed where biomes
-    // meet); the droplets' own bytes are held below.
-    let expected = 0x93a0_69b7_c852_ba73_u64;
+    // meet), and from 0x93a0_69b7_c852_ba73 when the fluvial routing took cells in a
+    // depression off a FIFO before the heap (Barnes et al. 2014's pit queue: the same levels,
+    // another order among equal ones, so other receivers on flats); the droplets' own bytes
+    // are held below.
+    let expected = 0xa7ad_6afa_44b8_d985_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets and thermal erosion alone, as the explorer's and `tiles`' erosion tiles
     // run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the

@@ -215,3 +215,71 @@ fn the_fluvial_pass_is_the_same_on_any_thread_count() {
     assert_eq!(one, run(3));
     assert_ne!(one, heights, "erosion changed the field");
 }
+
+/// A tiled range's valleys: the fluvial pass over the range plus a margin cuts valleys into
+/// the default world, reads the coarse change exactly at its nodes, gives the same bytes on
+/// any thread count, and erosion tiles that carry it still join without seams: two overlapping
+/// grids eroded apart agree bit for bit where they overlap.
+#[test]
+fn a_ranges_valleys_cut_the_ground_and_join_the_tiles() {
+    use landform::join::{ErosionTiles, Valleys};
+    use landform::{World, WorldConfig};
+    use std::sync::Arc;
+    let mut config = WorldConfig::preset("default").unwrap();
+    config.erosion.droplets_per_cell = 0.2;
+    config.erosion.thermal_iterations = 2;
+    let world = World::new(&config).unwrap();
+    let (first, cells) = ([-256, 128], [768, 640]);
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| Valleys::new(&world, first, cells).unwrap())
+    };
+    let valleys = run(2);
+    assert_eq!(valleys, run(1), "the same valleys on 1 and 2 threads");
+    let step = valleys.step();
+    assert_eq!(step, 8, "32 m coarse cells over 4 m ones");
+    let [w, h] = valleys.nodes();
+    let [k0, l0] = valleys.first_node();
+    // The margin: the coarse grid reaches 16 nodes beyond the range on every side.
+    assert!(k0 * step <= first[0] - 16 * step && l0 * step <= first[1] - 16 * step);
+    assert!((k0 + w as i64 - 1) * step >= first[0] + cells[0] as i64 + 16 * step);
+    // Catmull-Rom passes through the nodes.
+    for (c, r) in [(20usize, 20usize), (40, 33), (w / 2, h / 2)] {
+        let at = valleys.at((k0 + c as i64) * step, (l0 + r as i64) * step);
+        assert!((at - valleys.delta()[r * w + c]).abs() < 1e-9);
+    }
+    // Valleys cut: tens of metres somewhere, and more ground lowered than raised.
+    let deepest = valleys.delta().iter().copied().fold(0.0, f64::min);
+    let mean = valleys.delta().iter().sum::<f64>() / valleys.delta().len() as f64;
+    assert!(
+        deepest < -10.0 && mean < 0.0,
+        "deepest {deepest} m, mean {mean} m"
+    );
+    // Seamless: two overlapping grids eroded apart agree where they overlap.
+    let tiles = ErosionTiles::new(&world, 64, 16).with_valleys(Arc::new(valleys));
+    let erode = |at: [i64; 2], n: usize| {
+        let mut g = world.generate_lattice(at, config.cell, n, n).unwrap();
+        tiles.erode_grid(&mut g, at).unwrap();
+        g
+    };
+    let (a, b) = (erode([-100, 200], 150), erode([-30, 260], 150));
+    for r in 0..90 {
+        for c in 0..80 {
+            assert_eq!(
+                a.height(c + 70, r + 60).to_bits(),
+                b.height(c, r).to_bits(),
+                "at ({c}, {r}) of the second grid"
+            );
+        }
+    }
+    // And the valleys are in them: the same grid without them differs.
+    let plain = ErosionTiles::new(&world, 64, 16);
+    let mut g = world
+        .generate_lattice([-100, 200], config.cell, 150, 150)
+        .unwrap();
+    plain.erode_grid(&mut g, [-100, 200]).unwrap();
+    assert_ne!(g.heights(), a.heights());
+}

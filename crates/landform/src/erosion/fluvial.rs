@@ -103,6 +103,10 @@ struct Solver {
     /// Taken off the queue: in the stack.
     stacked: Vec<bool>,
     queue: BinaryHeap<Lowest>,
+    /// Cells reached at or below the level being flooded (in a depression): they take that
+    /// level and leave before anything in `queue` (Barnes et al. 2014's pit queue), which
+    /// keeps the heap to the cells above.
+    pit: std::collections::VecDeque<(f64, usize)>,
 }
 
 impl Solver {
@@ -118,6 +122,7 @@ impl Solver {
             visited: vec![false; n],
             stacked: vec![false; n],
             queue: BinaryHeap::new(),
+            pit: std::collections::VecDeque::new(),
         }
     }
 
@@ -128,6 +133,7 @@ impl Solver {
         self.visited.fill(false);
         self.stacked.fill(false);
         self.queue.clear();
+        self.pit.clear();
         for (i, &height) in heights.iter().enumerate() {
             let (c, r) = (i % self.w, i / self.w);
             let edge = c == 0 || r == 0 || c == self.w - 1 || r == self.h - 1;
@@ -149,7 +155,11 @@ impl Solver {
             };
             (dr * w as isize + dc, distance)
         });
-        while let Some(Lowest(level, i)) = self.queue.pop() {
+        while let Some((level, i)) = self
+            .pit
+            .pop_front()
+            .or_else(|| self.queue.pop().map(|Lowest(l, i)| (l, i)))
+        {
             self.stack.push(i);
             self.stacked[i] = true;
             let (c, r) = (i % w, i / w);
@@ -176,7 +186,11 @@ impl Solver {
                 } else if !self.visited[j] {
                     self.visited[j] = true;
                     self.receiver[j] = i;
-                    self.queue.push(Lowest(heights[j].max(level), j));
+                    if heights[j] <= level {
+                        self.pit.push_back((level, j));
+                    } else {
+                        self.queue.push(Lowest(heights[j], j));
+                    }
                 }
             }
         }

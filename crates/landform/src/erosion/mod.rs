@@ -249,11 +249,9 @@ fn fluvial_pass(
     let data = field.data();
     let before = average(&|i| f64::from(data[i]));
     let erodibility = climate.erodibility.map(|e| average(&|i| f64::from(e[i])));
-    let rainfall = climate.humidity.map(|hum| {
-        average(&|i| {
-            ((1.0 - humidity_rainfall) + humidity_rainfall * 2.0 * f64::from(hum[i])).max(0.0)
-        })
-    });
+    let rainfall = climate
+        .humidity
+        .map(|hum| average(&|i| fluvial_rain(humidity_rainfall, hum[i])));
     let mut grid = fluvial::FluvialGrid {
         w: cw,
         h: ch,
@@ -280,22 +278,7 @@ fn fluvial_pass(
     }
     // Catmull-Rom in both directions: the carried change is smooth across the coarse cells'
     // edges (bilinear interpolation would crease the ground along every one of them).
-    let taps = |t: f64, k: usize, len: usize| -> [(usize, f64); 4] {
-        let (t2, t3) = (t * t, t * t * t);
-        let weights = [
-            0.5 * (-t3 + 2.0 * t2 - t),
-            0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
-            0.5 * (-3.0 * t3 + 4.0 * t2 + t),
-            0.5 * (t3 - t2),
-        ];
-        let at = |o: isize| (k as isize + o).clamp(0, len as isize - 1) as usize;
-        [
-            (at(-1), weights[0]),
-            (at(0), weights[1]),
-            (at(1), weights[2]),
-            (at(2), weights[3]),
-        ]
-    };
+    let taps = catmull_rom_taps;
     let column_taps: Vec<[(usize, f64); 4]> = (0..w)
         .map(|c| {
             let fx = c as f64 / step;
@@ -317,6 +300,32 @@ fn fluvial_pass(
             data[r * w + c] += d as f32;
         }
     }
+}
+
+/// The fluvial pass's rain on ground of `humidity` (mean about 1): even rain where
+/// `humidity_rainfall` is 0, proportional to humidity where it is 1.
+pub(crate) fn fluvial_rain(humidity_rainfall: f64, humidity: f32) -> f64 {
+    ((1.0 - humidity_rainfall) + humidity_rainfall * 2.0 * f64::from(humidity)).max(0.0)
+}
+
+/// The four nodes (clamped to `0..len`) and Catmull-Rom weights of a point `t` in [0, 1] past
+/// node `k`: the interpolation that carries a coarse grid's change back to a fine one (the
+/// fluvial pass here, and [`crate::join::valleys`] for tiles).
+pub(crate) fn catmull_rom_taps(t: f64, k: usize, len: usize) -> [(usize, f64); 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    let weights = [
+        0.5 * (-t3 + 2.0 * t2 - t),
+        0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+        0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+        0.5 * (t3 - t2),
+    ];
+    let at = |o: isize| (k as isize + o).clamp(0, len as isize - 1) as usize;
+    [
+        (at(-1), weights[0]),
+        (at(0), weights[1]),
+        (at(1), weights[2]),
+        (at(2), weights[3]),
+    ]
 }
 
 fn hydraulic(

@@ -172,12 +172,15 @@ impl Chunk {
         let ground = LatticeGround::new(grid, first, cell);
         let (x, z) = coord.bounds(world);
         let mut instances = Vec::new();
+        // Species reaching beyond the grid read the un-eroded world, through one sampler.
+        let mut wide = None;
         for (k, sp) in species.iter().enumerate() {
             if margin_for(sp) <= margin {
                 scatter::scatter_species(k, sp, &ground, x, z, &mut instances);
             } else {
                 let start = instances.len();
-                scatter::scatter_species(k, sp, world, x, z, &mut instances);
+                let sampler = wide.get_or_insert_with(|| world.sampler_for_scatter(species, x, z));
+                scatter::scatter_species(k, sp, sampler, x, z, &mut instances);
                 for i in &mut instances[start..] {
                     i.position[1] = ground.height(i.position[0], i.position[2]);
                 }

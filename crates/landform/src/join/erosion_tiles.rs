@@ -15,6 +15,7 @@
 use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex, OnceLock};
 
+use super::valleys::Valleys;
 use super::JoinError;
 use crate::config::ErosionConfig;
 use crate::grid::WorldGrid;
@@ -81,6 +82,9 @@ pub struct ErosionTiles<'w> {
     fade: i64,
     capacity: usize,
     cache: Mutex<Cache>,
+    /// The fluvial change of a finite range, added to the un-eroded ground before the droplets
+    /// (`tiles`); none for the endless explorer.
+    valleys: Option<Arc<Valleys>>,
 }
 
 #[derive(Debug, Default)]
@@ -118,7 +122,22 @@ impl<'w> ErosionTiles<'w> {
             fade,
             capacity: capacity.max(4),
             cache: Mutex::new(Cache::default()),
+            valleys: None,
         }
+    }
+
+    /// These tiles erode the ground `valleys` has cut (the valleys are added to every window
+    /// before its droplets, and to every grid [`Self::erode_grid`] erodes).
+    #[must_use]
+    pub fn with_valleys(mut self, valleys: Arc<Valleys>) -> Self {
+        self.valleys = Some(valleys);
+        self
+    }
+
+    /// The valleys these tiles erode, if any.
+    #[must_use]
+    pub fn valleys(&self) -> Option<&Valleys> {
+        self.valleys.as_deref()
     }
 
     /// The world the tiles erode.
@@ -183,12 +202,16 @@ impl<'w> ErosionTiles<'w> {
         let first = [tx * self.tile - self.apron, tz * self.tile - self.apron];
         let config = self.world.config();
         let mut grid = self.world.generate_lattice(first, config.cell, n, n)?;
+        if let Some(v) = &self.valleys {
+            v.apply(grid.heights_mut(), first, n);
+        }
         let base = grid.heights().to_vec();
         let seed =
             mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
         // The droplets and thermal erosion only: the fluvial pass and the last filling need the
         // whole of a finite field (rivers gather from anywhere upstream, a hollow drains over
-        // its lowest rim), which an endless world's tile is not.
+        // its lowest rim), which an endless world's tile is not; a finite range's valleys come
+        // from [`Valleys`], cut into the window above.
         let mut settings = ErosionConfig {
             fill_after: false,
             ..config.erosion.clone()
@@ -227,7 +250,7 @@ impl<'w> ErosionTiles<'w> {
     }
 
     /// Erodes `grid`, a grid on the world lattice starting at sample `first`, in place: each
-    /// sample gets the cross-faded erosion of the tiles over it.
+    /// sample gets the valleys' change (if any) and the cross-faded erosion of the tiles over it.
     ///
     /// # Errors
     /// If the erosion settings are out of range (a validated config's never are).
@@ -237,6 +260,9 @@ impl<'w> ErosionTiles<'w> {
         let span =
             |a: i64, b: i64| (a - half).div_euclid(self.tile)..=(b + half).div_euclid(self.tile);
         let n = self.window() as i64;
+        if let Some(v) = &self.valleys {
+            v.apply(grid.heights_mut(), first, w as usize);
+        }
         let heights = grid.heights_mut();
         for tz in span(first[1], first[1] + h - 1) {
             for tx in span(first[0], first[0] + w - 1) {

@@ -1,16 +1,19 @@
 //! The joining layer: pieces of an endless world that can be made on their own, in any order,
 //! on any thread, and join their neighbours exactly: chunks with meshes and instances
 //! ([`chunk`]), and erosion on fixed overlapping tiles cross-faded into a seamless eroded world
-//! ([`erosion_tiles`]). Everything here is built from [`crate::world::World`] and the grids
+//! ([`erosion_tiles`]), and the valleys of a finite range that tiles share ([`valleys`]).
+//! Everything here is built from [`crate::world::World`] and the grids
 //! below it; nothing below imports from here.
 
 pub mod chunk;
 pub mod erosion_tiles;
 pub mod ground;
+pub mod valleys;
 
 pub use chunk::{Chunk, ChunkCoord};
 pub use erosion_tiles::{ErosionTiles, TileWindow};
 pub use ground::LatticeGround;
+pub use valleys::Valleys;
 
 use crate::erosion::ErosionError;
 use crate::grid::RegionError;
