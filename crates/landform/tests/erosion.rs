@@ -188,9 +188,11 @@ fn eroded_default_world_golden_hash() {
     // default preset's blend became `adaptive` (issue 13: its ground changed where biomes
     // meet), and from 0x93a0_69b7_c852_ba73 when the fluvial routing took cells in a
     // depression off a FIFO before the heap (Barnes et al. 2014's pit queue: the same levels,
-    // another order among equal ones, so other receivers on flats); the droplets' own bytes
-    // are held below.
-    let expected = 0xa7ad_6afa_44b8_d985_u64;
+    // another order among equal ones, so other receivers on flats), and from
+    // 0xa7ad_6afa_44b8_d985 when the droplets' brush summed what it moved in eight lanes
+    // (issue 15: one chain of additions bounded a step; the same sums in another order); the
+    // droplets' own bytes are held below.
+    let expected = 0x88f6_6a41_5c7d_1eb3_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets and thermal erosion alone, as the explorer's and `tiles`' erosion tiles
     // run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
@@ -198,10 +200,11 @@ fn eroded_default_world_golden_hash() {
     // heights), and from 0xb80b_8fa7_2e14_5785 when deposits spread through the brush and the
     // default minimum slope became 0 (issue 14: flats no longer pitted), and from
     // 0x16fc_93a1_abd8_bec9 when the preset's brush grew from 3 to 5 cells (issue 14), and
-    // from 0x5e13_5754_9d57_c845 when the preset's blend became `adaptive` (issue 13).
+    // from 0x5e13_5754_9d57_c845 when the preset's blend became `adaptive` (issue 13), and
+    // from 0x7dfc_3815_f352_daec when the brush summed what it moved in eight lanes (issue 15).
     config.erosion = droplets_only(config.erosion);
     let got = eroded_hash(&config);
-    let expected = 0x7dfc_3815_f352_daec_u64;
+    let expected = 0x021e_7e6c_f81e_786f_u64;
     assert_eq!(
         got, expected,
         "droplets only: expected {expected:#018x}, got {got:#018x}"

@@ -126,7 +126,11 @@ impl Patch {
     #[inline(always)]
     fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32, floor: f32) -> f32 {
         self.through_brush(brush, c, r, amount, |h, share| {
-            -share.min((h - floor).max(0.0))
+            // Plain comparisons (heights are never NaN): cheaper than `min` and `max`, which
+            // also handle NaN.
+            let room = h - floor;
+            let room = if room > 0.0 { room } else { 0.0 };
+            -(if share < room { share } else { room })
         })
     }
 
@@ -143,7 +147,13 @@ impl Patch {
         level: f32,
     ) -> f32 {
         self.through_brush(brush, c, r, amount, |h, share| {
-            share.min((level - h).max(0.0))
+            let room = level - h;
+            let room = if room > 0.0 { room } else { 0.0 };
+            if share < room {
+                share
+            } else {
+                room
+            }
         })
     }
 
@@ -166,15 +176,21 @@ impl Patch {
             && ri + brush.radius < self.height as i32;
         let mut moved = 0.0f32;
         if inside {
+            // Eight running sums, one per lane: one chain of additions through every cell of
+            // the brush was what bounded a step's speed.
+            let mut lanes = [0.0f32; 8];
             for (dz, dx0, weights) in &brush.rows {
                 let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
                 let heights = &mut self.heights[start..start + weights.len()];
-                for (h, &w) in heights.iter_mut().zip(weights) {
-                    let d = change(*h, amount * w);
-                    *h += d;
-                    moved += d.abs();
+                for (hs, ws) in heights.chunks_mut(8).zip(weights.chunks(8)) {
+                    for ((h, &w), lane) in hs.iter_mut().zip(ws).zip(lanes.iter_mut()) {
+                        let d = change(*h, amount * w);
+                        *h += d;
+                        *lane += d.abs();
+                    }
                 }
             }
+            moved = lanes.iter().sum();
         } else {
             let on = |x: i32, z: i32| {
                 x >= 0 && z >= 0 && x < self.width as i32 && z < self.height as i32

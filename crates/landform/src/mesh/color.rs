@@ -174,7 +174,8 @@ impl ColorMode {
         biomes: &[[u8; 3]],
         bands: &HeightBands,
     ) -> [u8; 3] {
-        let (best, best_w) =
+        // The strongest biome and its weight, for the modes that read it.
+        let strongest = || {
             f.weights
                 .iter()
                 .copied()
@@ -182,7 +183,8 @@ impl ColorMode {
                 .fold(
                     (0, f32::MIN),
                     |acc, (i, w)| if w > acc.1 { (i, w) } else { acc },
-                );
+                )
+        };
         match self {
             Self::HeightBands => {
                 let band = [bands.water, bands.sand, bands.grass, bands.rock]
@@ -191,7 +193,7 @@ impl ColorMode {
                     .count();
                 BAND_COLOURS[band]
             }
-            Self::DominantBiome => biomes[best],
+            Self::DominantBiome => biomes[strongest().0],
             Self::BiomeBlend => {
                 let mut rgb = [0.0f32; 3];
                 for (w, c) in f.weights.iter().zip(biomes) {
@@ -202,6 +204,7 @@ impl ColorMode {
                 rgb.map(channel)
             }
             Self::BlendZones => {
+                let (best, best_w) = strongest();
                 let dim = mix(biomes[best], [0, 0, 0], 0.55);
                 // 0 where one biome is pure, 1 where the two strongest are equal.
                 let mixing = ((1.0 - best_w) * 2.0).clamp(0.0, 1.0);
@@ -212,6 +215,7 @@ impl ColorMode {
                 }
             }
             Self::Dominant75 => {
+                let (best, best_w) = strongest();
                 if best_w > 0.75 {
                     biomes[best]
                 } else {
@@ -219,6 +223,7 @@ impl ColorMode {
                 }
             }
             Self::Purity => {
+                let best_w = strongest().1;
                 let n = f.weights.len().max(1) as f32;
                 if n <= 1.0 {
                     grey(1.0)

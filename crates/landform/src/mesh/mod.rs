@@ -190,14 +190,14 @@ pub fn build_mesh(
     let cell = region.cell();
     let heights = grid.heights();
     let inner = |c: usize, r: usize| heights[(r + 1) * aw + c + 1];
-    let mut vertices = vec![Vertex::default(); cols * rows];
-    vertices
-        .par_chunks_mut(cols)
-        .enumerate()
-        .for_each(|(j, row)| {
-            let mut weights = vec![0.0f32; grid.weights().len()];
-            for (i, v) in row.iter_mut().enumerate() {
-                let (c, r) = (i * stride, j * stride);
+    // Each vertex written once, straight into the vector (no zeroed buffer filled after).
+    let mut vertices = Vec::new();
+    (0..cols * rows)
+        .into_par_iter()
+        .map_init(
+            || vec![0.0f32; grid.weights().len()],
+            |weights, k| {
+                let (c, r) = ((k % cols) * stride, (k / cols) * stride);
                 let (ac, ar) = (c + 1, r + 1);
                 let dx =
                     (heights[ar * aw + ac + 1] - heights[ar * aw + ac - 1]) / (2.0 * cell as f32);
@@ -213,19 +213,20 @@ pub fn build_mesh(
                     VertexFacts {
                         height,
                         normal_y: normal[1],
-                        weights: &weights,
+                        weights,
                     },
                     colours,
                     &options.bands,
                 );
-                *v = Vertex {
+                Vertex {
                     position: [(c as f64 * cell) as f32, height, (r as f64 * cell) as f32],
                     normal,
                     uv: [c as f32 / (w - 1) as f32, r as f32 / (h - 1) as f32],
                     color: [rgb[0], rgb[1], rgb[2], 255],
-                };
-            }
-        });
+                }
+            },
+        )
+        .collect_into_vec(&mut vertices);
     let count = vertices.len() as u64
         * if options.shading == Shading::Flat {
             6
@@ -236,22 +237,21 @@ pub fn build_mesh(
     if count > u64::from(u32::MAX) {
         return Err(MeshError::TooManyVertices(count));
     }
-    let mut indices = vec![0u32; (cols - 1) * (rows - 1) * 6];
-    indices
-        .par_chunks_mut((cols - 1) * 6)
-        .enumerate()
-        .for_each(|(j, out)| {
-            for i in 0..cols - 1 {
-                let i0 = (j * cols + i) as u32;
-                let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
-                // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
-                let quad = match options.winding {
-                    Winding::Ccw => [i0, i2, i1, i1, i2, i3],
-                    Winding::Cw => [i0, i1, i2, i1, i3, i2],
-                };
-                out[i * 6..i * 6 + 6].copy_from_slice(&quad);
+    let mut quads: Vec<[u32; 6]> = Vec::new();
+    (0..(cols - 1) * (rows - 1))
+        .into_par_iter()
+        .map(|q| {
+            let (i, j) = (q % (cols - 1), q / (cols - 1));
+            let i0 = (j * cols + i) as u32;
+            let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
+            // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
+            match options.winding {
+                Winding::Ccw => [i0, i2, i1, i1, i2, i3],
+                Winding::Cw => [i0, i1, i2, i1, i3, i2],
             }
-        });
+        })
+        .collect_into_vec(&mut quads);
+    let indices = quads.into_flattened();
     let mut mesh = Mesh {
         origin: [region.origin()[0] + cell, 0.0, region.origin()[1] + cell],
         vertices,
