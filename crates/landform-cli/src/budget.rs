@@ -67,10 +67,14 @@ pub fn check_memory(what: &str, estimate: u64, force: bool) -> Result<(), Failur
 /// Exit code 2, naming the parameters that set the cost.
 pub fn check_erosion_steps(
     config: &landform::ErosionConfig,
-    cells: u64,
+    (cells, cell): (u64, f64),
     budget: f64,
     force: bool,
 ) -> Result<(), Failure> {
+    // Lifetimes in metres become steps at this cell size.
+    let config = &config
+        .resolved(cell)
+        .map_err(|e| Failure::input(anyhow!("{e}")))?;
     let droplets = config.droplet_count(cells as usize);
     let steps = droplets as f64 * f64::from(config.max_lifetime);
     if steps > budget && !force {
@@ -142,7 +146,12 @@ pub fn check_erosion_budgets(
     region: &landform::Region,
     force: bool,
 ) -> Result<(), Failure> {
-    check_erosion_steps(config, region.len() as u64, EROSION_STEP_BUDGET, force)?;
+    check_erosion_steps(
+        config,
+        (region.len() as u64, region.cell()),
+        EROSION_STEP_BUDGET,
+        force,
+    )?;
     check_fluvial_steps(
         config,
         (region.width(), region.height()),

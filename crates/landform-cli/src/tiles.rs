@@ -208,7 +208,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         let window = (probe.window() * probe.window()) as u64;
         crate::budget::check_erosion_steps(
             &config.erosion,
-            window,
+            (window, config.cell),
             crate::budget::TILE_STEP_BUDGET,
             args.world.force,
         )?;

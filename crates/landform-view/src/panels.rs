@@ -581,6 +581,27 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             &at.path("radius"),
             DragValue::new(&mut e.radius).range(1..=64),
         );
+        // Lengths in metres, replacing the two above where ticked.
+        for (label, field, value, default) in [
+            ("brush radius (m)", "radius_m", &mut e.radius_m, 20.0),
+            ("lifetime (m)", "lifetime_m", &mut e.lifetime_m, 120.0),
+        ] {
+            ui.label(label);
+            ui.horizontal(|ui| {
+                let mut on = value.is_some();
+                ui.checkbox(&mut on, "");
+                match (on, *value) {
+                    (true, None) => *value = Some(default),
+                    (false, Some(_)) => *value = None,
+                    _ => {}
+                }
+                if let Some(v) = value {
+                    ui.add(DragValue::new(v).speed(0.5));
+                }
+            });
+            ui.end_row();
+            at.grid_note(ui, &at.path(field));
+        }
         ui.label("fill pits first");
         ui.checkbox(&mut e.fill_pits, "");
         ui.end_row();

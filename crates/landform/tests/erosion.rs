@@ -220,7 +220,7 @@ fn bad_erosion_parameters_name_their_field() {
             "max_lifetime = 0",
             "erosion.max_lifetime",
         ),
-        ("radius = 5", "radius = 9", "erosion.radius"),
+        ("radius = 5", "radius = 17", "erosion.radius"),
         (
             "talus_angle = 40.0",
             "talus_angle = 90.0",
@@ -300,6 +300,9 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             initial_water: b.3,
             initial_speed: b.4,
             radius: c.0,
+            // Lengths in metres on every fourth set (the field's cells are 1 m).
+            radius_m: (c.0 % 4 == 0).then(|| f64::from(c.0) + 0.4),
+            lifetime_m: (c.0 % 4 == 0).then(|| f64::from(b.2) - 0.3),
             humidity_rainfall: c.1,
             thermal_iterations: c.2,
             talus_angle: c.3,
@@ -495,4 +498,40 @@ fn filling_pits_drains_every_cell_to_the_edge_and_never_lowers_the_ground() {
     let mut eroded = field.clone();
     landform::erosion::erode(&mut eroded, &config, 1, &Default::default(), &|_| {}).unwrap();
     assert!(eroded.data() == filled.data());
+}
+
+/// Lengths in metres (issue 14): `radius_m` and `lifetime_m` become cells and steps at the
+/// field's cell size, so 20 m and 120 m at 4 m cells erode exactly as 5 cells and 30 steps do,
+/// a 2 m field gets 10 cells and 60 steps, and a length that comes to too many cells is refused
+/// naming its field.
+#[test]
+fn lengths_in_metres_follow_the_cell_size() {
+    let base = WorldConfig::preset("default").unwrap();
+    let mut metres = base.clone();
+    metres.erosion.radius_m = Some(20.0);
+    metres.erosion.lifetime_m = Some(120.0);
+    // The cell settings they replace, set to something else.
+    metres.erosion.radius = 1;
+    metres.erosion.max_lifetime = 3;
+    let region = Region::new([300.0, -200.0], 4.0, 96, 80).unwrap();
+    let eroded = |config: &WorldConfig, region: &Region| {
+        let world = World::new(config).unwrap();
+        let mut grid = world.generate(region);
+        world.erode(&mut grid, &|_| {}).unwrap();
+        grid.heights().to_vec()
+    };
+    assert_eq!(eroded(&base, &region), eroded(&metres, &region));
+    let fine = metres.erosion.resolved(2.0).unwrap();
+    assert_eq!((fine.radius, fine.max_lifetime), (10, 60));
+    let half = Region::new([300.0, -200.0], 2.0, 96, 80).unwrap();
+    assert_ne!(eroded(&metres, &half), eroded(&base, &half));
+    let err = metres.erosion.resolved(0.5).unwrap_err().to_string();
+    assert!(err.starts_with("erosion.radius_m:"), "{err}");
+    let mut wide = base.clone();
+    wide.erosion.radius_m = Some(100.0);
+    let err = World::new(&wide).unwrap_err().to_string();
+    assert!(err.contains("erosion.radius_m"), "{err}");
+    wide.erosion.radius_m = Some(f64::NAN);
+    let err = World::new(&wide).unwrap_err().to_string();
+    assert!(err.contains("erosion.radius_m"), "{err}");
 }

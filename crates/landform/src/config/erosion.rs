@@ -4,7 +4,8 @@ use serde::{Deserialize, Serialize};
 
 /// Droplet hydraulic and thermal erosion settings (`[erosion]`).
 ///
-/// Horizontal distances are in cells (a droplet moves one cell a step). Heights enter the
+/// Horizontal distances are in cells (a droplet moves one cell a step), except the `_m` fields,
+/// in metres, which the field's cell size turns into cells. Heights enter the
 /// droplet physics in units of `height_unit` metres: the published parameters were tuned on
 /// maps whose whole relief is about one unit, so a unit of a few hundred metres keeps their
 /// balance of speed, capacity and erosion on terrain in metres.
@@ -42,11 +43,22 @@ pub struct ErosionConfig {
     pub initial_water: f64,
     /// Speed of a new droplet in cells per step, 0 to 10^6. By default 1.
     pub initial_speed: f64,
-    /// Radius of the erosion brush in cells, 1 to 8. By default 5 (20 m at the default 4 m
+    /// Radius of the erosion brush in cells, 1 to 16. By default 5 (20 m at the default 4 m
     /// cell): a narrower brush cuts rills a cell or two wide that roughen flat ground (at 3,
     /// the default world's desert and plains reach 7.3x and 3.3x their un-eroded |Laplacian|
     /// p99; at 5, 3.4x and 2.2x, for 1.4x the droplets' time).
     pub radius: u32,
+    /// The brush radius in metres, replacing `radius` where set: the field's cell size turns it
+    /// into cells (rounded, 1 to 16), so the brush keeps its size on the ground at any
+    /// resolution (`generate --cell 2` with `radius_m = 20` erodes through 10 cells). By
+    /// default not set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// How far a droplet runs before it dies, metres, replacing `max_lifetime` where set (a
+    /// droplet moves one cell a step: the field's cell size turns it into steps, rounded, 1 to
+    /// 1024). By default not set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lifetime_m: Option<f64>,
     /// How strongly the humidity map scales rainfall, in [0, 1]: 0 rains evenly, 1 makes a
     /// droplet's water proportional to humidity (mean 1). By default 0.5.
     pub humidity_rainfall: f64,
@@ -71,8 +83,9 @@ pub struct ErosionConfig {
     pub fill_depth: f64,
     /// Stream-power fluvial erosion on a coarse grid before the droplets
     /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
-    /// fields (`generate`, `export`); the erosion tiles of the explorer and `tiles` leave it
-    /// out. On by default.
+    /// fields (`generate`, `export`) and tiled ranges (`tiles`, through
+    /// [`crate::join::valleys`]); the endless explorer's erosion tiles leave it out. On by
+    /// default.
     pub fluvial: FluvialConfig,
 }
 
@@ -179,6 +192,8 @@ impl Default for ErosionConfig {
             initial_water: 1.0,
             initial_speed: 1.0,
             radius: 5,
+            radius_m: None,
+            lifetime_m: None,
             humidity_rainfall: 0.5,
             thermal_iterations: 20,
             talus_angle: 40.0,
@@ -271,7 +286,7 @@ impl ErosionConfig {
                 (0.0, true),
                 (BIG, true),
             ),
-            ("radius", f64::from(self.radius), (1.0, true), (8.0, true)),
+            ("radius", f64::from(self.radius), (1.0, true), (16.0, true)),
             (
                 "humidity_rainfall",
                 self.humidity_rainfall,
@@ -290,7 +305,43 @@ impl ErosionConfig {
         for (name, v, (lo, lo_in), (hi, hi_in)) in ranges {
             range(name, v, lo, lo_in, hi, hi_in)?;
         }
+        for (name, v) in [("radius_m", self.radius_m), ("lifetime_m", self.lifetime_m)] {
+            if let Some(v) = v {
+                range(name, v, 0.0, false, BIG, true)?;
+            }
+        }
         self.fluvial.check()
+    }
+
+    /// These settings for a field of `cell` metres: `radius_m` and `lifetime_m`, where set,
+    /// turned into `radius` (cells) and `max_lifetime` (steps of one cell).
+    ///
+    /// # Errors
+    /// The field whose length comes to too few or too many cells at this cell size.
+    pub(crate) fn in_cells(&self, cell: f64) -> Result<Self, FieldError> {
+        let mut out = self.clone();
+        let cells = |name: &'static str, metres: f64, most: f64, unit: &str| {
+            let n = (metres / cell).round();
+            if (1.0..=most).contains(&n) {
+                Ok(n)
+            } else {
+                Err((
+                    name,
+                    format!(
+                        "{metres} m is {n} {unit} of {cell} m cells; it must come to 1 to {most}"
+                    ),
+                ))
+            }
+        };
+        if let Some(m) = self.radius_m {
+            out.radius = cells("radius_m", m, 16.0, "cells")? as u32;
+            out.radius_m = None;
+        }
+        if let Some(m) = self.lifetime_m {
+            out.max_lifetime = cells("lifetime_m", m, 1024.0, "steps")? as u32;
+            out.lifetime_m = None;
+        }
+        Ok(out)
     }
 
     /// Droplets for a field of `cells` cells.
@@ -301,7 +352,7 @@ impl ErosionConfig {
     }
 
     /// Cells a droplet can reach from where it starts: one a step, the brush radius, and the
-    /// bilinear corners.
+    /// bilinear corners (of settings in cells: see [`Self::resolved`]).
     #[must_use]
     pub fn reach(&self) -> usize {
         self.max_lifetime as usize + self.radius as usize + 2

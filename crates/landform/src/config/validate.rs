@@ -28,6 +28,7 @@ pub(super) fn world(c: &WorldConfig) -> Result<(), ConfigError> {
     above_zero_to("blend.relief", c.blend.relief, MAX_HEIGHT)?;
     c.erosion
         .check()
+        .and_then(|()| c.erosion.in_cells(c.cell).map(|_| ()))
         .map_err(|(field, message)| invalid(format!("erosion.{field}"), message))?;
     let n = c.biomes.len();
     if n == 0 {

@@ -98,6 +98,18 @@ impl ErosionConfig {
             .map_err(|(field, message)| ErosionError::Invalid { field, message })
     }
 
+    /// These settings on a field of `cell` metres, every length in cells: `radius_m` and
+    /// `lifetime_m` (where set) become `radius` and `max_lifetime`.
+    ///
+    /// # Errors
+    /// [`ErosionError::Invalid`] if a parameter is out of range, or a length comes to too few
+    /// or too many cells at this cell size.
+    pub fn resolved(&self, cell: f64) -> Result<Self, ErosionError> {
+        self.validate()?;
+        self.in_cells(cell)
+            .map_err(|(field, message)| ErosionError::Invalid { field, message })
+    }
+
     /// Side of the erosion tiles in cells (see the module documentation).
     #[must_use]
     pub fn tile_size(&self) -> usize {
@@ -131,7 +143,7 @@ pub fn erode(
     climate: &Climate<'_>,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<ErosionMaps, ErosionError> {
-    config.validate()?;
+    let config = &config.resolved(field.region().cell())?;
     let (w, h) = (field.region().width(), field.region().height());
     let n = w * h;
     for (name, plane) in [

@@ -113,7 +113,12 @@ impl<'w> ErosionTiles<'w> {
 
     fn with_world(world: WorldRef<'w>, tile: usize, capacity: usize) -> Self {
         let fade = 32i64;
-        let reach = world.config().erosion.reach() as i64;
+        let config = world.config();
+        let reach = config
+            .erosion
+            .resolved(config.cell)
+            .expect("a validated config's erosion")
+            .reach() as i64;
         let apron = (reach + fade / 2 + 15) / 16 * 16;
         Self {
             world,
