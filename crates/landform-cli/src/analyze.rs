@@ -90,6 +90,29 @@ fn figure(v: f32, digits: usize) -> String {
     }
 }
 
+/// One row of the table's zones: figures, scores and verdict.
+fn zone_row(
+    s: &mut String,
+    name: &str,
+    zone: &landform::analyze::ClassFigures,
+    (slope, laplacian): (f32, f32),
+    meets_goal: bool,
+) {
+    use std::fmt::Write;
+    let _ = writeln!(
+        s,
+        "{:<24} {:>9} {:>10}° {:>10}° {:>11} {:>8} {:>8}{}",
+        name,
+        zone.cells,
+        figure(zone.slope_p99, 1),
+        figure(zone.slope_max, 1),
+        figure(zone.laplacian_p99, 3),
+        figure(slope, 2),
+        figure(laplacian, 2),
+        verdict(slope, meets_goal),
+    );
+}
+
 /// What the table says after a zone's scores.
 fn verdict(score: f32, meets_goal: bool) -> &'static str {
     if score.is_nan() {
@@ -137,31 +160,21 @@ fn table(r: &Borders, names: &[&str], region: &landform::Region, jump: f32) -> S
         "blend zone", "cells", "slope p99", "slope max", "|Lap| p99", "slope x", "|Lap| x"
     );
     for p in &r.pairs {
-        let _ = writeln!(
-            s,
-            "{:<24} {:>9} {:>10}° {:>10}° {:>11} {:>8} {:>8}{}",
-            pair_name(names, p.a, p.b),
-            p.zone.cells,
-            figure(p.zone.slope_p99, 1),
-            figure(p.zone.slope_max, 1),
-            figure(p.zone.laplacian_p99, 3),
-            figure(p.slope_score, 2),
-            figure(p.laplacian_score, 2),
-            verdict(p.slope_score, p.meets_goal()),
+        zone_row(
+            &mut s,
+            &pair_name(names, p.a, p.b),
+            &p.zone,
+            (p.slope_score, p.laplacian_score),
+            p.meets_goal(),
         );
     }
     if let Some(j) = &r.junction {
-        let _ = writeln!(
-            s,
-            "{:<24} {:>9} {:>10}° {:>10}° {:>11} {:>8} {:>8}{}",
+        zone_row(
+            &mut s,
             "junctions (3+ biomes)",
-            j.zone.cells,
-            figure(j.zone.slope_p99, 1),
-            figure(j.zone.slope_max, 1),
-            figure(j.zone.laplacian_p99, 3),
-            figure(j.slope_score, 2),
-            figure(j.laplacian_score, 2),
-            verdict(j.slope_score, j.meets_goal()),
+            &j.zone,
+            (j.slope_score, j.laplacian_score),
+            j.meets_goal(),
         );
     }
     let _ = writeln!(

@@ -99,11 +99,7 @@ pub fn check_fluvial_steps(
     cell: f64,
     force: bool,
 ) -> Result<(), Failure> {
-    let f = &config.fluvial;
-    if !f.enabled || force {
-        return Ok(());
-    }
-    let step = (f.cell / cell).max(1.0);
+    let step = (config.fluvial.cell / cell).max(1.0);
     let side = |n: usize| (n.saturating_sub(1) as f64 / step).ceil() + 1.0;
     check_fluvial_nodes(config, side(width) * side(height), cell, force)
 }
