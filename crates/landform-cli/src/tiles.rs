@@ -246,6 +246,15 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         max: hi as f32,
     };
     let species = world.species();
+    // The output folder first: a refused `--out` costs nothing, the valleys may cost minutes.
+    let out = crate::args::OutputArgs {
+        out: args
+            .out
+            .clone()
+            .ok_or_else(|| Failure::input(anyhow!("--out is required")))?,
+        overwrite: args.overwrite,
+    }
+    .create()?;
     // Every run over this range (every `--part`) cuts the same valleys: the fluvial pass is a
     // pure function of the config and the range.
     let valleys = if args.erosion && config.erosion.fluvial.enabled {
@@ -269,14 +278,6 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             None => tiles,
         }
     });
-    let out = crate::args::OutputArgs {
-        out: args
-            .out
-            .clone()
-            .ok_or_else(|| Failure::input(anyhow!("--out is required")))?,
-        overwrite: args.overwrite,
-    }
-    .create()?;
     let job = TileJob {
         world: &world,
         tiles: tiles.as_ref(),

@@ -277,6 +277,28 @@ pub fn curve_ui(ui: &mut Ui, keys: &mut Vec<[f64; 2]>) {
     keys.sort_by(|a, b| a[0].total_cmp(&b[0]));
 }
 
+/// An optional number: a checkbox (labelled `check`) that sets it to `default` or clears it,
+/// and its value beside it while set.
+fn optional_value<T: egui::emath::Numeric>(
+    ui: &mut Ui,
+    value: &mut Option<T>,
+    (default, check): (T, &str),
+    speed: f64,
+) {
+    ui.horizontal(|ui| {
+        let mut on = value.is_some();
+        ui.checkbox(&mut on, check);
+        match (on, value.is_some()) {
+            (true, false) => *value = Some(default),
+            (false, true) => *value = None,
+            _ => {}
+        }
+        if let Some(v) = value {
+            ui.add(DragValue::new(v).speed(speed));
+        }
+    });
+}
+
 fn optional_curve_ui(ui: &mut Ui, at: At<'_>, curve: &mut Option<Vec<[f64; 2]>>) {
     let mut on = curve.is_some();
     ui.checkbox(&mut on, "remap curve");
@@ -499,18 +521,7 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             0.01,
         );
         ui.label("droplets in all");
-        ui.horizontal(|ui| {
-            let mut fixed = e.droplets.is_some();
-            ui.checkbox(&mut fixed, "fixed");
-            match (fixed, e.droplets) {
-                (true, None) => e.droplets = Some(1_000_000),
-                (false, Some(_)) => e.droplets = None,
-                _ => {}
-            }
-            if let Some(n) = &mut e.droplets {
-                ui.add(DragValue::new(n).speed(1000.0));
-            }
-        });
+        optional_value(ui, &mut e.droplets, (1_000_000, "fixed"), 1000.0);
         ui.end_row();
         row(
             ui,
@@ -587,18 +598,7 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             ("lifetime (m)", "lifetime_m", &mut e.lifetime_m, 120.0),
         ] {
             ui.label(label);
-            ui.horizontal(|ui| {
-                let mut on = value.is_some();
-                ui.checkbox(&mut on, "");
-                match (on, *value) {
-                    (true, None) => *value = Some(default),
-                    (false, Some(_)) => *value = None,
-                    _ => {}
-                }
-                if let Some(v) = value {
-                    ui.add(DragValue::new(v).speed(0.5));
-                }
-            });
+            optional_value(ui, value, (default, ""), 0.5);
             ui.end_row();
             at.grid_note(ui, &at.path(field));
         }
@@ -781,18 +781,7 @@ pub fn world_panel(ui: &mut Ui, editor: &mut Editor, state: &mut PanelState) -> 
                     DragValue::new(&mut c.elevation_height).speed(1.0),
                 );
                 ui.label("sea level (m)");
-                ui.horizontal(|ui| {
-                    let mut sea = c.sea_level.is_some();
-                    ui.checkbox(&mut sea, "");
-                    match (sea, c.sea_level) {
-                        (true, None) => c.sea_level = Some(0.0),
-                        (false, Some(_)) => c.sea_level = None,
-                        _ => {}
-                    }
-                    if let Some(level) = &mut c.sea_level {
-                        ui.add(DragValue::new(level).speed(0.5));
-                    }
-                });
+                optional_value(ui, &mut c.sea_level, (0.0, ""), 0.5);
                 ui.end_row();
                 at.grid_note(ui, "sea_level");
                 grid_value(

@@ -209,20 +209,7 @@ pub const MIN_CLASS_CELLS: usize = 200;
 /// The class of cell `i` from the weight planes.
 #[must_use]
 pub fn border_class(weights: &[Vec<f32>], i: usize) -> BorderClass {
-    let (mut first, mut second, mut third) = ((0usize, f32::MIN), (usize::MAX, f32::MIN), f32::MIN);
-    for (b, plane) in weights.iter().enumerate() {
-        let w = plane[i];
-        if w > first.1 {
-            third = second.1;
-            second = first;
-            first = (b, w);
-        } else if w > second.1 {
-            third = second.1;
-            second = (b, w);
-        } else if w > third {
-            third = w;
-        }
-    }
+    let (first, second, third) = heaviest(weights, i);
     if first.1 >= INTERIOR_WEIGHT {
         BorderClass::Interior(first.0)
     } else if first.1 < ZONE_WEIGHT && third >= JUNCTION_WEIGHT {
@@ -283,11 +270,16 @@ pub struct PairFigures {
     pub laplacian_score: f32,
 }
 
+/// Whether scores (NaN: not measured) say no steeper and no rougher than what is joined.
+fn within_goal(slope_score: f32, laplacian_score: f32) -> bool {
+    !(slope_score > 1.0 || laplacian_score > 1.0)
+}
+
 impl PairFigures {
     /// Whether the zone is no steeper and no rougher than the rougher biome it joins.
     #[must_use]
     pub fn meets_goal(&self) -> bool {
-        !(self.slope_score > 1.0 || self.laplacian_score > 1.0)
+        within_goal(self.slope_score, self.laplacian_score)
     }
 }
 
@@ -307,7 +299,7 @@ impl JunctionFigures {
     /// Whether the junctions are no steeper and no rougher than the biomes meeting there.
     #[must_use]
     pub fn meets_goal(&self) -> bool {
-        !(self.slope_score > 1.0 || self.laplacian_score > 1.0)
+        within_goal(self.slope_score, self.laplacian_score)
     }
 }
 
@@ -485,11 +477,30 @@ pub fn borders(heights: &[f32], weights: &[Vec<f32>], w: usize, h: usize, cell: 
     }
 }
 
+/// The heaviest and second heaviest biomes at cell `i` with their weights (ties to the lower
+/// index; the second is `usize::MAX` with one biome), and the third heaviest weight.
+fn heaviest(weights: &[Vec<f32>], i: usize) -> ((usize, f32), (usize, f32), f32) {
+    let (mut first, mut second, mut third) = ((0usize, f32::MIN), (usize::MAX, f32::MIN), f32::MIN);
+    for (b, plane) in weights.iter().enumerate() {
+        let w = plane[i];
+        if w > first.1 {
+            third = second.1;
+            second = first;
+            first = (b, w);
+        } else if w > second.1 {
+            third = second.1;
+            second = (b, w);
+        } else if w > third {
+            third = w;
+        }
+    }
+    (first, second, third)
+}
+
 /// The two heaviest biomes at cell `i`, lower index first.
 fn heaviest_two(weights: &[Vec<f32>], i: usize) -> (usize, usize) {
-    let mut order: Vec<usize> = (0..weights.len()).collect();
-    order.sort_by(|&a, &b| weights[b][i].total_cmp(&weights[a][i]).then(a.cmp(&b)));
-    let (a, b) = (order[0], order.get(1).copied().unwrap_or(order[0]));
+    let ((a, _), (b, _), _) = heaviest(weights, i);
+    let b = if b == usize::MAX { a } else { b };
     (a.min(b), a.max(b))
 }
 

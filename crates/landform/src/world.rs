@@ -167,7 +167,7 @@ impl World {
         elevation: &[f32],
         weights: &mut [&mut [f32]],
         raw: &[Vec<f32>],
-        noise: &mut [f32],
+        noise: &[f32],
         out: &mut [f32],
     ) {
         let n = out.len();
@@ -256,7 +256,6 @@ impl World {
                 *w = ((1.0 - a) * f64::from(r) + a * f64::from(*w)) as f32;
             }
         }
-        mean.fill(0.0);
     }
 
     /// `parameters`: `elevation + B + M * C(N)` with `B`, `M`, `N` and `C` the weight blends of
@@ -394,7 +393,7 @@ impl World {
             &[layout.get(LayoutMap::Elevation)],
             &mut planes,
             &raw,
-            &mut noise[..nb],
+            &noise[..nb],
             &mut out,
         );
         out[0]
@@ -688,12 +687,11 @@ impl World {
             let mut node_rows = std::collections::BTreeSet::new();
             while let Some(row) = rows.peek() {
                 let j = WeightNodes::locate(row.z, self.spacing).0;
-                let mut grown = node_rows.clone();
-                grown.extend(j - 1..=j + 2);
-                if !band.is_empty() && grown.len() > most_rows {
+                let new = (j - 1..=j + 2).filter(|k| !node_rows.contains(k)).count();
+                if !band.is_empty() && node_rows.len() + new > most_rows {
                     break;
                 }
-                node_rows = grown;
+                node_rows.extend(j - 1..=j + 2);
                 band.push(rows.next().expect("peeked"));
             }
             let band_zs: Vec<f64> = band.iter().map(|r| r.z).collect();
@@ -759,7 +757,7 @@ impl World {
             row.layout[LayoutMap::Elevation.index()],
             &mut row.weights,
             &raw,
-            &mut noise,
+            &noise,
             row.heights,
         );
     }
