@@ -78,6 +78,7 @@ pub fn landform_erosion(field: &landform::HeightField, config: &WorldConfig, dro
     let mut settings = landform::ErosionConfig {
         droplets: Some(droplets),
         thermal_iterations: 0,
+        settle_iterations: 0,
         fill_after: false,
         ..config.erosion.clone()
     };
@@ -97,6 +98,7 @@ pub fn landform_fluvial(field: &landform::HeightField, config: &WorldConfig) -> 
     let mut settings = landform::ErosionConfig {
         droplets: Some(0),
         thermal_iterations: 0,
+        settle_iterations: 0,
         fill_after: false,
         ..config.erosion.clone()
     };
@@ -190,8 +192,8 @@ fn chunks(repeat: usize) {
     let mut grid = world
         .generate_lattice([0, 0], config.cell, n, n)
         .expect("valid region");
-    // What the tiles run: the droplets and thermal steps, without the finite field's fluvial
-    // pass and last filling.
+    // What the tiles run: the droplets, settling and thermal steps, without the finite field's
+    // fluvial pass and last filling.
     let mut droplets_only = config.clone();
     droplets_only.erosion.fill_after = false;
     droplets_only.erosion.fluvial.enabled = false;

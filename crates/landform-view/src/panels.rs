@@ -578,6 +578,7 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             &mut e.thermal_rate,
             0.01,
         );
+        row(ui, "settle rate", "settle_rate", &mut e.settle_rate, 0.01);
         grid_value(
             ui,
             at,
@@ -611,6 +612,13 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             "thermal iterations",
             &at.path("thermal_iterations"),
             DragValue::new(&mut e.thermal_iterations).range(0..=10_000),
+        );
+        grid_value(
+            ui,
+            at,
+            "settle iterations",
+            &at.path("settle_iterations"),
+            DragValue::new(&mut e.settle_iterations).range(0..=10_000),
         );
         ui.label("fill pits last");
         ui.checkbox(&mut e.fill_after, "");

@@ -24,7 +24,8 @@ fn noisy_field(w: usize, h: usize, cell: f64, relief: f32) -> HeightField {
     HeightField::new(Region::new([0.0, 0.0], cell, w, h).unwrap(), data).unwrap()
 }
 
-/// `config` with the droplets and thermal erosion only: no fluvial pass, no last filling.
+/// `config` with the droplets, settling and thermal erosion only: no fluvial pass, no last
+/// filling.
 fn droplets_only(mut config: ErosionConfig) -> ErosionConfig {
     config.fluvial.enabled = false;
     config.fill_after = false;
@@ -190,21 +191,23 @@ fn eroded_default_world_golden_hash() {
     // depression off a FIFO before the heap (Barnes et al. 2014's pit queue: the same levels,
     // another order among equal ones, so other receivers on flats), and from
     // 0xa7ad_6afa_44b8_d985 when the droplets' brush summed what it moved in eight lanes
-    // (issue 15: one chain of additions bounded a step; the same sums in another order); the
-    // droplets' own bytes are held below.
-    let expected = 0x88f6_6a41_5c7d_1eb3_u64;
+    // (issue 15: one chain of additions bounded a step; the same sums in another order), and
+    // from 0x88f6_6a41_5c7d_1eb3 when the sediment laid down began to settle (issue 14: fans
+    // built a brush at a time roughened the plains); the droplets' own bytes are held below.
+    let expected = 0x0581_e976_2f11_62d0_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
-    // The droplets and thermal erosion alone, as the explorer's and `tiles`' erosion tiles
-    // run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
+    // The droplets, settling and thermal erosion alone, as the explorer's and `tiles`' erosion
+    // tiles run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
     // ground they run on to and stopped depositing above their own surface (issue 12: runaway
     // heights), and from 0xb80b_8fa7_2e14_5785 when deposits spread through the brush and the
     // default minimum slope became 0 (issue 14: flats no longer pitted), and from
     // 0x16fc_93a1_abd8_bec9 when the preset's brush grew from 3 to 5 cells (issue 14), and
     // from 0x5e13_5754_9d57_c845 when the preset's blend became `adaptive` (issue 13), and
-    // from 0x7dfc_3815_f352_daec when the brush summed what it moved in eight lanes (issue 15).
+    // from 0x7dfc_3815_f352_daec when the brush summed what it moved in eight lanes (issue 15),
+    // and from 0x021e_7e6c_f81e_786f when the sediment laid down began to settle (issue 14).
     config.erosion = droplets_only(config.erosion);
     let got = eroded_hash(&config);
-    let expected = 0x021e_7e6c_f81e_786f_u64;
+    let expected = 0x591c_4747_abae_89ee_u64;
     assert_eq!(
         got, expected,
         "droplets only: expected {expected:#018x}, got {got:#018x}"
@@ -250,6 +253,16 @@ fn bad_erosion_parameters_name_their_field() {
             "droplets_per_cell = 1.0",
             "droplets_per_cell = 1.0\ngravity = 0.0",
             "erosion.gravity",
+        ),
+        (
+            "droplets_per_cell = 1.0",
+            "droplets_per_cell = 1.0\nsettle_rate = 0.3",
+            "erosion.settle_rate",
+        ),
+        (
+            "settle_iterations = 30",
+            "settle_iterations = 20000",
+            "erosion.settle_iterations",
         ),
         ("hardness = 2.0", "hardness = 0.0", "biome[2].hardness"),
     ] {
@@ -300,11 +313,15 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             initial_water: b.3,
             initial_speed: b.4,
             radius: c.0,
-            // Lengths in metres on every fourth set (the field's cells are 1 m).
-            radius_m: (c.0 % 4 == 0).then(|| f64::from(c.0) + 0.4),
-            lifetime_m: (c.0 % 4 == 0).then(|| f64::from(b.2) - 0.3),
+            // Lengths in metres on every fourth set (the field's cells are 3 m: these round to
+            // `c.0` cells and `b.2` steps, so a set is never refused for a length under a cell,
+            // which a lifetime of 0.7 m once was, on the one draw in about 300 that made it).
+            radius_m: (c.0 % 4 == 0).then(|| 3.0 * f64::from(c.0) + 0.4),
+            lifetime_m: (c.0 % 4 == 0).then(|| 3.0 * f64::from(b.2) - 0.3),
             humidity_rainfall: c.1,
             thermal_iterations: c.2,
+            settle_iterations: 7 * c.2,
+            settle_rate: 0.01 + 0.24 * c.1,
             talus_angle: c.3,
             thermal_rate: c.4,
             height_unit: c.5,
@@ -444,26 +461,23 @@ fn assert_drains_without_pitting(settings: ErosionConfig, plains: f32, desert: f
 }
 
 /// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
-/// droplets, thermal steps, last filling). The flat biomes still roughen more than the issue's
-/// 2x: measured plains 3.6x, desert 4.6x of their un-eroded |Laplacian| p99 since the
-/// preset's blend became `adaptive` (issue 13), which made the un-eroded interiors smoother
-/// (plains 0.024 -> 0.009 1/m: the heights blend's interiors reached into the foot of its
-/// walls) while the eroded ones are smoother too (plains 0.055 -> 0.033, desert 0.059 ->
-/// 0.049); before, 2.3x and 4.0x. The bounds hold that level.
+/// droplets, settling, thermal steps, last filling). The plains meet the issue's 2x (measured
+/// 1.67x of their un-eroded |Laplacian| p99; 3.6x before the sediment settled), the desert does
+/// not (4.75x: creases where hollows filled flat meet the rock above, and rills on its hills;
+/// see the README). The bounds hold that level.
 #[test]
 fn erosion_drains_the_default_world_without_pitting_it() {
-    assert_drains_without_pitting(ErosionConfig::default(), 3.9, 4.9);
+    assert_drains_without_pitting(ErosionConfig::default(), 2.0, 4.9);
 }
 
-/// The droplets and thermal steps alone, as the explorer's and `tiles`' erosion tiles run
-/// them. The flat biomes roughen by 3.3x (plains) and 3.9x (desert) of their un-eroded
-/// |Laplacian| p99 with the preset's 5-cell brush and `adaptive` blend (2.2x and 3.4x with the
-/// `heights` blend, whose rougher interiors made the ratio smaller; 3.3x and 7.3x with the
-/// 3-cell brush); the bounds hold that level, so that it cannot slip back to the 22x and 40x
-/// of the first droplet model.
+/// The droplets, settling and thermal steps alone, as the explorer's and `tiles`' erosion
+/// tiles run them. The plains roughen by 1.75x and the desert by 3.78x of their un-eroded
+/// |Laplacian| p99 (3.3x and 3.9x before the sediment settled; 3.3x and 7.3x with the 3-cell
+/// brush); the bounds hold the plains to the issue's 2x and the desert to that level, so that
+/// neither can slip back to the 22x and 40x of the first droplet model.
 #[test]
 fn droplets_alone_drain_the_mountains_and_roughen_flats_within_bounds() {
-    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 3.6, 4.2);
+    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 2.0, 4.0);
 }
 
 #[test]

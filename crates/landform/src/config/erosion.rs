@@ -62,6 +62,16 @@ pub struct ErosionConfig {
     /// How strongly the humidity map scales rainfall, in [0, 1]: 0 rains evenly, 1 makes a
     /// droplet's water proportional to humidity (mean 1). By default 0.5.
     pub humidity_rainfall: f64,
+    /// Settling iterations, 0 to 10,000: the sediment erosion laid down (the cells' height above
+    /// where they stood before erosion) creeps downhill by linear diffusion, only that loose
+    /// layer moving, so fans and valley floors the droplets build a brush at a time turn into
+    /// smooth sheets while the rock they cut keeps its shape. By default 30 (the default
+    /// world's plains interiors: 3.6x their un-eroded |Laplacian| p99 without it, 1.7x with it).
+    pub settle_iterations: u32,
+    /// Fraction of the height difference to each of the four neighbours that loose sediment
+    /// moves an iteration, in (0, 0.25] (above 0.25 the explicit diffusion overshoots). By
+    /// default 0.2.
+    pub settle_rate: f64,
     /// Thermal erosion iterations, 0 to 10000. By default 20.
     pub thermal_iterations: u32,
     /// Talus angle in degrees, in (0, 90): slopes steeper than this shed material. By default 40.
@@ -195,6 +205,8 @@ impl Default for ErosionConfig {
             radius_m: None,
             lifetime_m: None,
             humidity_rainfall: 0.5,
+            settle_iterations: 30,
+            settle_rate: 0.2,
             thermal_iterations: 20,
             talus_angle: 40.0,
             thermal_rate: 0.25,
@@ -247,7 +259,7 @@ impl ErosionConfig {
     pub(crate) fn check(&self) -> Result<(), FieldError> {
         // Upper bounds keep the droplet physics finite in f32; `true` includes the bound.
         const BIG: f64 = 1e6;
-        let ranges: [(&'static str, f64, Bound, Bound); 18] = [
+        let ranges: [(&'static str, f64, Bound, Bound); 20] = [
             ("fill_depth", self.fill_depth, (0.0, true), (BIG, true)),
             (
                 "droplets_per_cell",
@@ -293,6 +305,13 @@ impl ErosionConfig {
                 (0.0, true),
                 (1.0, true),
             ),
+            (
+                "settle_iterations",
+                f64::from(self.settle_iterations),
+                (0.0, true),
+                (1e4, true),
+            ),
+            ("settle_rate", self.settle_rate, (0.0, false), (0.25, true)),
             (
                 "thermal_iterations",
                 f64::from(self.thermal_iterations),
@@ -356,5 +375,12 @@ impl ErosionConfig {
     #[must_use]
     pub fn reach(&self) -> usize {
         self.max_lifetime as usize + self.radius as usize + 2
+    }
+
+    /// Cells beyond which settling moves next to nothing: three standard deviations of its
+    /// diffusion (`2 * settle_rate * settle_iterations` cells squared along each axis).
+    #[must_use]
+    pub fn settle_reach(&self) -> usize {
+        (3.0 * (2.0 * self.settle_rate * f64::from(self.settle_iterations)).sqrt()).ceil() as usize
     }
 }

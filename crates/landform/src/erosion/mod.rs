@@ -1,5 +1,5 @@
-//! Erosion: droplet hydraulic erosion (Beyer 2015) and thermal erosion, deterministic and
-//! parallel.
+//! Erosion: stream-power fluvial erosion, droplet hydraulic erosion (Beyer 2015), settling of
+//! the sediment laid down, and thermal erosion, deterministic and parallel.
 //!
 //! This module owns changing a height field by simulated water and gravity; it does not know
 //! about biomes or layout maps except through the optional [`Climate`] planes.
@@ -19,6 +19,7 @@ mod droplet;
 pub mod fill;
 pub mod fluvial;
 mod queue;
+mod settle;
 mod thermal;
 
 use rayon::prelude::*;
@@ -129,8 +130,9 @@ struct Tile {
 /// The gradient, metres a cell, that pit filling leaves across filled ground.
 pub const FILL_EPSILON: f32 = 1e-3;
 
-/// Erodes `field` with `config`'s droplets and thermal iterations (after filling its pits
-/// when `fill_pits` is on: [`fill::fill_depressions`]; the masks count only the erosion). `seed` places the droplets
+/// Erodes `field` with `config`'s fluvial pass, droplets, settling, thermal iterations and last
+/// filling (after filling its pits when `fill_pits` is on: [`fill::fill_depressions`]; the
+/// masks count only the erosion). `seed` places the droplets
 /// (derive it from the world seed, e.g. `derive_seed(world_seed, "erosion")`). `progress` is
 /// called with droplets finished, from worker threads.
 ///
@@ -170,6 +172,17 @@ pub fn erode(
     }
     if w >= 2 && h >= 2 {
         hydraulic(field, config, seed, climate, &mut maps, progress);
+    }
+    if config.settle_iterations > 0 {
+        // The loose layer is what the fluvial pass and the droplets laid down.
+        settle::settle(
+            field.data_mut(),
+            &before,
+            w,
+            h,
+            config.settle_rate as f32,
+            config.settle_iterations,
+        );
     }
     if config.thermal_iterations > 0 {
         let cell = field.region().cell();

@@ -9,7 +9,7 @@
 //! its core, easing to 0 over `fade` cells centred on the core's edge, so that the weights of
 //! the (at most four) tiles at a point sum to 1. The fade band lies where both tiles are
 //! trustworthy: at least `apron - fade / 2` cells from either window's edge, more than a
-//! droplet's reach, so no droplet was cut short there. Every point's eroded height therefore
+//! droplet's reach and the settling's, so no droplet was cut short there. Every point's eroded height therefore
 //! depends only on the config, the seed and its position.
 
 use std::collections::{HashMap, VecDeque};
@@ -104,8 +104,8 @@ impl ErosionTiles<'static> {
 
 impl<'w> ErosionTiles<'w> {
     /// Erosion tiles of `tile` cells for `world` (its `[erosion]` settings), keeping up to
-    /// `capacity` tiles. The apron is the droplet reach rounded up to a multiple of 16, plus
-    /// half the fade; the fade is 32 cells.
+    /// `capacity` tiles. The apron is the droplet reach plus the settling's reach and half the
+    /// fade, rounded up to a multiple of 16; the fade is 32 cells.
     #[must_use]
     pub fn new(world: &'w World, tile: usize, capacity: usize) -> Self {
         Self::with_world(WorldRef::Borrowed(world), tile, capacity)
@@ -114,11 +114,11 @@ impl<'w> ErosionTiles<'w> {
     fn with_world(world: WorldRef<'w>, tile: usize, capacity: usize) -> Self {
         let fade = 32i64;
         let config = world.config();
-        let reach = config
+        let settings = config
             .erosion
             .resolved(config.cell)
-            .expect("a validated config's erosion")
-            .reach() as i64;
+            .expect("a validated config's erosion");
+        let reach = (settings.reach() + settings.settle_reach()) as i64;
         let apron = (reach + fade / 2 + 15) / 16 * 16;
         Self {
             world,
@@ -213,7 +213,7 @@ impl<'w> ErosionTiles<'w> {
         let base = grid.heights().to_vec();
         let seed =
             mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
-        // The droplets and thermal erosion only: the fluvial pass and the last filling need the
+        // The droplets, settling and thermal erosion only: the fluvial pass and the last filling need the
         // whole of a finite field (rivers gather from anywhere upstream, a hollow drains over
         // its lowest rim), which an endless world's tile is not; a finite range's valleys come
         // from [`Valleys`], cut into the window above.
