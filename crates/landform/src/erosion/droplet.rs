@@ -13,7 +13,16 @@ pub(crate) struct Brush {
     radius: i32,
     /// Per row `dz`: the first `dx` and the weights from there on.
     rows: Vec<(i32, i32, Vec<f32>)>,
+    /// The same rows padded with zero weights to whole groups of [`LANES`], so that each is a
+    /// few full vector operations; a zero weight changes no height and adds nothing to a lane's
+    /// sum, so both forms give the same bits.
+    padded: Vec<(i32, i32, Vec<f32>)>,
+    /// The largest `dx` a padded row reaches.
+    padded_right: i32,
 }
+
+/// Running sums a brush keeps (see [`Patch::through_brush`]).
+const LANES: usize = 8;
 
 impl Brush {
     pub(crate) fn new(radius: u32) -> Self {
@@ -39,7 +48,25 @@ impl Brush {
             .into_iter()
             .map(|(dz, dx0, w)| (dz, dx0, w.iter().map(|v| (v / sum) as f32).collect()))
             .collect::<Vec<(i32, i32, Vec<f32>)>>();
-        Self { radius: r, rows }
+        let padded: Vec<(i32, i32, Vec<f32>)> = rows
+            .iter()
+            .map(|(dz, dx0, w)| {
+                let mut w = w.clone();
+                w.resize(w.len().next_multiple_of(LANES), 0.0);
+                (*dz, *dx0, w)
+            })
+            .collect();
+        let padded_right = padded
+            .iter()
+            .map(|(_, dx0, w)| dx0 + w.len() as i32 - 1)
+            .max()
+            .unwrap_or(0);
+        Self {
+            radius: r,
+            rows,
+            padded,
+            padded_right,
+        }
     }
 }
 
@@ -125,7 +152,7 @@ impl Patch {
     /// removed (the droplet's new sediment).
     #[inline(always)]
     fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32, floor: f32) -> f32 {
-        self.through_brush(brush, c, r, amount, |h, share| {
+        self.through_brush(brush, c, r, amount, (-1.0, floor), |h, share| {
             // Plain comparisons (heights are never NaN): cheaper than `min` and `max`, which
             // also handle NaN.
             let room = h - floor;
@@ -146,7 +173,7 @@ impl Patch {
         amount: f32,
         level: f32,
     ) -> f32 {
-        self.through_brush(brush, c, r, amount, |h, share| {
+        self.through_brush(brush, c, r, amount, (1.0, level), |h, share| {
             let room = level - h;
             let room = if room > 0.0 { room } else { 0.0 };
             if share < room {
@@ -159,7 +186,9 @@ impl Patch {
 
     /// Changes each cell of the brush around node `(c, r)` by `change(height, share)`, where
     /// `share` is the cell's part of `amount` (renormalised over the cells on the patch near its
-    /// edge); returns the total change's size.
+    /// edge); returns the total change's size. `(sign, reference)` says the same for the
+    /// vector path: `change` is `sign * min(share, max(sign * (reference - height), 0))`
+    /// (erosion: -1 and the floor; deposition: 1 and the level).
     #[inline(always)]
     fn through_brush(
         &mut self,
@@ -167,6 +196,7 @@ impl Patch {
         c: usize,
         r: usize,
         amount: f32,
+        (sign, reference): (f32, f32),
         change: impl Fn(f32, f32) -> f32,
     ) -> f32 {
         let (ci, ri) = (c as i32, r as i32);
@@ -175,14 +205,41 @@ impl Patch {
             && ci + brush.radius < self.width as i32
             && ri + brush.radius < self.height as i32;
         let mut moved = 0.0f32;
-        if inside {
+        if inside && ci + brush.padded_right < self.width as i32 {
             // Eight running sums, one per lane: one chain of additions through every cell of
-            // the brush was what bounded a step's speed.
-            let mut lanes = [0.0f32; 8];
+            // the brush was what bounded a step's speed. Whole groups of eight cells a row.
+            #[cfg(target_arch = "x86_64")]
+            {
+                let _ = &change;
+                moved = self.padded_sse2(brush, ci, ri, amount, sign, reference);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                let _ = (sign, reference);
+                let mut lanes = [0.0f32; LANES];
+                for (dz, dx0, weights) in &brush.padded {
+                    let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
+                    let heights = &mut self.heights[start..start + weights.len()];
+                    for (hs, ws) in heights
+                        .chunks_exact_mut(LANES)
+                        .zip(weights.chunks_exact(LANES))
+                    {
+                        for ((h, &w), lane) in hs.iter_mut().zip(ws).zip(lanes.iter_mut()) {
+                            let d = change(*h, amount * w);
+                            *h += d;
+                            *lane += d.abs();
+                        }
+                    }
+                }
+                moved = lanes.iter().sum();
+            }
+        } else if inside {
+            // The same sums where a padded row would run past the patch's last column.
+            let mut lanes = [0.0f32; LANES];
             for (dz, dx0, weights) in &brush.rows {
                 let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
                 let heights = &mut self.heights[start..start + weights.len()];
-                for (hs, ws) in heights.chunks_mut(8).zip(weights.chunks(8)) {
+                for (hs, ws) in heights.chunks_mut(LANES).zip(weights.chunks(LANES)) {
                     for ((h, &w), lane) in hs.iter_mut().zip(ws).zip(lanes.iter_mut()) {
                         let d = change(*h, amount * w);
                         *h += d;
@@ -216,6 +273,59 @@ impl Patch {
             }
         }
         moved
+    }
+}
+
+impl Patch {
+    /// The padded brush rows around `(ci, ri)` in SSE2 (every x86-64 processor has it), four
+    /// cells an operation: the scalar change's operations in the same order (`maxps` and
+    /// `minps` are the plain comparisons of the scalar path), each cell's size added to lane
+    /// `k % 8` as there, so both paths give the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn padded_sse2(
+        &mut self,
+        brush: &Brush,
+        ci: i32,
+        ri: i32,
+        amount: f32,
+        sign: f32,
+        reference: f32,
+    ) -> f32 {
+        use std::arch::x86_64::*;
+        let mut sums = [0.0f32; LANES];
+        // SAFETY: SSE and SSE2 are part of every x86-64 processor (the target's baseline), so
+        // the intrinsics may run; `hs` and `ws` hold eight f32 each and the loads and stores
+        // take four at offsets 0 and 4; `sums` holds eight.
+        unsafe {
+            let amount = _mm_set1_ps(amount);
+            let sign = _mm_set1_ps(sign);
+            let reference = _mm_set1_ps(reference);
+            let zero = _mm_setzero_ps();
+            let magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
+            let mut lanes = [zero; 2];
+            for (dz, dx0, weights) in &brush.padded {
+                let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
+                let heights = &mut self.heights[start..start + weights.len()];
+                for (hs, ws) in heights
+                    .chunks_exact_mut(LANES)
+                    .zip(weights.chunks_exact(LANES))
+                {
+                    for (half, lane) in lanes.iter_mut().enumerate() {
+                        let at = hs.as_mut_ptr().add(4 * half);
+                        let h = _mm_loadu_ps(at);
+                        let share = _mm_mul_ps(amount, _mm_loadu_ps(ws.as_ptr().add(4 * half)));
+                        let room = _mm_max_ps(_mm_mul_ps(sign, _mm_sub_ps(reference, h)), zero);
+                        let d = _mm_mul_ps(sign, _mm_min_ps(share, room));
+                        _mm_storeu_ps(at, _mm_add_ps(h, d));
+                        *lane = _mm_add_ps(*lane, _mm_and_ps(d, magnitude));
+                    }
+                }
+            }
+            _mm_storeu_ps(sums.as_mut_ptr(), lanes[0]);
+            _mm_storeu_ps(sums.as_mut_ptr().add(4), lanes[1]);
+        }
+        sums.iter().sum()
     }
 }
 
@@ -444,6 +554,58 @@ mod tests {
             last_z = d.z;
         }
         assert!(d.speed > p.initial_speed, "downhill speeds the droplet up");
+    }
+
+    /// The padded rows (whole groups of eight, in SSE2 on x86-64) and the plain rows, used
+    /// where padding would run past the patch, change the same cells by the same bits.
+    #[test]
+    fn padded_and_plain_brush_rows_agree_bit_for_bit() {
+        let mut rng = SplitMix64::new(7);
+        for radius in [1, 3, 5, 8, 16] {
+            let brush = Brush::new(radius);
+            let (c, r) = (radius as usize + 1, radius as usize + 1);
+            // Wide enough for the padded rows, and just wide enough for the plain ones.
+            let wide = c + brush.padded_right as usize + 1;
+            let narrow = c + radius as usize + 1;
+            assert!(narrow < wide || radius == 16, "radius {radius}");
+            let n = 2 * radius as usize + 3;
+            let heights: Vec<f32> = (0..n * wide)
+                .map(|_| 50.0 * rng.next_f64() as f32)
+                .collect();
+            let patch = |width: usize| Patch {
+                origin: (0, 0),
+                width,
+                height: n,
+                heights: (0..n)
+                    .flat_map(|row| heights[row * wide..row * wide + width].to_vec())
+                    .collect(),
+                hardness: vec![1.0; width * n],
+                flow: vec![0; width * n],
+                lost: 0.0,
+            };
+            for (amount, bound) in [(0.7f32, 20.0f32), (3.0, 45.0), (1e-3, 10.0)] {
+                let (mut a, mut b) = (patch(wide), patch(narrow));
+                let eroded = (
+                    a.erode(&brush, c, r, amount, bound),
+                    b.erode(&brush, c, r, amount, bound),
+                );
+                let laid = (
+                    a.deposit_spread(&brush, c, r, amount, bound + 5.0),
+                    b.deposit_spread(&brush, c, r, amount, bound + 5.0),
+                );
+                assert_eq!(eroded.0.to_bits(), eroded.1.to_bits(), "radius {radius}");
+                assert_eq!(laid.0.to_bits(), laid.1.to_bits(), "radius {radius}");
+                for row in 0..n {
+                    for col in 0..narrow {
+                        assert_eq!(
+                            a.heights[row * wide + col].to_bits(),
+                            b.heights[row * narrow + col].to_bits(),
+                            "radius {radius}, cell {col},{row}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]
