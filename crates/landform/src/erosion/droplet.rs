@@ -3,6 +3,7 @@
 
 use crate::config::ErosionConfig;
 use crate::seed::SplitMix64;
+use crate::simd::Kernel;
 
 /// The erosion brush: cells within `radius` of a node, weighted by `radius - distance` and
 /// normalised to sum to 1. Stored as one contiguous span per row so that eroding is a few short
@@ -151,8 +152,15 @@ impl Patch {
     /// ground it runs on to, so heights stay within the field's range. Returns what was
     /// removed (the droplet's new sediment).
     #[inline(always)]
-    fn erode(&mut self, brush: &Brush, c: usize, r: usize, amount: f32, floor: f32) -> f32 {
-        self.through_brush(brush, c, r, amount, (-1.0, floor), |h, share| {
+    fn erode<const WIDE: bool>(
+        &mut self,
+        brush: &Brush,
+        c: usize,
+        r: usize,
+        amount: f32,
+        floor: f32,
+    ) -> f32 {
+        self.through_brush::<WIDE>(brush, c, r, amount, (-1.0, floor), |h, share| {
             // Plain comparisons (heights are never NaN): cheaper than `min` and `max`, which
             // also handle NaN.
             let room = h - floor;
@@ -165,7 +173,7 @@ impl Patch {
     /// above `level` (the droplet's surface): spread like erosion, so deposits are smooth
     /// sheets that fill hollows rather than bumps at four corners. Returns what was laid.
     #[inline(always)]
-    fn deposit_spread(
+    fn deposit_spread<const WIDE: bool>(
         &mut self,
         brush: &Brush,
         c: usize,
@@ -173,7 +181,7 @@ impl Patch {
         amount: f32,
         level: f32,
     ) -> f32 {
-        self.through_brush(brush, c, r, amount, (1.0, level), |h, share| {
+        self.through_brush::<WIDE>(brush, c, r, amount, (1.0, level), |h, share| {
             let room = level - h;
             let room = if room > 0.0 { room } else { 0.0 };
             if share < room {
@@ -188,9 +196,10 @@ impl Patch {
     /// `share` is the cell's part of `amount` (renormalised over the cells on the patch near its
     /// edge); returns the total change's size. `(sign, reference)` says the same for the
     /// vector path: `change` is `sign * min(share, max(sign * (reference - height), 0))`
-    /// (erosion: -1 and the floor; deposition: 1 and the level).
+    /// (erosion: -1 and the floor; deposition: 1 and the level). `WIDE` takes the padded rows
+    /// in AVX2 where they fit: only from [`run_droplets`]' AVX2 body.
     #[inline(always)]
-    fn through_brush(
+    fn through_brush<const WIDE: bool>(
         &mut self,
         brush: &Brush,
         c: usize,
@@ -205,33 +214,18 @@ impl Patch {
             && ci + brush.radius < self.width as i32
             && ri + brush.radius < self.height as i32;
         let mut moved = 0.0f32;
-        if inside && ci + brush.padded_right < self.width as i32 {
-            // Eight running sums, one per lane: one chain of additions through every cell of
-            // the brush was what bounded a step's speed. Whole groups of eight cells a row.
+        if WIDE && inside && ci + brush.padded_right < self.width as i32 {
+            let _ = &change;
             #[cfg(target_arch = "x86_64")]
             {
-                let _ = &change;
-                moved = self.padded_sse2(brush, ci, ri, amount, sign, reference);
+                // SAFETY: `WIDE` is only set in `run_droplets_avx2`, which runs only where the
+                // CPU reports AVX2.
+                moved = unsafe { self.padded_avx2(brush, ci, ri, amount, sign, reference) };
             }
             #[cfg(not(target_arch = "x86_64"))]
             {
                 let _ = (sign, reference);
-                let mut lanes = [0.0f32; LANES];
-                for (dz, dx0, weights) in &brush.padded {
-                    let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
-                    let heights = &mut self.heights[start..start + weights.len()];
-                    for (hs, ws) in heights
-                        .chunks_exact_mut(LANES)
-                        .zip(weights.chunks_exact(LANES))
-                    {
-                        for ((h, &w), lane) in hs.iter_mut().zip(ws).zip(lanes.iter_mut()) {
-                            let d = change(*h, amount * w);
-                            *h += d;
-                            *lane += d.abs();
-                        }
-                    }
-                }
-                moved = lanes.iter().sum();
+                unreachable!("the wide path is x86-64's");
             }
         } else if inside {
             // The same sums where a padded row would run past the patch's last column.
@@ -277,13 +271,17 @@ impl Patch {
 }
 
 impl Patch {
-    /// The padded brush rows around `(ci, ri)` in SSE2 (every x86-64 processor has it), four
-    /// cells an operation: the scalar change's operations in the same order (`maxps` and
-    /// `minps` are the plain comparisons of the scalar path), each cell's size added to lane
-    /// `k % 8` as there, so both paths give the same bits.
+    /// The padded brush rows around `(ci, ri)` in AVX2, eight cells an operation: the scalar
+    /// change's operations in the same order (`vmaxps` and `vminps` are the plain comparisons
+    /// of the scalar path, no fused multiply-add), each cell's size added to lane `k % 8` as
+    /// there, so both paths give the same bits.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    fn padded_sse2(
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn padded_avx2(
         &mut self,
         brush: &Brush,
         ci: i32,
@@ -293,38 +291,34 @@ impl Patch {
         reference: f32,
     ) -> f32 {
         use std::arch::x86_64::*;
-        let mut sums = [0.0f32; LANES];
-        // SAFETY: SSE and SSE2 are part of every x86-64 processor (the target's baseline), so
-        // the intrinsics may run; `hs` and `ws` hold eight f32 each and the loads and stores
-        // take four at offsets 0 and 4; `sums` holds eight.
-        unsafe {
-            let amount = _mm_set1_ps(amount);
-            let sign = _mm_set1_ps(sign);
-            let reference = _mm_set1_ps(reference);
-            let zero = _mm_setzero_ps();
-            let magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
-            let mut lanes = [zero; 2];
-            for (dz, dx0, weights) in &brush.padded {
-                let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
-                let heights = &mut self.heights[start..start + weights.len()];
-                for (hs, ws) in heights
-                    .chunks_exact_mut(LANES)
-                    .zip(weights.chunks_exact(LANES))
-                {
-                    for (half, lane) in lanes.iter_mut().enumerate() {
-                        let at = hs.as_mut_ptr().add(4 * half);
-                        let h = _mm_loadu_ps(at);
-                        let share = _mm_mul_ps(amount, _mm_loadu_ps(ws.as_ptr().add(4 * half)));
-                        let room = _mm_max_ps(_mm_mul_ps(sign, _mm_sub_ps(reference, h)), zero);
-                        let d = _mm_mul_ps(sign, _mm_min_ps(share, room));
-                        _mm_storeu_ps(at, _mm_add_ps(h, d));
-                        *lane = _mm_add_ps(*lane, _mm_and_ps(d, magnitude));
-                    }
+        let amount = _mm256_set1_ps(amount);
+        let sign = _mm256_set1_ps(sign);
+        let reference = _mm256_set1_ps(reference);
+        let zero = _mm256_setzero_ps();
+        let magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let mut lanes = zero;
+        for (dz, dx0, weights) in &brush.padded {
+            let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
+            let heights = &mut self.heights[start..start + weights.len()];
+            for (hs, ws) in heights
+                .chunks_exact_mut(LANES)
+                .zip(weights.chunks_exact(LANES))
+            {
+                // SAFETY: `hs` and `ws` hold eight f32 each.
+                unsafe {
+                    let h = _mm256_loadu_ps(hs.as_ptr());
+                    let share = _mm256_mul_ps(amount, _mm256_loadu_ps(ws.as_ptr()));
+                    let room =
+                        _mm256_max_ps(_mm256_mul_ps(sign, _mm256_sub_ps(reference, h)), zero);
+                    let d = _mm256_mul_ps(sign, _mm256_min_ps(share, room));
+                    _mm256_storeu_ps(hs.as_mut_ptr(), _mm256_add_ps(h, d));
+                    lanes = _mm256_add_ps(lanes, _mm256_and_ps(d, magnitude));
                 }
             }
-            _mm_storeu_ps(sums.as_mut_ptr(), lanes[0]);
-            _mm_storeu_ps(sums.as_mut_ptr().add(4), lanes[1]);
         }
+        let mut sums = [0.0f32; LANES];
+        // SAFETY: eight f32.
+        unsafe { _mm256_storeu_ps(sums.as_mut_ptr(), lanes) };
         sums.iter().sum()
     }
 }
@@ -383,7 +377,7 @@ impl Droplet {
     /// Advances one step; returns false once the droplet is gone (off the field, or out of
     /// life, when what it carries settles where it stopped).
     #[inline(always)]
-    pub(crate) fn step(
+    pub(crate) fn step<const WIDE: bool>(
         &mut self,
         patch: &mut Patch,
         p: &Params,
@@ -397,7 +391,7 @@ impl Droplet {
             let (c, r) = cell_of(self.x, self.z);
             let (u, v) = (self.x - c as f32, self.z - r as f32);
             let (h, _, _) = patch.height_gradient(c, r, u, v);
-            let laid = patch.deposit_spread(brush, c, r, self.sediment, h);
+            let laid = patch.deposit_spread::<WIDE>(brush, c, r, self.sediment, h);
             patch.lost += f64::from(self.sediment - laid);
             return false;
         }
@@ -432,7 +426,7 @@ impl Droplet {
         if new_h <= p.sea {
             // The sea is base level: the sediment settles where the droplet reaches it, up to
             // the sea's surface, and the water joins the sea.
-            let laid = patch.deposit_spread(brush, c, r, self.sediment, p.sea.min(h));
+            let laid = patch.deposit_spread::<WIDE>(brush, c, r, self.sediment, p.sea.min(h));
             patch.lost += f64::from(self.sediment - laid);
             return false;
         }
@@ -454,10 +448,10 @@ impl Droplet {
             };
             // Uphill, fill the hollow behind up to the ground ahead; otherwise up to here.
             let level = if dh > 0.0 { new_h } else { h };
-            self.sediment -= patch.deposit_spread(brush, c, r, amount, level);
+            self.sediment -= patch.deposit_spread::<WIDE>(brush, c, r, amount, level);
         } else {
             let amount = ((capacity - self.sediment) * p.erode_speed * patch.hardness[i]).min(-dh);
-            self.sediment += patch.erode(brush, c, r, amount, new_h);
+            self.sediment += patch.erode::<WIDE>(brush, c, r, amount, new_h);
         }
         // Downhill (slope > 0) speeds the droplet up; the clamp keeps the root real uphill.
         self.speed = (self.speed * self.speed + slope * p.gravity)
@@ -473,8 +467,48 @@ impl Droplet {
 pub(crate) const IN_FLIGHT: usize = 8;
 
 /// Runs `droplets` (start and water, in order) on `patch`, [`IN_FLIGHT`] at a time: each slot
-/// steps its droplet, and a slot whose droplet is gone takes the next one.
+/// steps its droplet, and a slot whose droplet is gone takes the next one. With `kernel` AVX2
+/// or better the brush changes eight cells an operation; every kernel gives the same bits.
 pub(crate) fn run_droplets(
+    kernel: Kernel,
+    patch: &mut Patch,
+    p: &Params,
+    brush: &Brush,
+    bounds: Bounds,
+    droplets: &mut dyn Iterator<Item = ((f32, f32), f32)>,
+    rng: &mut SplitMix64,
+) {
+    match kernel.supported() {
+        Kernel::Scalar => run_in_turn::<false>(patch, p, brush, bounds, droplets, rng),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `supported` keeps only a kernel the CPU reports; both need AVX2.
+        Kernel::Avx2 | Kernel::Avx512 => unsafe {
+            run_droplets_avx2(patch, p, brush, bounds, droplets, rng);
+        },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => run_in_turn::<false>(patch, p, brush, bounds, droplets, rng),
+    }
+}
+
+/// [`run_in_turn`] compiled for AVX2, with the wide brush.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_droplets_avx2(
+    patch: &mut Patch,
+    p: &Params,
+    brush: &Brush,
+    bounds: Bounds,
+    droplets: &mut dyn Iterator<Item = ((f32, f32), f32)>,
+    rng: &mut SplitMix64,
+) {
+    run_in_turn::<true>(patch, p, brush, bounds, droplets, rng);
+}
+
+#[inline(always)]
+fn run_in_turn<const WIDE: bool>(
     patch: &mut Patch,
     p: &Params,
     brush: &Brush,
@@ -496,7 +530,7 @@ pub(crate) fn run_droplets(
         for slot in &mut slots {
             if let Some(d) = slot {
                 any = true;
-                if !d.step(patch, p, brush, bounds, rng) {
+                if !d.step::<WIDE>(patch, p, brush, bounds, rng) {
                     *slot = next();
                 }
             }
@@ -540,7 +574,7 @@ mod tests {
         let mut last_z = d.z;
         for step in 0..10 {
             assert!(
-                d.step(&mut patch, &p, &brush, bounds, &mut rng),
+                d.step::<false>(&mut patch, &p, &brush, bounds, &mut rng),
                 "alive at step {step}"
             );
             assert!(d.z > last_z + 0.99, "step {step}: z {} after {last_z}", d.z);
@@ -556,53 +590,54 @@ mod tests {
         assert!(d.speed > p.initial_speed, "downhill speeds the droplet up");
     }
 
-    /// The padded rows (whole groups of eight, in SSE2 on x86-64) and the plain rows, used
-    /// where padding would run past the patch, change the same cells by the same bits.
+    /// The padded rows in AVX2 (whole groups of eight) and the plain rows change the same
+    /// cells by the same bits, through every brush size and near the patch's right edge,
+    /// where the padded rows do not fit and the plain ones take over.
+    #[cfg(target_arch = "x86_64")]
     #[test]
     fn padded_and_plain_brush_rows_agree_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
         let mut rng = SplitMix64::new(7);
         for radius in [1, 3, 5, 8, 16] {
             let brush = Brush::new(radius);
-            let (c, r) = (radius as usize + 1, radius as usize + 1);
-            // Wide enough for the padded rows, and just wide enough for the plain ones.
-            let wide = c + brush.padded_right as usize + 1;
-            let narrow = c + radius as usize + 1;
-            assert!(narrow < wide || radius == 16, "radius {radius}");
             let n = 2 * radius as usize + 3;
-            let heights: Vec<f32> = (0..n * wide)
+            let width = 3 * n;
+            let heights: Vec<f32> = (0..n * width)
                 .map(|_| 50.0 * rng.next_f64() as f32)
                 .collect();
-            let patch = |width: usize| Patch {
+            let patch = || Patch {
                 origin: (0, 0),
                 width,
                 height: n,
-                heights: (0..n)
-                    .flat_map(|row| heights[row * wide..row * wide + width].to_vec())
-                    .collect(),
+                heights: heights.clone(),
                 hardness: vec![1.0; width * n],
                 flow: vec![0; width * n],
                 lost: 0.0,
             };
-            for (amount, bound) in [(0.7f32, 20.0f32), (3.0, 45.0), (1e-3, 10.0)] {
-                let (mut a, mut b) = (patch(wide), patch(narrow));
-                let eroded = (
-                    a.erode(&brush, c, r, amount, bound),
-                    b.erode(&brush, c, r, amount, bound),
-                );
-                let laid = (
-                    a.deposit_spread(&brush, c, r, amount, bound + 5.0),
-                    b.deposit_spread(&brush, c, r, amount, bound + 5.0),
-                );
-                assert_eq!(eroded.0.to_bits(), eroded.1.to_bits(), "radius {radius}");
-                assert_eq!(laid.0.to_bits(), laid.1.to_bits(), "radius {radius}");
-                for row in 0..n {
-                    for col in 0..narrow {
-                        assert_eq!(
-                            a.heights[row * wide + col].to_bits(),
-                            b.heights[row * narrow + col].to_bits(),
-                            "radius {radius}, cell {col},{row}"
-                        );
-                    }
+            let r = radius as usize + 1;
+            for c in [radius as usize + 1, width - radius as usize - 1] {
+                for (amount, bound) in [(0.7f32, 20.0f32), (3.0, 45.0), (1e-3, 10.0)] {
+                    let (mut a, mut b) = (patch(), patch());
+                    let eroded = (
+                        a.erode::<true>(&brush, c, r, amount, bound),
+                        b.erode::<false>(&brush, c, r, amount, bound),
+                    );
+                    let laid = (
+                        a.deposit_spread::<true>(&brush, c, r, amount, bound + 5.0),
+                        b.deposit_spread::<false>(&brush, c, r, amount, bound + 5.0),
+                    );
+                    assert_eq!(eroded.0.to_bits(), eroded.1.to_bits(), "radius {radius}");
+                    assert_eq!(laid.0.to_bits(), laid.1.to_bits(), "radius {radius}");
+                    assert!(
+                        a.heights
+                            .iter()
+                            .zip(&b.heights)
+                            .all(|(x, y)| x.to_bits() == y.to_bits()),
+                        "radius {radius}, node {c},{r}"
+                    );
+                    assert_ne!(a.heights, heights, "the brush changed something");
                 }
             }
         }

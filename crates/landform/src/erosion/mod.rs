@@ -390,6 +390,7 @@ fn hydraulic(
     }
     let params = Params::new(config, climate.sea_level);
     let brush = Brush::new(config.radius);
+    let kernel = crate::simd::Kernel::detect();
     let droplet_seed = mix64(seed ^ derive_seed(0, "erosion/droplets"));
     let water0 = config.initial_water as f32;
     let rain = config.humidity_rainfall as f32;
@@ -469,7 +470,15 @@ fn hydraulic(
                         };
                         (start, water)
                     });
-                    run_droplets(&mut patch, &params, &brush, bounds, &mut droplets, &mut rng);
+                    run_droplets(
+                        kernel,
+                        &mut patch,
+                        &params,
+                        &brush,
+                        bounds,
+                        &mut droplets,
+                        &mut rng,
+                    );
                     progress(last - first);
                     patch
                 })
