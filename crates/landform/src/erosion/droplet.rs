@@ -466,27 +466,27 @@ impl Droplet {
 /// independent dependency chains; the order is fixed, so the result does not depend on threads.
 pub(crate) const IN_FLIGHT: usize = 8;
 
-/// Runs `droplets` (start and water, in order) on `patch`, [`IN_FLIGHT`] at a time: each slot
-/// steps its droplet, and a slot whose droplet is gone takes the next one. With `kernel` AVX2
-/// or better the brush changes eight cells an operation; every kernel gives the same bits.
-pub(crate) fn run_droplets(
-    kernel: Kernel,
-    patch: &mut Patch,
-    p: &Params,
-    brush: &Brush,
-    bounds: Bounds,
-    droplets: &mut dyn Iterator<Item = ((f32, f32), f32)>,
-    rng: &mut SplitMix64,
-) {
+/// One tile's rain: its droplets (start and water, in order) and what they run on.
+pub(crate) struct Rain<'a> {
+    pub patch: &'a mut Patch,
+    pub params: &'a Params,
+    pub brush: &'a Brush,
+    pub bounds: Bounds,
+    pub droplets: &'a mut dyn Iterator<Item = ((f32, f32), f32)>,
+    pub rng: &'a mut SplitMix64,
+}
+
+/// Runs `rain`'s droplets on its patch, [`IN_FLIGHT`] at a time: each slot steps its droplet,
+/// and a slot whose droplet is gone takes the next one. With `kernel` AVX2 or better the brush
+/// changes eight cells an operation; every kernel gives the same bits.
+pub(crate) fn run_droplets(kernel: Kernel, rain: Rain<'_>) {
     match kernel.supported() {
-        Kernel::Scalar => run_in_turn::<false>(patch, p, brush, bounds, droplets, rng),
+        Kernel::Scalar => run_in_turn::<false>(rain),
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: `supported` keeps only a kernel the CPU reports; both need AVX2.
-        Kernel::Avx2 | Kernel::Avx512 => unsafe {
-            run_droplets_avx2(patch, p, brush, bounds, droplets, rng);
-        },
+        // SAFETY: `supported` keeps only a kernel the CPU reports; both have AVX2.
+        Kernel::Avx2 | Kernel::Avx512 => unsafe { run_droplets_avx2(rain) },
         #[cfg(not(target_arch = "x86_64"))]
-        _ => run_in_turn::<false>(patch, p, brush, bounds, droplets, rng),
+        _ => run_in_turn::<false>(rain),
     }
 }
 
@@ -496,26 +496,20 @@ pub(crate) fn run_droplets(
 /// The CPU must support AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn run_droplets_avx2(
-    patch: &mut Patch,
-    p: &Params,
-    brush: &Brush,
-    bounds: Bounds,
-    droplets: &mut dyn Iterator<Item = ((f32, f32), f32)>,
-    rng: &mut SplitMix64,
-) {
-    run_in_turn::<true>(patch, p, brush, bounds, droplets, rng);
+unsafe fn run_droplets_avx2(rain: Rain<'_>) {
+    run_in_turn::<true>(rain);
 }
 
 #[inline(always)]
-fn run_in_turn<const WIDE: bool>(
-    patch: &mut Patch,
-    p: &Params,
-    brush: &Brush,
-    bounds: Bounds,
-    droplets: &mut dyn Iterator<Item = ((f32, f32), f32)>,
-    rng: &mut SplitMix64,
-) {
+fn run_in_turn<const WIDE: bool>(rain: Rain<'_>) {
+    let Rain {
+        patch,
+        params: p,
+        brush,
+        bounds,
+        droplets,
+        rng,
+    } = rain;
     let mut slots: [Option<Droplet>; IN_FLIGHT] = [None; IN_FLIGHT];
     let mut next = || {
         droplets

@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use crate::config::ErosionConfig;
 use crate::grid::HeightField;
 use crate::seed::{derive_seed, mix64, SplitMix64};
-use droplet::{run_droplets, Bounds, Brush, Params, Patch};
+use droplet::{run_droplets, Bounds, Brush, Params, Patch, Rain};
 
 /// Each tile's droplets are run in this many rounds of the four tile colours, so that no colour
 /// runs all its rain before the others.
@@ -472,12 +472,14 @@ fn hydraulic(
                     });
                     run_droplets(
                         kernel,
-                        &mut patch,
-                        &params,
-                        &brush,
-                        bounds,
-                        &mut droplets,
-                        &mut rng,
+                        Rain {
+                            patch: &mut patch,
+                            params: &params,
+                            brush: &brush,
+                            bounds,
+                            droplets: &mut droplets,
+                            rng: &mut rng,
+                        },
                     );
                     progress(last - first);
                     patch
