@@ -16,7 +16,8 @@ pub(crate) struct Brush {
     rows: Vec<(i32, i32, Vec<f32>)>,
     /// The same rows padded with zero weights to whole groups of [`LANES`], so that each is a
     /// few full vector operations; a zero weight changes no height and adds nothing to a lane's
-    /// sum, so both forms give the same bits.
+    /// sum, so both forms give the same bits (but for a height of exactly -0 under a deposit's
+    /// padding, which comes out +0: the same value).
     padded: Vec<(i32, i32, Vec<f32>)>,
     /// The largest `dx` a padded row reaches.
     padded_right: i32,
@@ -228,7 +229,9 @@ impl Patch {
                 unreachable!("the wide path is x86-64's");
             }
         } else if inside {
-            // The same sums where a padded row would run past the patch's last column.
+            // Eight running sums, one per lane (one chain of additions through the brush bound
+            // a step's speed): the portable kernel's rows, and the wide kernel's where a padded
+            // row would run past the patch's last column.
             let mut lanes = [0.0f32; LANES];
             for (dz, dx0, weights) in &brush.rows {
                 let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
