@@ -161,13 +161,7 @@ impl Patch {
         amount: f32,
         floor: f32,
     ) -> f32 {
-        self.through_brush::<WIDE>(brush, c, r, amount, (-1.0, floor), |h, share| {
-            // Plain comparisons (heights are never NaN): cheaper than `min` and `max`, which
-            // also handle NaN.
-            let room = h - floor;
-            let room = if room > 0.0 { room } else { 0.0 };
-            -(if share < room { share } else { room })
-        })
+        self.through_brush::<WIDE>(brush, c, r, amount, -1.0, floor)
     }
 
     /// Lays up to `amount` metres through the brush around node `(c, r)`, raising no cell
@@ -182,23 +176,14 @@ impl Patch {
         amount: f32,
         level: f32,
     ) -> f32 {
-        self.through_brush::<WIDE>(brush, c, r, amount, (1.0, level), |h, share| {
-            let room = level - h;
-            let room = if room > 0.0 { room } else { 0.0 };
-            if share < room {
-                share
-            } else {
-                room
-            }
-        })
+        self.through_brush::<WIDE>(brush, c, r, amount, 1.0, level)
     }
 
-    /// Changes each cell of the brush around node `(c, r)` by `change(height, share)`, where
-    /// `share` is the cell's part of `amount` (renormalised over the cells on the patch near its
-    /// edge); returns the total change's size. `(sign, reference)` says the same for the
-    /// vector path: `change` is `sign * min(share, max(sign * (reference - height), 0))`
-    /// (erosion: -1 and the floor; deposition: 1 and the level). `WIDE` takes the padded rows
-    /// in AVX2 where they fit: only from [`run_droplets`]' AVX2 body.
+    /// Changes each cell of the brush around node `(c, r)` by [`brush_change`] of its height
+    /// and its `share` of `amount` (renormalised over the cells on the patch near its edge),
+    /// with `sign` and `reference` -1 and the floor to erode, 1 and the level to deposit;
+    /// returns the total change's size. `WIDE` takes the padded rows in AVX2 where they fit:
+    /// only from [`run_droplets`]' AVX2 body.
     #[inline(always)]
     fn through_brush<const WIDE: bool>(
         &mut self,
@@ -206,9 +191,10 @@ impl Patch {
         c: usize,
         r: usize,
         amount: f32,
-        (sign, reference): (f32, f32),
-        change: impl Fn(f32, f32) -> f32,
+        sign: f32,
+        reference: f32,
     ) -> f32 {
+        let change = |h: f32, share: f32| brush_change(h, share, sign, reference);
         let (ci, ri) = (c as i32, r as i32);
         let inside = ci >= brush.radius
             && ri >= brush.radius
@@ -216,7 +202,6 @@ impl Patch {
             && ri + brush.radius < self.height as i32;
         let mut moved = 0.0f32;
         if WIDE && inside && ci + brush.padded_right < self.width as i32 {
-            let _ = &change;
             #[cfg(target_arch = "x86_64")]
             {
                 // SAFETY: `WIDE` is only set in `run_droplets_avx2`, which runs only where the
@@ -224,10 +209,7 @@ impl Patch {
                 moved = unsafe { self.padded_avx2(brush, ci, ri, amount, sign, reference) };
             }
             #[cfg(not(target_arch = "x86_64"))]
-            {
-                let _ = (sign, reference);
-                unreachable!("the wide path is x86-64's");
-            }
+            unreachable!("the wide path is x86-64's");
         } else if inside {
             // Eight running sums, one per lane (one chain of additions through the brush bound
             // a step's speed): the portable kernel's rows, and the wide kernel's where a padded
@@ -273,11 +255,22 @@ impl Patch {
     }
 }
 
+/// What the brush does to a cell of height `h` given `share` metres: `sign` -1 lowers it by up
+/// to `share` but not below `reference` (the floor), `sign` 1 raises it by up to `share` but not
+/// above `reference` (the level). Plain comparisons (heights are never NaN), cheaper than `min`
+/// and `max`, which also handle NaN, and the very operations of [`Patch::padded_avx2`]'s lanes.
+#[inline(always)]
+fn brush_change(h: f32, share: f32, sign: f32, reference: f32) -> f32 {
+    let room = sign * (reference - h);
+    let room = if room > 0.0 { room } else { 0.0 };
+    sign * (if share < room { share } else { room })
+}
+
 impl Patch {
-    /// The padded brush rows around `(ci, ri)` in AVX2, eight cells an operation: the scalar
-    /// change's operations in the same order (`vmaxps` and `vminps` are the plain comparisons
-    /// of the scalar path, no fused multiply-add), each cell's size added to lane `k % 8` as
-    /// there, so both paths give the same bits.
+    /// The padded brush rows around `(ci, ri)` in AVX2, eight cells an operation:
+    /// [`brush_change`]'s operations in the same order (`vmaxps` and `vminps` are its plain
+    /// comparisons, no fused multiply-add), each cell's size added to lane `k % 8` as in the
+    /// plain rows, so both paths give the same bits.
     ///
     /// # Safety
     /// The CPU must support AVX2.

@@ -9,8 +9,8 @@
 //! its core, easing to 0 over `fade` cells centred on the core's edge, so that the weights of
 //! the (at most four) tiles at a point sum to 1. The fade band lies where both tiles are
 //! trustworthy: at least `apron - fade / 2` cells from either window's edge, more than a
-//! droplet's reach and the settling's, so no droplet was cut short there. Every point's eroded height therefore
-//! depends only on the config, the seed and its position.
+//! droplet's reach and the settling's, so no droplet was cut short there. Every point's eroded
+//! height therefore depends only on the config, the seed and its position.
 
 use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -213,10 +213,10 @@ impl<'w> ErosionTiles<'w> {
         let base = grid.heights().to_vec();
         let seed =
             mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
-        // The droplets, settling and thermal erosion only: the fluvial pass and the last filling need the
-        // whole of a finite field (rivers gather from anywhere upstream, a hollow drains over
-        // its lowest rim), which an endless world's tile is not; a finite range's valleys come
-        // from [`Valleys`], cut into the window above.
+        // The droplets, settling and thermal erosion only: the fluvial pass and the last
+        // filling need the whole of a finite field (rivers gather from anywhere upstream, a
+        // hollow drains over its lowest rim), which an endless world's tile is not; a finite
+        // range's valleys come from [`Valleys`], cut into the window above.
         let mut settings = ErosionConfig {
             fill_after: false,
             ..config.erosion.clone()
