@@ -449,6 +449,10 @@ fn biome_ui(
                 &at.path("hardness"),
                 DragValue::new(&mut b.hardness).speed(0.02),
             );
+            // Unticked, the biome takes the erosion settings' `soil_depth`.
+            ui.label("soil depth (m)");
+            optional_value(ui, &mut b.soil_depth, (1.0, "own"), 0.05);
+            ui.end_row();
             ui.label("combine");
             ui.horizontal(|ui| {
                 ui.radio_value(&mut b.combine, Combine::Multiply, "multiply");
@@ -579,6 +583,7 @@ fn erosion_ui(ui: &mut Ui, at: At<'_>, e: &mut landform::config::ErosionConfig) 
             0.01,
         );
         row(ui, "settle rate", "settle_rate", &mut e.settle_rate, 0.01);
+        row(ui, "soil depth (m)", "soil_depth", &mut e.soil_depth, 0.05);
         grid_value(
             ui,
             at,

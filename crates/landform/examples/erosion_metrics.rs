@@ -25,7 +25,7 @@ fn report(label: &str, grid: &WorldGrid, world: &World) -> Result<(), Box<dyn st
         let p = inside.iter().filter(|&&i| pit[i]).count();
         let f = p99(inside.iter().map(|&i| acc[i] as f32).collect());
         println!(
-            "  {:<10} {:>7} cells  |Laplacian| p99 {l:.3} 1/m  pits {p:>6}  D8 flow p99 {f:>6.0}",
+            "  {:<10} {:>7} cells  |Laplacian| p99 {l:.4} 1/m  pits {p:>6}  D8 flow p99 {f:>6.0}",
             biome.name,
             inside.len()
         );

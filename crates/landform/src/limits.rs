@@ -54,6 +54,8 @@ pub const MIN_SOFTNESS: f64 = 1e-6;
 
 /// Smallest and largest biome hardness.
 pub const HARDNESS_RANGE: (f64, f64) = (1e-3, 1e3);
+/// Metres of soil a biome or the erosion settings may give the settling (`soil_depth`).
+pub const SOIL_RANGE: (f64, f64) = (0.0, 100.0);
 
 /// Smallest species spacing, metres: each spacing-sized cell of a chunk is a candidate.
 pub const MIN_SPACING: f64 = 0.25;

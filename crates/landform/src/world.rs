@@ -512,6 +512,7 @@ impl World {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
+        let soil = self.soil(grid, settings.soil_depth);
         let region = *grid.region();
         // The heights move into the field and back: no copy of the largest plane.
         let heights = std::mem::take(grid.heights_vec());
@@ -521,6 +522,7 @@ impl World {
             let climate = Climate {
                 humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
                 erodibility: Some(&erodibility),
+                soil: Some(&soil),
                 sea_level: self.config.sea_level,
             };
             erosion::erode(&mut field, settings, seed, &climate, progress)
@@ -537,6 +539,20 @@ impl World {
             let factor = (1.0 / biome.hardness) as f32;
             for (e, &w) in out.iter_mut().zip(plane) {
                 *e += w * factor;
+            }
+        }
+        out
+    }
+
+    /// Metres of soil at each sample of `grid`: its biomes' `soil_depth` (`default` where a
+    /// biome sets none), weight-blended.
+    #[must_use]
+    pub fn soil(&self, grid: &WorldGrid, default: f64) -> Vec<f32> {
+        let mut out = vec![0.0f32; grid.heights().len()];
+        for (plane, biome) in grid.weights().iter().zip(self.biomes()) {
+            let depth = biome.soil_depth.unwrap_or(default) as f32;
+            for (s, &w) in out.iter_mut().zip(plane) {
+                *s += w * depth;
             }
         }
         out

@@ -193,8 +193,11 @@ fn eroded_default_world_golden_hash() {
     // 0xa7ad_6afa_44b8_d985 when the droplets' brush summed what it moved in eight lanes
     // (issue 15: one chain of additions bounded a step; the same sums in another order), and
     // from 0x88f6_6a41_5c7d_1eb3 when the sediment laid down began to settle (issue 14: fans
-    // built a brush at a time roughened the plains); the droplets' own bytes are held below.
-    let expected = 0x0581_e976_2f11_62d0_u64;
+    // built a brush at a time roughened the plains), and from 0x0581_e976_2f11_62d0 when the
+    // biomes' soil began to creep with the sediment and the fluvial change was carried back by
+    // a cubic B-spline instead of Catmull-Rom (issue 14: the desert's creases and narrow
+    // troughs); the droplets' own bytes are held below.
+    let expected = 0xfc6c_de28_ff09_775e_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets, settling and thermal erosion alone, as the explorer's and `tiles`' erosion
     // tiles run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
@@ -204,10 +207,11 @@ fn eroded_default_world_golden_hash() {
     // 0x16fc_93a1_abd8_bec9 when the preset's brush grew from 3 to 5 cells (issue 14), and
     // from 0x5e13_5754_9d57_c845 when the preset's blend became `adaptive` (issue 13), and
     // from 0x7dfc_3815_f352_daec when the brush summed what it moved in eight lanes (issue 15),
-    // and from 0x021e_7e6c_f81e_786f when the sediment laid down began to settle (issue 14).
+    // and from 0x021e_7e6c_f81e_786f when the sediment laid down began to settle (issue 14),
+    // and from 0x591c_4747_abae_89ee when the biomes' soil began to creep with it (issue 14).
     config.erosion = droplets_only(config.erosion);
     let got = eroded_hash(&config);
-    let expected = 0x591c_4747_abae_89ee_u64;
+    let expected = 0x3558_07de_ba04_7f1e_u64;
     assert_eq!(
         got, expected,
         "droplets only: expected {expected:#018x}, got {got:#018x}"
@@ -263,6 +267,16 @@ fn bad_erosion_parameters_name_their_field() {
             "settle_iterations = 30",
             "settle_iterations = 20000",
             "erosion.settle_iterations",
+        ),
+        (
+            "soil_depth = 1.0          #",
+            "soil_depth = -1.0 #",
+            "erosion.soil_depth",
+        ),
+        (
+            "soil_depth = 1.0       #",
+            "soil_depth = 101.0 #",
+            "biome[1].soil_depth",
         ),
         ("hardness = 2.0", "hardness = 0.0", "biome[2].hardness"),
     ] {
@@ -322,6 +336,7 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             thermal_iterations: c.2,
             settle_iterations: 7 * c.2,
             settle_rate: 0.01 + 0.24 * c.1,
+            soil_depth: 2.0 * a.2,
             talus_angle: c.3,
             thermal_rate: c.4,
             height_unit: c.5,
@@ -461,23 +476,22 @@ fn assert_drains_without_pitting(settings: ErosionConfig, plains: f32, desert: f
 }
 
 /// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
-/// droplets, settling, thermal steps, last filling). The plains meet the issue's 2x (measured
-/// 1.67x of their un-eroded |Laplacian| p99; 3.6x before the sediment settled), the desert does
-/// not (4.75x: creases where hollows filled flat meet the rock above, and rills on its hills;
-/// see the README). The bounds hold that level.
+/// droplets, settling, thermal steps, last filling): the plains and the desert within the
+/// issue's 2x of their un-eroded |Laplacian| p99. Measured: plains 0.57x, desert 1.73x (3.6x
+/// and 4.6x before the sediment settled; the desert 4.75x before the soil crept and the
+/// fluvial change was carried back by a B-spline rather than Catmull-Rom).
 #[test]
 fn erosion_drains_the_default_world_without_pitting_it() {
-    assert_drains_without_pitting(ErosionConfig::default(), 2.0, 4.9);
+    assert_drains_without_pitting(ErosionConfig::default(), 2.0, 2.0);
 }
 
 /// The droplets, settling and thermal steps alone, as the explorer's and `tiles`' erosion
-/// tiles run them. The plains roughen by 1.75x and the desert by 3.78x of their un-eroded
-/// |Laplacian| p99 (3.3x and 3.9x before the sediment settled; 3.3x and 7.3x with the 3-cell
-/// brush); the bounds hold the plains to the issue's 2x and the desert to that level, so that
-/// neither can slip back to the 22x and 40x of the first droplet model.
+/// tiles run them, within the issue's 2x. Measured: plains 0.44x and desert 1.57x of their
+/// un-eroded |Laplacian| p99 (1.75x and 3.78x before the soil crept, 3.3x and 3.9x before the
+/// sediment settled, 22x and 40x with the first droplet model).
 #[test]
 fn droplets_alone_drain_the_mountains_and_roughen_flats_within_bounds() {
-    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 2.0, 4.0);
+    assert_drains_without_pitting(droplets_only(ErosionConfig::default()), 2.0, 2.0);
 }
 
 #[test]
@@ -502,10 +516,11 @@ fn filling_pits_drains_every_cell_to_the_edge_and_never_lowers_the_ground() {
         drained.iter().all(|&d| d),
         "every cell's D8 path reaches the edge"
     );
-    // Erosion with `fill_pits` and no droplets or thermal steps is the fill itself.
+    // Erosion with `fill_pits` and no droplets, settling or thermal steps is the fill itself.
     let config = droplets_only(ErosionConfig {
         droplets: Some(0),
         thermal_iterations: 0,
+        settle_iterations: 0,
         fill_pits: true,
         ..Default::default()
     });

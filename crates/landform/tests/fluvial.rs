@@ -217,7 +217,7 @@ fn the_fluvial_pass_is_the_same_on_any_thread_count() {
 }
 
 /// A tiled range's valleys: the fluvial pass over the range plus a margin cuts valleys into
-/// the default world, reads the coarse change exactly at its nodes, gives the same bytes on
+/// the default world, reads the coarse change at its nodes as the B-spline of their neighbourhood, gives the same bytes on
 /// any thread count, and erosion tiles that carry it still join without seams: two overlapping
 /// grids eroded apart agree bit for bit where they overlap.
 #[test]
@@ -246,10 +246,18 @@ fn a_ranges_valleys_cut_the_ground_and_join_the_tiles() {
     // The margin: the coarse grid reaches 16 nodes beyond the range on every side.
     assert!(k0 * step <= first[0] - 16 * step && l0 * step <= first[1] - 16 * step);
     assert!((k0 + w as i64 - 1) * step >= first[0] + cells[0] as i64 + 16 * step);
-    // Catmull-Rom passes through the nodes.
+    // At a node the cubic B-spline reads the [1 4 1] / 6 average of its 3x3 neighbourhood.
     for (c, r) in [(20usize, 20usize), (40, 33), (w / 2, h / 2)] {
         let at = valleys.at((k0 + c as i64) * step, (l0 + r as i64) * step);
-        assert!((at - valleys.delta()[r * w + c]).abs() < 1e-9);
+        let weight = |o: usize| if o == 1 { 4.0 / 6.0 } else { 1.0 / 6.0 };
+        let mut expected = 0.0;
+        for dr in 0..3 {
+            for dc in 0..3 {
+                let node = (r + dr - 1) * w + (c + dc - 1);
+                expected += weight(dr) * weight(dc) * valleys.delta()[node];
+            }
+        }
+        assert!((at - expected).abs() < 1e-9, "{at} against {expected}");
     }
     // Valleys cut: tens of metres somewhere, and more ground lowered than raised.
     let deepest = valleys.delta().iter().copied().fold(0.0, f64::min);

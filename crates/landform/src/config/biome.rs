@@ -73,6 +73,11 @@ pub struct BiomeConfig {
     /// (volcanic rock is harder than desert sand). By default 1.
     #[serde(default = "one")]
     pub hardness: f64,
+    /// Metres of soil over the rock that creeps with the sediment when erosion settles
+    /// (`erosion.settle_iterations`), 0 to 100: deep sand rounds off every crease, bare rock
+    /// keeps its texture. By default `erosion.soil_depth`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub soil_depth: Option<f64>,
     /// How the rules combine. By default `multiply`.
     #[serde(default)]
     pub combine: Combine,

@@ -72,6 +72,13 @@ pub struct ErosionConfig {
     /// moves an iteration, in (0, 0.25] (above 0.25 the explicit diffusion overshoots). By
     /// default 0.2.
     pub settle_rate: f64,
+    /// Soil that creeps with the sediment, metres, 0 to 100, where a biome sets none of its
+    /// own (`[[biome]] soil_depth`) and on fields without biomes: besides what erosion laid
+    /// down, settling may move this much of every cell's ground on land (a mantle of weathered
+    /// soil over the rock), so the concave creases where a filled hollow's flat floor meets
+    /// the slope above it, or a rill's banks, round off as soil slumps into them. No cell ends
+    /// more than its soil below where it stood. By default 1 m.
+    pub soil_depth: f64,
     /// Thermal erosion iterations, 0 to 10000. By default 20.
     pub thermal_iterations: u32,
     /// Talus angle in degrees, in (0, 90): slopes steeper than this shed material. By default 40.
@@ -207,6 +214,7 @@ impl Default for ErosionConfig {
             humidity_rainfall: 0.5,
             settle_iterations: 30,
             settle_rate: 0.2,
+            soil_depth: 1.0,
             thermal_iterations: 20,
             talus_angle: 40.0,
             thermal_rate: 0.25,
@@ -259,7 +267,7 @@ impl ErosionConfig {
     pub(crate) fn check(&self) -> Result<(), FieldError> {
         // Upper bounds keep the droplet physics finite in f32; `true` includes the bound.
         const BIG: f64 = 1e6;
-        let ranges: [(&'static str, f64, Bound, Bound); 20] = [
+        let ranges: [(&'static str, f64, Bound, Bound); 21] = [
             ("fill_depth", self.fill_depth, (0.0, true), (BIG, true)),
             (
                 "droplets_per_cell",
@@ -312,6 +320,7 @@ impl ErosionConfig {
                 (1e4, true),
             ),
             ("settle_rate", self.settle_rate, (0.0, false), (0.25, true)),
+            ("soil_depth", self.soil_depth, (0.0, true), (100.0, true)),
             (
                 "thermal_iterations",
                 f64::from(self.thermal_iterations),

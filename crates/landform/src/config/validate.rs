@@ -90,6 +90,9 @@ fn biome(field: &str, b: &BiomeConfig, before: &[BiomeConfig]) -> Result<(), Con
     height(&format!("{field}.height_multiplier"), b.height_multiplier)?;
     height(&format!("{field}.baseline"), b.baseline)?;
     within(&format!("{field}.hardness"), b.hardness, HARDNESS_RANGE, "")?;
+    if let Some(soil) = b.soil_depth {
+        within(&format!("{field}.soil_depth"), soil, SOIL_RANGE, " m")?;
+    }
     if let Some(keys) = &b.curve {
         curve(&format!("{field}.curve"), keys, None)?;
     }

@@ -1,21 +1,27 @@
-//! Sediment settling: the loose layer that erosion laid down creeps downhill.
+//! Sediment settling: the loose layer that erosion laid down, and the soil beneath it, creeps
+//! downhill.
 //!
 //! Droplets drop their load a brush at a time where they slow, so fans and valley floors are
 //! built of overlapping lumps a brush wide. Loose sediment does not stand in lumps: it slumps
 //! and creeps until its surface is smooth. Each iteration is a Jacobi step of linear
 //! diffusion, `dh = rate * sum(h_neighbour - h)` over the four neighbours, in which only the
-//! loose layer (what the cell stands above its height before erosion) can leave a cell: rock
-//! that erosion cut keeps its shape, and a cell never ends below where it started. Material
-//! moves between cells and never leaves the field, so volume is kept; rows are independent, so
-//! threads cannot change a byte.
+//! loose layer can leave a cell: what the cell stands above its height before erosion, plus
+//! its soil (metres of weathered ground over the rock, by biome). Rock below the soil keeps its
+//! shape, so a cell never ends more than its soil below where it started; the soil lets the
+//! concave creases where sediment's flat floor meets the slope above it round off, as hillslope
+//! creep does (the transport-limited creep of landscape evolution models, limited here by the
+//! soil there is to move). Material moves between cells and never leaves the field, so volume
+//! is kept; rows are independent, so threads cannot change a byte.
 
 use rayon::prelude::*;
 
 /// Runs `iterations` of settling on `heights` (`width x height`), whose loose layer is what
-/// each cell stands above `base`. `rate` is the diffusion number, in (0, 0.25].
+/// each cell stands above `base` plus its `soil` (metres; `None`: none). `rate` is the
+/// diffusion number, in (0, 0.25].
 pub(crate) fn settle(
     heights: &mut [f32],
     base: &[f32],
+    soil: Option<&[f32]>,
     width: usize,
     height: usize,
     rate: f32,
@@ -23,12 +29,14 @@ pub(crate) fn settle(
 ) {
     debug_assert_eq!(heights.len(), width * height);
     debug_assert_eq!(base.len(), heights.len());
+    debug_assert!(soil.is_none_or(|s| s.len() == heights.len()));
     // Per cell, what it sends west, east, north and south this iteration.
     let mut outflow = vec![[0.0f32; 4]; width * height];
     let mut loose: Vec<f32> = heights
         .iter()
         .zip(base)
-        .map(|(h, b)| (h - b).max(0.0))
+        .enumerate()
+        .map(|(i, (h, b))| (h - b).max(0.0) + soil.map_or(0.0, |s| s[i]))
         .collect();
     for _ in 0..iterations {
         let loose_now = &loose;
@@ -124,7 +132,7 @@ mod tests {
         let (mut heights, base) = cone(n, 6.0, 4.0);
         let volume = |h: &[f32]| h.iter().map(|&v| f64::from(v) - 10.0).sum::<f64>();
         let (v0, top0) = (volume(&heights), heights[n / 2 * n + n / 2]);
-        settle(&mut heights, &base, n, n, 0.2, 40);
+        settle(&mut heights, &base, None, n, n, 0.2, 40);
         let top = heights[n / 2 * n + n / 2];
         assert!(top < top0 - 1.0, "the cone's top {top0} -> {top}");
         assert!(
@@ -151,7 +159,7 @@ mod tests {
             .map(|i| 50.0 - ((i % n) as f32 - 16.0).abs() * 1.5)
             .collect();
         let mut settled = heights.clone();
-        settle(&mut settled, &heights, n, n, 0.25, 100);
+        settle(&mut settled, &heights, None, n, n, 0.25, 100);
         assert!(settled
             .iter()
             .zip(&heights)
@@ -166,8 +174,60 @@ mod tests {
         let rock: Vec<f32> = (0..w * h).map(|i| 100.0 - 0.5 * (i / w) as f32).collect();
         let mut heights = rock.clone();
         heights[5 * w + 4] += 3.0;
-        settle(&mut heights, &rock, w, h, 0.2, 60);
+        settle(&mut heights, &rock, None, w, h, 0.2, 60);
         let moved_below: f32 = (7 * w..w * h).map(|i| heights[i] - rock[i]).sum();
         assert!(moved_below > 0.5, "sediment below row 7: {moved_below}");
+    }
+
+    #[test]
+    fn soil_rounds_the_crease_where_a_flat_floor_meets_a_slope() {
+        // A valley in profile: a flat floor at 10 m meeting a slope of 0.5 m a cell at column
+        // 20, the same in every row. Without soil nothing moves (no loose layer); with 1 m of
+        // soil the concave crease rounds off, no cell sinks more than its soil and the volume
+        // stays.
+        let (w, h) = (48, 8);
+        let rock: Vec<f32> = (0..w * h)
+            .map(|i| 10.0 + 0.5 * ((i % w) as f32 - 20.0).max(0.0))
+            .collect();
+        // The sharpest bend around the crease (the slope's top, at the field's edge, wears
+        // too: nothing comes down onto it).
+        let crease = |v: &[f32]| {
+            (10..30)
+                .map(|c| (v[4 * w + c - 1] + v[4 * w + c + 1] - 2.0 * v[4 * w + c]).abs())
+                .fold(0.0f32, f32::max)
+        };
+        let mut bare = rock.clone();
+        settle(&mut bare, &rock, None, w, h, 0.2, 30);
+        assert_eq!(bare, rock, "no soil, no sediment: nothing moves");
+        let soil = vec![1.0f32; w * h];
+        let mut soiled = rock.clone();
+        settle(&mut soiled, &rock, Some(&soil), w, h, 0.2, 30);
+        assert!(
+            crease(&soiled) < 0.3 * crease(&rock),
+            "sharpest bend {} -> {}",
+            crease(&rock),
+            crease(&soiled)
+        );
+        assert!(soiled.iter().zip(&rock).all(|(s, r)| *s >= r - 1.0 - 1e-4));
+        let volume = |v: &[f32]| v.iter().map(|&x| f64::from(x)).sum::<f64>();
+        assert!((volume(&soiled) - volume(&rock)).abs() < 1e-2);
+        // Soil on the slope only (none below 12 m): the floor keeps its rock, the slope's foot
+        // still gains what creeps down onto it.
+        let upper: Vec<f32> = rock
+            .iter()
+            .map(|&r| if r > 12.0 { 1.0 } else { 0.0 })
+            .collect();
+        let mut part = rock.clone();
+        settle(&mut part, &rock, Some(&upper), w, h, 0.2, 30);
+        assert!(part
+            .iter()
+            .zip(&rock)
+            .zip(&upper)
+            .all(|((p, r), &s)| s > 0.0 || p >= r));
+        // Flat ground with soil stays flat to the bit.
+        let flat = vec![10.0f32; w * h];
+        let mut settled = flat.clone();
+        settle(&mut settled, &flat, Some(&soil), w, h, 0.2, 30);
+        assert!(settled.iter().all(|v| v.to_bits() == 10.0f32.to_bits()));
     }
 }

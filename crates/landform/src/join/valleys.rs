@@ -3,13 +3,13 @@
 //! Rivers gather from anywhere upstream, so no erosion tile can cut them alone. [`Valleys`] runs
 //! the stream-power pass ([`crate::erosion::fluvial`]) once over a coarse lattice covering a
 //! range of the world's lattice plus a margin, from point samples of the un-eroded world at the
-//! coarse nodes, and carries the change back to any fine lattice sample by Catmull-Rom
+//! coarse nodes, and carries the change back to any fine lattice sample by cubic B-spline
 //! interpolation. The result is a pure function of the config and the range: every job of a
 //! tiled export (`landform tiles --part I/N` on any machine) makes the same valleys, and a tile
 //! reads them at its own samples, so neighbours agree on their shared edge. The droplet tiles
 //! ([`super::ErosionTiles::with_valleys`]) then erode the valley-cut ground.
 
-use crate::erosion::{catmull_rom_taps, fluvial, fluvial_rain};
+use crate::erosion::{bspline_taps, fluvial, fluvial_rain};
 use crate::world::World;
 use crate::LayoutMap;
 
@@ -132,7 +132,7 @@ impl Valleys {
         &self.delta
     }
 
-    /// The change in height at fine lattice sample `(i, j)`, metres: Catmull-Rom between the
+    /// The change in height at fine lattice sample `(i, j)`, metres: a cubic B-spline over the
     /// coarse nodes, so the cut is smooth across the coarse cells' edges. Beyond the coarse
     /// lattice the nearest nodes' change holds (the margin keeps a range's samples well inside).
     #[must_use]
@@ -140,7 +140,7 @@ impl Valleys {
         let taps = |v: i64, first: i64, len: usize| {
             let u = v as f64 / self.step as f64 - first as f64;
             let k = u.floor().clamp(0.0, (len - 2) as f64);
-            catmull_rom_taps((u - k).clamp(0.0, 1.0), k as usize, len)
+            bspline_taps((u - k).clamp(0.0, 1.0), k as usize, len)
         };
         let (cols, rows) = (
             taps(i, self.first[0], self.w),
