@@ -30,82 +30,199 @@ pub(crate) fn settle(
     debug_assert_eq!(heights.len(), width * height);
     debug_assert_eq!(base.len(), heights.len());
     debug_assert!(soil.is_none_or(|s| s.len() == heights.len()));
-    // Per cell, what it sends west, east, north and south this iteration.
-    let mut outflow = vec![[0.0f32; 4]; width * height];
+    let n = width * height;
+    let mut flows = Flows {
+        west: vec![0.0; n],
+        east: vec![0.0; n],
+        north: vec![0.0; n],
+        south: vec![0.0; n],
+    };
     let mut loose: Vec<f32> = heights
         .iter()
         .zip(base)
         .enumerate()
         .map(|(i, (h, b))| (h - b).max(0.0) + soil.map_or(0.0, |s| s[i]))
         .collect();
+    let grid = Grid {
+        width,
+        height,
+        rate,
+    };
     for _ in 0..iterations {
-        let loose_now = &loose;
-        let field = &*heights;
-        outflow
+        let (field, loose_now) = (&*heights, &loose);
+        flows
+            .west
             .par_chunks_mut(width)
+            .zip(flows.east.par_chunks_mut(width))
+            .zip(flows.north.par_chunks_mut(width))
+            .zip(flows.south.par_chunks_mut(width))
             .enumerate()
-            .for_each(|(r, row)| {
-                let at = r * width;
-                for (c, out) in row.iter_mut().enumerate() {
-                    let i = at + c;
-                    let h = field[i];
-                    *out = [0.0; 4];
-                    let loose = loose_now[i];
-                    if loose <= 0.0 {
-                        continue;
-                    }
-                    let neighbours = [
-                        (c > 0).then(|| i - 1),
-                        (c + 1 < width).then(|| i + 1),
-                        (r > 0).then(|| i - width),
-                        (r + 1 < height).then(|| i + width),
-                    ];
-                    let mut total = 0.0f32;
-                    for (o, n) in out.iter_mut().zip(neighbours) {
-                        if let Some(n) = n {
-                            let d = h - field[n];
-                            if d > 0.0 {
-                                *o = rate * d;
-                                total += *o;
-                            }
-                        }
-                    }
-                    if total > loose {
-                        let scale = loose / total;
-                        for o in out.iter_mut() {
-                            *o *= scale;
-                        }
-                    }
-                }
+            .for_each(|(r, (((w, e), n), s))| {
+                grid.outflow_row(field, loose_now, r, [w, e, n, s]);
             });
-        let outflow = &outflow;
+        let flows = &flows;
         heights
             .par_chunks_mut(width)
             .zip(loose.par_chunks_mut(width))
             .enumerate()
-            .for_each(|(r, (row, lrow))| {
-                let at = r * width;
-                for (c, (h, l)) in row.iter_mut().zip(lrow.iter_mut()).enumerate() {
-                    let i = at + c;
-                    let [w, e, n, s] = outflow[i];
-                    let mut change = -(w + e + n + s);
-                    // A neighbour's flow towards this cell: the west one's east flow, and so on.
-                    if c > 0 {
-                        change += outflow[i - 1][1];
-                    }
-                    if c + 1 < width {
-                        change += outflow[i + 1][0];
-                    }
-                    if r > 0 {
-                        change += outflow[i - width][3];
-                    }
-                    if r + 1 < height {
-                        change += outflow[i + width][2];
-                    }
-                    *h += change;
-                    *l = (*l + change).max(0.0);
-                }
-            });
+            .for_each(|(r, (row, lrow))| grid.settle_row(flows, r, row, lrow));
+    }
+}
+
+/// What each cell sends to its west, east, north and south neighbour this iteration, one plane
+/// a direction (so that a row's cells are worked out side by side in SIMD lanes).
+struct Flows {
+    west: Vec<f32>,
+    east: Vec<f32>,
+    north: Vec<f32>,
+    south: Vec<f32>,
+}
+
+#[derive(Clone, Copy)]
+struct Grid {
+    width: usize,
+    height: usize,
+    rate: f32,
+}
+
+/// What a cell of height `h` sends to a neighbour of height `to`: its share of the difference
+/// where the neighbour is lower, else nothing.
+#[inline(always)]
+fn share(rate: f32, h: f32, to: f32) -> f32 {
+    let d = h - to;
+    if d > 0.0 {
+        rate * d
+    } else {
+        0.0
+    }
+}
+
+/// Scales a cell's four outflows so that together they take no more than its loose layer.
+#[inline(always)]
+fn limited(out: [f32; 4], loose: f32) -> [f32; 4] {
+    let total = out[0] + out[1] + out[2] + out[3];
+    // `loose / max(total, loose)`: `loose / total` where the outflows exceed the loose layer,
+    // exactly 1 where they do not (x / x is 1 in IEEE arithmetic), worked out in every lane so
+    // that a row's cells go through side by side; nothing leaves a cell without a loose layer.
+    let ratio = loose / total.max(loose);
+    let scale = if loose > 0.0 { ratio } else { 0.0 };
+    out.map(|o| o * scale)
+}
+
+impl Grid {
+    /// The outflows of row `r` into `out` (west, east, north, south).
+    fn outflow_row(&self, field: &[f32], loose: &[f32], r: usize, out: [&mut [f32]; 4]) {
+        let (width, at) = (self.width, r * self.width);
+        let [west, east, north, south] = out;
+        if r == 0 || r + 1 == self.height || width < 3 {
+            for c in 0..width {
+                let o = self.edge_outflow(field, loose, r, c);
+                (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
+            }
+            return;
+        }
+        let (up, mid, down) = (
+            &field[at - width..at],
+            &field[at..at + width],
+            &field[at + width..at + 2 * width],
+        );
+        let lrow = &loose[at..at + width];
+        let (west, east, north, south) = (
+            &mut west[..width],
+            &mut east[..width],
+            &mut north[..width],
+            &mut south[..width],
+        );
+        let rate = self.rate;
+        // Cells off the edge, in a loop without branches on the position.
+        for c in 1..width - 1 {
+            let h = mid[c];
+            let o = limited(
+                [
+                    share(rate, h, mid[c - 1]),
+                    share(rate, h, mid[c + 1]),
+                    share(rate, h, up[c]),
+                    share(rate, h, down[c]),
+                ],
+                lrow[c],
+            );
+            (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
+        }
+        for c in [0, width - 1] {
+            let o = self.edge_outflow(field, loose, r, c);
+            (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
+        }
+    }
+
+    /// One cell's outflows, any cell: neighbours off the field get nothing.
+    fn edge_outflow(&self, field: &[f32], loose: &[f32], r: usize, c: usize) -> [f32; 4] {
+        let (width, i) = (self.width, r * self.width + c);
+        let h = field[i];
+        let to = |n: Option<usize>| n.map_or(0.0, |n| share(self.rate, h, field[n]));
+        limited(
+            [
+                to((c > 0).then(|| i - 1)),
+                to((c + 1 < width).then(|| i + 1)),
+                to((r > 0).then(|| i - width)),
+                to((r + 1 < self.height).then(|| i + width)),
+            ],
+            loose[i],
+        )
+    }
+
+    /// Row `r` takes what it sends and what its neighbours send it.
+    fn settle_row(&self, flows: &Flows, r: usize, row: &mut [f32], lrow: &mut [f32]) {
+        let (width, at) = (self.width, r * self.width);
+        let (w, e, n, s) = (
+            &flows.west[at..at + width],
+            &flows.east[at..at + width],
+            &flows.north[at..at + width],
+            &flows.south[at..at + width],
+        );
+        let apply = |h: &mut f32, l: &mut f32, change: f32| {
+            *h += change;
+            *l = (*l + change).max(0.0);
+        };
+        if r == 0 || r + 1 == self.height || width < 3 {
+            for c in 0..width {
+                apply(&mut row[c], &mut lrow[c], self.edge_inflow(flows, r, c));
+            }
+            return;
+        }
+        // The row above's southward flows and the row below's northward ones.
+        let from_north = &flows.south[at - width..at];
+        let from_south = &flows.north[at + width..at + 2 * width];
+        for c in 1..width - 1 {
+            let mut change = -(w[c] + e[c] + n[c] + s[c]);
+            change += e[c - 1];
+            change += w[c + 1];
+            change += from_north[c];
+            change += from_south[c];
+            apply(&mut row[c], &mut lrow[c], change);
+        }
+        for c in [0, width - 1] {
+            apply(&mut row[c], &mut lrow[c], self.edge_inflow(flows, r, c));
+        }
+    }
+
+    /// One cell's change, any cell: what it sends, less what its neighbours on the field send
+    /// it (the west one's east flow, and so on), in the order the rows off the edge add them.
+    fn edge_inflow(&self, flows: &Flows, r: usize, c: usize) -> f32 {
+        let (width, i) = (self.width, r * self.width + c);
+        let mut change = -(flows.west[i] + flows.east[i] + flows.north[i] + flows.south[i]);
+        if c > 0 {
+            change += flows.east[i - 1];
+        }
+        if c + 1 < width {
+            change += flows.west[i + 1];
+        }
+        if r > 0 {
+            change += flows.south[i - width];
+        }
+        if r + 1 < self.height {
+            change += flows.north[i + width];
+        }
+        change
     }
 }
 
@@ -229,5 +346,104 @@ mod tests {
         let mut settled = flat.clone();
         settle(&mut settled, &flat, Some(&soil), w, h, 0.2, 30);
         assert!(settled.iter().all(|v| v.to_bits() == 10.0f32.to_bits()));
+    }
+
+    /// The loop as first written, one cell at a time with a branch per neighbour: the rows
+    /// worked out side by side must give its bytes.
+    fn settle_reference(
+        heights: &mut [f32],
+        base: &[f32],
+        soil: Option<&[f32]>,
+        (width, height): (usize, usize),
+        rate: f32,
+        iterations: u32,
+    ) {
+        let mut outflow = vec![[0.0f32; 4]; width * height];
+        let mut loose: Vec<f32> = (0..heights.len())
+            .map(|i| (heights[i] - base[i]).max(0.0) + soil.map_or(0.0, |s| s[i]))
+            .collect();
+        for _ in 0..iterations {
+            for i in 0..width * height {
+                let (c, r, h) = (i % width, i / width, heights[i]);
+                outflow[i] = [0.0; 4];
+                if loose[i] <= 0.0 {
+                    continue;
+                }
+                let neighbours = [
+                    (c > 0).then(|| i - 1),
+                    (c + 1 < width).then(|| i + 1),
+                    (r > 0).then(|| i - width),
+                    (r + 1 < height).then(|| i + width),
+                ];
+                let mut total = 0.0f32;
+                for (o, n) in outflow[i].iter_mut().zip(neighbours) {
+                    if let Some(n) = n {
+                        let d = h - heights[n];
+                        if d > 0.0 {
+                            *o = rate * d;
+                            total += *o;
+                        }
+                    }
+                }
+                if total > loose[i] {
+                    let scale = loose[i] / total;
+                    for o in outflow[i].iter_mut() {
+                        *o *= scale;
+                    }
+                }
+            }
+            for i in 0..width * height {
+                let (c, r) = (i % width, i / width);
+                let [w, e, n, s] = outflow[i];
+                let mut change = -(w + e + n + s);
+                if c > 0 {
+                    change += outflow[i - 1][1];
+                }
+                if c + 1 < width {
+                    change += outflow[i + 1][0];
+                }
+                if r > 0 {
+                    change += outflow[i - width][3];
+                }
+                if r + 1 < height {
+                    change += outflow[i + width][2];
+                }
+                heights[i] += change;
+                loose[i] = (loose[i] + change).max(0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn rows_side_by_side_give_the_cell_by_cell_loops_bytes() {
+        let mut rng = crate::seed::SplitMix64::new(7);
+        for (w, h) in [
+            (1, 1),
+            (1, 9),
+            (9, 1),
+            (2, 2),
+            (3, 3),
+            (2, 7),
+            (17, 9),
+            (64, 33),
+        ] {
+            for with_soil in [false, true] {
+                // Rock with terraces (equal neighbours), a lumpy deposit on part of it.
+                let base: Vec<f32> = (0..w * h)
+                    .map(|_| (rng.next_f64() * 8.0).floor() as f32 * 0.5)
+                    .collect();
+                let heights: Vec<f32> = base
+                    .iter()
+                    .map(|&b| b + (rng.next_f64() as f32 - 0.4).max(0.0) * 3.0)
+                    .collect();
+                let soil: Vec<f32> = (0..w * h).map(|_| rng.next_f64() as f32).collect();
+                let soil = with_soil.then_some(soil.as_slice());
+                let (mut fast, mut slow) = (heights.clone(), heights);
+                settle(&mut fast, &base, soil, w, h, 0.2, 25);
+                settle_reference(&mut slow, &base, soil, (w, h), 0.2, 25);
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fast), bits(&slow), "{w}x{h}, soil {with_soil}");
+            }
+        }
     }
 }
