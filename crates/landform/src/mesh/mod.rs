@@ -189,44 +189,58 @@ pub fn build_mesh(
     let (cols, rows) = ((w - 1) / stride + 1, (h - 1) / stride + 1);
     let cell = region.cell();
     let heights = grid.heights();
-    let inner = |c: usize, r: usize| heights[(r + 1) * aw + c + 1];
-    // Each vertex written once, straight into the vector (no zeroed buffer filled after).
-    let mut vertices = Vec::new();
-    (0..cols * rows)
-        .into_par_iter()
-        .map_init(
+    // Rows of vertices on the rayon pool, each vertex written once into the vector's spare
+    // capacity: no zeroed buffer filled after, and no task per vertex.
+    let n = cols * rows;
+    let mut vertices: Vec<Vertex> = Vec::with_capacity(n);
+    let two_cells = 2.0 * cell as f32;
+    vertices.spare_capacity_mut()[..n]
+        .par_chunks_mut(cols)
+        .enumerate()
+        .for_each_init(
             || vec![0.0f32; grid.weights().len()],
-            |weights, k| {
-                let (c, r) = ((k % cols) * stride, (k / cols) * stride);
-                let (ac, ar) = (c + 1, r + 1);
-                let dx =
-                    (heights[ar * aw + ac + 1] - heights[ar * aw + ac - 1]) / (2.0 * cell as f32);
-                let dz = (heights[(ar + 1) * aw + ac] - heights[(ar - 1) * aw + ac])
-                    / (2.0 * cell as f32);
-                let len = (dx * dx + 1.0 + dz * dz).sqrt();
-                let normal = [-dx / len, 1.0 / len, -dz / len];
-                for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
-                    *wv = plane[ar * aw + ac];
-                }
-                let height = inner(c, r);
-                let rgb = options.color_mode.colour(
-                    VertexFacts {
-                        height,
-                        normal_y: normal[1],
-                        weights,
-                    },
-                    colours,
-                    &options.bands,
+            |weights, (j, row)| {
+                let r = j * stride;
+                let ar = r + 1;
+                let (above, here, below) = (
+                    &heights[(ar - 1) * aw..ar * aw],
+                    &heights[ar * aw..(ar + 1) * aw],
+                    &heights[(ar + 1) * aw..(ar + 2) * aw],
                 );
-                Vertex {
-                    position: [(c as f64 * cell) as f32, height, (r as f64 * cell) as f32],
-                    normal,
-                    uv: [c as f32 / (w - 1) as f32, r as f32 / (h - 1) as f32],
-                    color: [rgb[0], rgb[1], rgb[2], 255],
+                let z = (r as f64 * cell) as f32;
+                let v = r as f32 / (h - 1) as f32;
+                for (i, slot) in row.iter_mut().enumerate() {
+                    let c = i * stride;
+                    let ac = c + 1;
+                    let dx = (here[ac + 1] - here[ac - 1]) / two_cells;
+                    let dz = (below[ac] - above[ac]) / two_cells;
+                    let len = (dx * dx + 1.0 + dz * dz).sqrt();
+                    let normal = [-dx / len, 1.0 / len, -dz / len];
+                    for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
+                        *wv = plane[ar * aw + ac];
+                    }
+                    let height = here[ac];
+                    let rgb = options.color_mode.colour(
+                        VertexFacts {
+                            height,
+                            normal_y: normal[1],
+                            weights,
+                        },
+                        colours,
+                        &options.bands,
+                    );
+                    slot.write(Vertex {
+                        position: [(c as f64 * cell) as f32, height, z],
+                        normal,
+                        uv: [c as f32 / (w - 1) as f32, v],
+                        color: [rgb[0], rgb[1], rgb[2], 255],
+                    });
                 }
             },
-        )
-        .collect_into_vec(&mut vertices);
+        );
+    // SAFETY: the rows above wrote every one of the first `n` slots (a panic there would
+    // leave the vector empty).
+    unsafe { vertices.set_len(n) };
     let count = vertices.len() as u64
         * if options.shading == Shading::Flat {
             6
@@ -237,21 +251,29 @@ pub fn build_mesh(
     if count > u64::from(u32::MAX) {
         return Err(MeshError::TooManyVertices(count));
     }
-    let mut quads: Vec<[u32; 6]> = Vec::new();
-    (0..(cols - 1) * (rows - 1))
-        .into_par_iter()
-        .map(|q| {
-            let (i, j) = (q % (cols - 1), q / (cols - 1));
-            let i0 = (j * cols + i) as u32;
-            let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
-            // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
-            match options.winding {
-                Winding::Ccw => [i0, i2, i1, i1, i2, i3],
-                Winding::Cw => [i0, i1, i2, i1, i3, i2],
+    // Two triangles a quad, a row of quads a task, written straight into the vector.
+    let quad_row = 6 * (cols - 1);
+    let index_count = quad_row * (rows - 1);
+    let mut indices: Vec<u32> = Vec::with_capacity(index_count);
+    indices.spare_capacity_mut()[..index_count]
+        .par_chunks_mut(quad_row)
+        .enumerate()
+        .for_each(|(j, row)| {
+            for (i, quad) in row.chunks_exact_mut(6).enumerate() {
+                let i0 = (j * cols + i) as u32;
+                let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
+                // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
+                let corners = match options.winding {
+                    Winding::Ccw => [i0, i2, i1, i1, i2, i3],
+                    Winding::Cw => [i0, i1, i2, i1, i3, i2],
+                };
+                for (slot, index) in quad.iter_mut().zip(corners) {
+                    slot.write(index);
+                }
             }
-        })
-        .collect_into_vec(&mut quads);
-    let indices = quads.into_flattened();
+        });
+    // SAFETY: the rows above wrote every one of the first `index_count` slots.
+    unsafe { indices.set_len(index_count) };
     let mut mesh = Mesh {
         origin: [region.origin()[0] + cell, 0.0, region.origin()[1] + cell],
         vertices,
