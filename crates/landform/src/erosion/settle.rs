@@ -18,6 +18,12 @@ use rayon::prelude::*;
 /// Runs `iterations` of settling on `heights` (`width x height`), whose loose layer is what
 /// each cell stands above `base` plus its `soil` (metres; `None`: none). `rate` is the
 /// diffusion number, in (0, 0.25].
+///
+/// Each step runs down the rows of a band in one pass: the outflows of row `r + 1` (from the
+/// heights as they stood at the step's start, since rows `r` to `r + 2` are not yet changed),
+/// then row `r`'s change from the outflows of rows `r - 1` to `r + 1`, kept in a ring of three
+/// rows. Bands run on the rayon pool, each with a copy of the two rows either side of it made
+/// before the step, so the result is the Jacobi step's whatever the bands.
 pub(crate) fn settle(
     heights: &mut [f32],
     base: &[f32],
@@ -30,13 +36,9 @@ pub(crate) fn settle(
     debug_assert_eq!(heights.len(), width * height);
     debug_assert_eq!(base.len(), heights.len());
     debug_assert!(soil.is_none_or(|s| s.len() == heights.len()));
-    let n = width * height;
-    let mut flows = Flows {
-        west: vec![0.0; n],
-        east: vec![0.0; n],
-        north: vec![0.0; n],
-        south: vec![0.0; n],
-    };
+    if width == 0 || height == 0 {
+        return;
+    }
     let mut loose: Vec<f32> = heights
         .iter()
         .zip(base)
@@ -48,34 +50,82 @@ pub(crate) fn settle(
         height,
         rate,
     };
+    // Two bands a thread, of whole rows: a thread's share of a tile's window stays in cache.
+    let band = height
+        .div_ceil(2 * rayon::current_num_threads())
+        .max(BAND_ROWS);
+    let bands = height.div_ceil(band);
     for _ in 0..iterations {
-        let (field, loose_now) = (&*heights, &loose);
-        flows
-            .west
-            .par_chunks_mut(width)
-            .zip(flows.east.par_chunks_mut(width))
-            .zip(flows.north.par_chunks_mut(width))
-            .zip(flows.south.par_chunks_mut(width))
-            .enumerate()
-            .for_each(|(r, (((w, e), n), s))| {
-                grid.outflow_row(field, loose_now, r, [w, e, n, s]);
-            });
-        let flows = &flows;
+        let halos: Vec<Halo> = (0..bands)
+            .map(|k| {
+                Halo::around(
+                    heights,
+                    &loose,
+                    width,
+                    k * band..((k + 1) * band).min(height),
+                )
+            })
+            .collect();
         heights
-            .par_chunks_mut(width)
-            .zip(loose.par_chunks_mut(width))
+            .par_chunks_mut(band * width)
+            .zip(loose.par_chunks_mut(band * width))
+            .zip(&halos)
             .enumerate()
-            .for_each(|(r, (row, lrow))| grid.settle_row(flows, r, row, lrow));
+            .for_each(|(k, ((rows, lrows), halo))| grid.step_band(k * band, rows, lrows, halo));
     }
 }
 
-/// What each cell sends to its west, east, north and south neighbour this iteration, one plane
-/// a direction (so that a row's cells are worked out side by side in SIMD lanes).
-struct Flows {
+/// The fewest rows a band of a settling step gets.
+const BAND_ROWS: usize = 16;
+
+/// Copies of the rows next to a band, as they stood before the step: the band reads them while
+/// its neighbours change them.
+struct Halo {
+    /// Heights of the two rows above the band (nearest last), where the field has them.
+    above: Vec<Vec<f32>>,
+    /// Loose layer of the row just above.
+    loose_above: Option<Vec<f32>>,
+    /// Heights of the two rows below the band (nearest first).
+    below: Vec<Vec<f32>>,
+    /// Loose layer of the row just below.
+    loose_below: Option<Vec<f32>>,
+}
+
+impl Halo {
+    fn around(heights: &[f32], loose: &[f32], width: usize, rows: std::ops::Range<usize>) -> Self {
+        let height = heights.len() / width;
+        let row = |plane: &[f32], r: usize| plane[r * width..(r + 1) * width].to_vec();
+        Self {
+            above: (rows.start.saturating_sub(2)..rows.start)
+                .map(|r| row(heights, r))
+                .collect(),
+            loose_above: (rows.start > 0).then(|| row(loose, rows.start - 1)),
+            below: (rows.end..(rows.end + 2).min(height))
+                .map(|r| row(heights, r))
+                .collect(),
+            loose_below: (rows.end < height).then(|| row(loose, rows.end)),
+        }
+    }
+}
+
+/// One row's outflows to the west, east, north and south.
+#[derive(Clone)]
+struct RowFlows {
     west: Vec<f32>,
     east: Vec<f32>,
     north: Vec<f32>,
     south: Vec<f32>,
+}
+
+impl RowFlows {
+    fn new(width: usize) -> Self {
+        Self {
+            west: vec![0.0; width],
+            east: vec![0.0; width],
+            north: vec![0.0; width],
+            south: vec![0.0; width],
+        }
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -110,119 +160,197 @@ fn limited(out: [f32; 4], loose: f32) -> [f32; 4] {
 }
 
 impl Grid {
-    /// The outflows of row `r` into `out` (west, east, north, south).
-    fn outflow_row(&self, field: &[f32], loose: &[f32], r: usize, out: [&mut [f32]; 4]) {
-        let (width, at) = (self.width, r * self.width);
-        let [west, east, north, south] = out;
-        if r == 0 || r + 1 == self.height || width < 3 {
-            for c in 0..width {
-                let o = self.edge_outflow(field, loose, r, c);
-                (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
+    /// One step over the band of `rows` (heights) and `lrows` (loose layer) starting at field
+    /// row `first`, reading the rows beyond it from `halo`.
+    fn step_band(&self, first: usize, rows: &mut [f32], lrows: &mut [f32], halo: &Halo) {
+        let width = self.width;
+        let count = rows.len() / width;
+        // Field row `r`'s heights and loose layer as they stood at the step's start, for rows
+        // not yet changed in this pass (and the halo's).
+        fn at<'a>(
+            rows: &'a [f32],
+            halo: &'a Halo,
+            (first, count, width): (usize, usize, usize),
+            r: usize,
+        ) -> &'a [f32] {
+            if r < first {
+                &halo.above[halo.above.len() - (first - r)]
+            } else if r >= first + count {
+                &halo.below[r - first - count]
+            } else {
+                &rows[(r - first) * width..(r - first + 1) * width]
             }
-            return;
         }
-        let (up, mid, down) = (
-            &field[at - width..at],
-            &field[at..at + width],
-            &field[at + width..at + 2 * width],
-        );
-        let lrow = &loose[at..at + width];
-        let (west, east, north, south) = (
-            &mut west[..width],
-            &mut east[..width],
-            &mut north[..width],
-            &mut south[..width],
-        );
-        let rate = self.rate;
-        // Cells off the edge, in a loop without branches on the position.
-        for c in 1..width - 1 {
-            let h = mid[c];
-            let o = limited(
-                [
-                    share(rate, h, mid[c - 1]),
-                    share(rate, h, mid[c + 1]),
-                    share(rate, h, up[c]),
-                    share(rate, h, down[c]),
-                ],
-                lrow[c],
+        let shape = (first, count, width);
+        let mut ring = [
+            RowFlows::new(width),
+            RowFlows::new(width),
+            RowFlows::new(width),
+        ];
+        let slot = |r: usize| r % 3;
+        // The outflows of field row `r` (inside the field), from rows not yet changed.
+        let outflows = |rows: &[f32], lrows: &[f32], r: usize, out: &mut RowFlows| {
+            let up = (r > 0).then(|| at(rows, halo, shape, r - 1));
+            let down = (r + 1 < self.height).then(|| at(rows, halo, shape, r + 1));
+            let loose = if r < first {
+                halo.loose_above.as_deref().expect("the row above the band")
+            } else if r >= first + count {
+                halo.loose_below.as_deref().expect("the row below the band")
+            } else {
+                &lrows[(r - first) * width..(r - first + 1) * width]
+            };
+            self.outflow_row(up, at(rows, halo, shape, r), down, loose, out);
+        };
+        if first > 0 {
+            outflows(rows, lrows, first - 1, &mut ring[slot(first - 1)]);
+        }
+        outflows(rows, lrows, first, &mut ring[slot(first)]);
+        for r in first..first + count {
+            if r + 1 < self.height {
+                outflows(rows, lrows, r + 1, &mut ring[slot(r + 1)]);
+            }
+            let north = (r > 0).then(|| &ring[slot(r - 1)]);
+            let south = (r + 1 < self.height).then(|| &ring[slot(r + 1)]);
+            let at_row = (r - first) * width..(r - first + 1) * width;
+            self.settle_row(
+                north,
+                &ring[slot(r)],
+                south,
+                &mut rows[at_row.clone()],
+                &mut lrows[at_row],
             );
-            (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
-        }
-        for c in [0, width - 1] {
-            let o = self.edge_outflow(field, loose, r, c);
-            (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
         }
     }
 
-    /// One cell's outflows, any cell: neighbours off the field get nothing.
-    fn edge_outflow(&self, field: &[f32], loose: &[f32], r: usize, c: usize) -> [f32; 4] {
-        let (width, i) = (self.width, r * self.width + c);
-        let h = field[i];
-        let to = |n: Option<usize>| n.map_or(0.0, |n| share(self.rate, h, field[n]));
-        limited(
-            [
-                to((c > 0).then(|| i - 1)),
-                to((c + 1 < width).then(|| i + 1)),
-                to((r > 0).then(|| i - width)),
-                to((r + 1 < self.height).then(|| i + width)),
-            ],
-            loose[i],
-        )
-    }
-
-    /// Row `r` takes what it sends and what its neighbours send it.
-    fn settle_row(&self, flows: &Flows, r: usize, row: &mut [f32], lrow: &mut [f32]) {
-        let (width, at) = (self.width, r * self.width);
-        let (w, e, n, s) = (
-            &flows.west[at..at + width],
-            &flows.east[at..at + width],
-            &flows.north[at..at + width],
-            &flows.south[at..at + width],
+    /// The outflows of a row of heights `mid` (loose layer `loose`) between the rows `up` and
+    /// `down` (`None` at the field's edges), into `out`.
+    fn outflow_row(
+        &self,
+        up: Option<&[f32]>,
+        mid: &[f32],
+        down: Option<&[f32]>,
+        loose: &[f32],
+        out: &mut RowFlows,
+    ) {
+        let width = self.width;
+        let rate = self.rate;
+        let (west, east, north, south) = (
+            &mut out.west[..width],
+            &mut out.east[..width],
+            &mut out.north[..width],
+            &mut out.south[..width],
         );
+        let (mid, loose) = (&mid[..width], &loose[..width]);
+        // One cell, any cell: neighbours off the field get nothing.
+        let edge = |c: usize| {
+            let h = mid[c];
+            let to = |v: Option<f32>| v.map_or(0.0, |v| share(rate, h, v));
+            limited(
+                [
+                    to((c > 0).then(|| mid[c - 1])),
+                    to((c + 1 < width).then(|| mid[c + 1])),
+                    to(up.map(|u| u[c])),
+                    to(down.map(|d| d[c])),
+                ],
+                loose[c],
+            )
+        };
+        let mut put = |c: usize, o: [f32; 4]| {
+            (west[c], east[c], north[c], south[c]) = (o[0], o[1], o[2], o[3]);
+        };
+        match (up, down) {
+            (Some(up), Some(down)) if width >= 3 => {
+                let (up, down) = (&up[..width], &down[..width]);
+                // Cells off the edge, in a loop without branches on the position.
+                for c in 1..width - 1 {
+                    let h = mid[c];
+                    put(
+                        c,
+                        limited(
+                            [
+                                share(rate, h, mid[c - 1]),
+                                share(rate, h, mid[c + 1]),
+                                share(rate, h, up[c]),
+                                share(rate, h, down[c]),
+                            ],
+                            loose[c],
+                        ),
+                    );
+                }
+                for c in [0, width - 1] {
+                    put(c, edge(c));
+                }
+            }
+            _ => {
+                for c in 0..width {
+                    put(c, edge(c));
+                }
+            }
+        }
+    }
+
+    /// A row takes what it sends (`here`) and what its neighbours send it: the rows `north`
+    /// and `south` of it (`None` at the field's edges) and its cells to either side.
+    fn settle_row(
+        &self,
+        north: Option<&RowFlows>,
+        here: &RowFlows,
+        south: Option<&RowFlows>,
+        row: &mut [f32],
+        lrow: &mut [f32],
+    ) {
+        let width = self.width;
+        let (w, e, n, s) = (
+            &here.west[..width],
+            &here.east[..width],
+            &here.north[..width],
+            &here.south[..width],
+        );
+        let (row, lrow) = (&mut row[..width], &mut lrow[..width]);
         let apply = |h: &mut f32, l: &mut f32, change: f32| {
             *h += change;
             *l = (*l + change).max(0.0);
         };
-        if r == 0 || r + 1 == self.height || width < 3 {
-            for c in 0..width {
-                apply(&mut row[c], &mut lrow[c], self.edge_inflow(flows, r, c));
-            }
-            return;
-        }
-        // The row above's southward flows and the row below's northward ones.
-        let from_north = &flows.south[at - width..at];
-        let from_south = &flows.north[at + width..at + 2 * width];
-        for c in 1..width - 1 {
+        // One cell, any cell: what it sends, less what its neighbours on the field send it (the
+        // west one's east flow, and so on), in the order the cells off the edge add them.
+        let edge = |c: usize| {
             let mut change = -(w[c] + e[c] + n[c] + s[c]);
-            change += e[c - 1];
-            change += w[c + 1];
-            change += from_north[c];
-            change += from_south[c];
-            apply(&mut row[c], &mut lrow[c], change);
+            if c > 0 {
+                change += e[c - 1];
+            }
+            if c + 1 < width {
+                change += w[c + 1];
+            }
+            if let Some(north) = north {
+                change += north.south[c];
+            }
+            if let Some(south) = south {
+                change += south.north[c];
+            }
+            change
+        };
+        match (north, south) {
+            (Some(north), Some(south)) if width >= 3 => {
+                // The row above's southward flows and the row below's northward ones.
+                let (from_north, from_south) = (&north.south[..width], &south.north[..width]);
+                for c in 1..width - 1 {
+                    let mut change = -(w[c] + e[c] + n[c] + s[c]);
+                    change += e[c - 1];
+                    change += w[c + 1];
+                    change += from_north[c];
+                    change += from_south[c];
+                    apply(&mut row[c], &mut lrow[c], change);
+                }
+                for c in [0, width - 1] {
+                    apply(&mut row[c], &mut lrow[c], edge(c));
+                }
+            }
+            _ => {
+                for c in 0..width {
+                    apply(&mut row[c], &mut lrow[c], edge(c));
+                }
+            }
         }
-        for c in [0, width - 1] {
-            apply(&mut row[c], &mut lrow[c], self.edge_inflow(flows, r, c));
-        }
-    }
-
-    /// One cell's change, any cell: what it sends, less what its neighbours on the field send
-    /// it (the west one's east flow, and so on), in the order the rows off the edge add them.
-    fn edge_inflow(&self, flows: &Flows, r: usize, c: usize) -> f32 {
-        let (width, i) = (self.width, r * self.width + c);
-        let mut change = -(flows.west[i] + flows.east[i] + flows.north[i] + flows.south[i]);
-        if c > 0 {
-            change += flows.east[i - 1];
-        }
-        if c + 1 < width {
-            change += flows.west[i + 1];
-        }
-        if r > 0 {
-            change += flows.south[i - width];
-        }
-        if r + 1 < self.height {
-            change += flows.north[i + width];
-        }
-        change
     }
 }
 
@@ -417,7 +545,7 @@ mod tests {
     #[test]
     fn rows_side_by_side_give_the_cell_by_cell_loops_bytes() {
         let mut rng = crate::seed::SplitMix64::new(7);
-        for (w, h) in [
+        let sizes = [
             (1, 1),
             (1, 9),
             (9, 1),
@@ -426,7 +554,16 @@ mod tests {
             (2, 7),
             (17, 9),
             (64, 33),
-        ] {
+            (7, 70),
+            (40, 17),
+        ];
+        // On 1, 2 and 3 threads the fields split into other bands (a band of 16 rows at least:
+        // 33 rows on two or three threads are 16 + 16 + 1, 70 on three 16 + 16 + 16 + 16 + 6).
+        for ((w, h), threads) in sizes.into_iter().flat_map(|s| [(s, 1), (s, 2), (s, 3)]) {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             for with_soil in [false, true] {
                 // Rock with terraces (equal neighbours), a lumpy deposit on part of it.
                 let base: Vec<f32> = (0..w * h)
@@ -439,10 +576,14 @@ mod tests {
                 let soil: Vec<f32> = (0..w * h).map(|_| rng.next_f64() as f32).collect();
                 let soil = with_soil.then_some(soil.as_slice());
                 let (mut fast, mut slow) = (heights.clone(), heights);
-                settle(&mut fast, &base, soil, w, h, 0.2, 25);
+                pool.install(|| settle(&mut fast, &base, soil, w, h, 0.2, 25));
                 settle_reference(&mut slow, &base, soil, (w, h), 0.2, 25);
                 let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&fast), bits(&slow), "{w}x{h}, soil {with_soil}");
+                assert_eq!(
+                    bits(&fast),
+                    bits(&slow),
+                    "{w}x{h} on {threads} threads, soil {with_soil}"
+                );
             }
         }
     }
