@@ -71,7 +71,7 @@ pub fn write_erosion_files(
     )?;
     files.push((
         "rivers.png".into(),
-        "D8 upstream area of the eroded heights, 16-bit log scale: v is 10^(12 v / 65535) m2 \
+        "upstream area of the eroded heights (multiple flow directions), 16-bit log scale: v is 10^(12 v / 65535) m2 \
          (a square kilometre is 32768); 0 in the sea"
             .into(),
     ));

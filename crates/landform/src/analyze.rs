@@ -112,17 +112,64 @@ pub fn d8(field: &HeightField) -> (Vec<u32>, Vec<bool>) {
 /// Highest upstream area [`rivers_png`] encodes: 10^12 m² (a million square kilometres).
 pub const RIVERS_LOG10_MAX: f64 = 12.0;
 
-/// Upstream area of every cell in square metres: the D8 flow accumulation ([`d8`]) times a
-/// cell's area. On a field whose cells all drain to its edge (the default erosion leaves one)
-/// this is the river network: a cell with a square kilometre upstream carries a stream.
+/// How strongly [`upstream_area`] favours the steepest way down: a cell's water splits among
+/// its lower neighbours in proportion to `slope^p` (Freeman 1991's multiple flow direction, with
+/// his exponent).
+pub const MFD_EXPONENT: f64 = 1.1;
+
+/// Upstream area of every cell in square metres, by multiple flow directions: each cell passes
+/// its own area and all it receives to its lower neighbours (of eight) in proportion to
+/// `slope^`[`MFD_EXPONENT`], diagonals at `sqrt 2` cells; border cells and cells with no lower
+/// neighbour keep theirs. On a field whose cells all drain to its edge (the default erosion
+/// leaves one) this is the river network: a cell with a square kilometre upstream carries a
+/// stream. Unlike [`d8`]'s single direction, water on an even slope spreads as a sheet rather
+/// than in parallel lines a cell wide, and gathers only where the ground converges.
 #[must_use]
 pub fn upstream_area(field: &HeightField) -> Vec<f64> {
+    let (h, w) = (field.data(), field.region().width());
+    let n = h.len() / w;
     let cell = field.region().cell();
-    d8(field)
-        .0
-        .iter()
-        .map(|&a| f64::from(a) * cell * cell)
-        .collect()
+    let mut area = vec![cell * cell; h.len()];
+    // Highest first, ties by index (a stable sort): a cell's share is passed on once all its
+    // higher neighbours have passed theirs to it.
+    let mut order: Vec<usize> = (0..h.len()).collect();
+    order.sort_by(|&a, &b| h[b].total_cmp(&h[a]));
+    let neighbours: [(i64, i64, f64); 8] = [
+        (-1, -1, std::f64::consts::SQRT_2),
+        (-1, 0, 1.0),
+        (-1, 1, std::f64::consts::SQRT_2),
+        (0, -1, 1.0),
+        (0, 1, 1.0),
+        (1, -1, std::f64::consts::SQRT_2),
+        (1, 0, 1.0),
+        (1, 1, std::f64::consts::SQRT_2),
+    ];
+    for &i in &order {
+        let (r, c) = (i / w, i % w);
+        if r == 0 || c == 0 || r == n - 1 || c == w - 1 {
+            continue; // border cells drain off the field
+        }
+        let mut shares = [(0usize, 0.0f64); 8];
+        let mut total = 0.0;
+        for (k, &(dr, dc, distance)) in neighbours.iter().enumerate() {
+            let j = (i as i64 + dr * w as i64 + dc) as usize;
+            let drop = f64::from(h[i] - h[j]) / distance;
+            if drop > 0.0 {
+                let share = drop.powf(MFD_EXPONENT);
+                shares[k] = (j, share);
+                total += share;
+            }
+        }
+        if total > 0.0 {
+            let passed = area[i];
+            for &(j, share) in &shares {
+                if share > 0.0 {
+                    area[j] += passed * share / total;
+                }
+            }
+        }
+    }
+    area
 }
 
 /// `rivers.png`'s 16-bit values: `round(65535 · log10(area m²) / 12)`, so a value `v` is
@@ -521,4 +568,65 @@ pub fn largest_step(
             (world.height_at(x + step, z) - world.height_at(x, z)).abs()
         })
         .fold(0.0, f32::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Region;
+    use crate::seed::SplitMix64;
+
+    /// A plane falling 0.5 m a cell southward and 0.2 m eastward, with centimetres of noise.
+    fn tilted(w: usize, h: usize) -> HeightField {
+        let mut rng = SplitMix64::new(3);
+        let heights = (0..w * h)
+            .map(|i| {
+                let (c, r) = ((i % w) as f32, (i / w) as f32);
+                100.0 - 0.5 * r - 0.2 * c + 0.02 * rng.next_f64() as f32
+            })
+            .collect();
+        HeightField::new(Region::new([0.0, 0.0], 2.0, w, h).unwrap(), heights).unwrap()
+    }
+
+    #[test]
+    fn water_leaves_by_the_border_or_stays_in_pits_and_none_is_lost() {
+        let field = tilted(60, 50);
+        let area = upstream_area(&field);
+        let (w, h) = (60, 50);
+        let lower = |i: usize| {
+            let (r, c) = (i / w, i % w);
+            (r == 0 || c == 0 || r == h - 1 || c == w - 1)
+                || pits(&field)[i]
+                || (-1..=1)
+                    .flat_map(|dr| (-1..=1).map(move |dc| (dr, dc)))
+                    .all(|(dr, dc)| {
+                        let j = (i as i64 + dr * w as i64 + dc) as usize;
+                        field.data()[j] >= field.data()[i]
+                    })
+        };
+        let kept: f64 = (0..w * h).filter(|&i| lower(i)).map(|i| area[i]).sum();
+        let rain = (w * h) as f64 * 4.0;
+        assert!((kept / rain - 1.0).abs() < 1e-9, "{kept} of {rain} m2");
+        assert!(area.iter().all(|&a| a >= 4.0));
+    }
+
+    #[test]
+    fn water_on_an_even_slope_spreads_as_a_sheet_not_in_lines() {
+        // D8 sends each cell's water one way, so the noise gathers it into lines a cell wide
+        // with dry cells between; spread over the lower neighbours, it stays an even sheet.
+        let field = tilted(120, 120);
+        let row = |area: &[f64]| -> (f64, f64) {
+            let along: Vec<f64> = (40..80).map(|c| area[100 * 120 + c]).collect();
+            let mean = along.iter().sum::<f64>() / along.len() as f64;
+            (along.iter().copied().fold(0.0, f64::max) / mean, mean)
+        };
+        let (mfd_peak, _) = row(&upstream_area(&field));
+        let d8_area: Vec<f64> = d8(&field).0.iter().map(|&a| f64::from(a) * 4.0).collect();
+        let (d8_peak, _) = row(&d8_area);
+        assert!(
+            mfd_peak < 1.5,
+            "multiple directions: peak {mfd_peak}x the row's mean"
+        );
+        assert!(d8_peak > 3.0, "D8: peak {d8_peak}x the row's mean");
+    }
 }
