@@ -4,6 +4,20 @@
 
 use crate::grid::HeightField;
 
+/// A cell's eight neighbours, column and row offsets, in the order [`d8`] and
+/// [`upstream_area`] visit them (row above first, west to east; the same order as erosion's
+/// Priority-Flood, which this layer may not import).
+const NEIGHBOURS: [(isize, isize); 8] = [
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+    (-1, 0),
+    (1, 0),
+    (-1, 1),
+    (0, 1),
+    (1, 1),
+];
+
 /// The 99th percentile of `values` (NaN for none).
 #[must_use]
 pub fn p99(mut v: Vec<f32>) -> f32 {
@@ -67,17 +81,8 @@ pub fn d8(field: &HeightField) -> (Vec<u32>, Vec<bool>) {
                 continue; // edge cells drain off the map
             }
             let mut best = (0.0f32, usize::MAX);
-            for (dr, dc) in [
-                (-1i64, -1i64),
-                (-1, 0),
-                (-1, 1),
-                (0, -1),
-                (0, 1),
-                (1, -1),
-                (1, 0),
-                (1, 1),
-            ] {
-                let j = (i as i64 + dr * w as i64 + dc) as usize;
+            for (dc, dr) in NEIGHBOURS {
+                let j = (i as isize + dr * w as isize + dc) as usize;
                 let drop = (h[i] - h[j]) / if dr != 0 && dc != 0 { 2f32.sqrt() } else { 1.0 };
                 if drop > best.0 {
                     best = (drop, j);
@@ -134,16 +139,6 @@ pub fn upstream_area(field: &HeightField) -> Vec<f64> {
     // higher neighbours have passed theirs to it.
     let mut order: Vec<usize> = (0..h.len()).collect();
     order.sort_by(|&a, &b| h[b].total_cmp(&h[a]));
-    let neighbours: [(i64, i64, f64); 8] = [
-        (-1, -1, std::f64::consts::SQRT_2),
-        (-1, 0, 1.0),
-        (-1, 1, std::f64::consts::SQRT_2),
-        (0, -1, 1.0),
-        (0, 1, 1.0),
-        (1, -1, std::f64::consts::SQRT_2),
-        (1, 0, 1.0),
-        (1, 1, std::f64::consts::SQRT_2),
-    ];
     for &i in &order {
         let (r, c) = (i / w, i % w);
         if r == 0 || c == 0 || r == n - 1 || c == w - 1 {
@@ -151,8 +146,13 @@ pub fn upstream_area(field: &HeightField) -> Vec<f64> {
         }
         let mut shares = [(0usize, 0.0f64); 8];
         let mut total = 0.0;
-        for (k, &(dr, dc, distance)) in neighbours.iter().enumerate() {
-            let j = (i as i64 + dr * w as i64 + dc) as usize;
+        for (k, (dc, dr)) in NEIGHBOURS.into_iter().enumerate() {
+            let j = (i as isize + dr * w as isize + dc) as usize;
+            let distance = if dr != 0 && dc != 0 {
+                std::f64::consts::SQRT_2
+            } else {
+                1.0
+            };
             let drop = f64::from(h[i] - h[j]) / distance;
             if drop > 0.0 {
                 let share = drop.powf(MFD_EXPONENT);
@@ -593,10 +593,10 @@ mod tests {
         let field = tilted(60, 50);
         let area = upstream_area(&field);
         let (w, h) = (60, 50);
+        // Border cells, and cells with no lower neighbour (pits among them), keep their water.
         let lower = |i: usize| {
             let (r, c) = (i / w, i % w);
             (r == 0 || c == 0 || r == h - 1 || c == w - 1)
-                || pits(&field)[i]
                 || (-1..=1)
                     .flat_map(|dr| (-1..=1).map(move |dc| (dr, dc)))
                     .all(|(dr, dc)| {
