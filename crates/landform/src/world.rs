@@ -534,25 +534,24 @@ impl World {
     /// How easily each sample of `grid` wears: its biomes' `1 / hardness`, weight-blended.
     #[must_use]
     pub fn erodibility(&self, grid: &WorldGrid) -> Vec<f32> {
-        let mut out = vec![0.0f32; grid.heights().len()];
-        for (plane, biome) in grid.weights().iter().zip(self.biomes()) {
-            let factor = (1.0 / biome.hardness) as f32;
-            for (e, &w) in out.iter_mut().zip(plane) {
-                *e += w * factor;
-            }
-        }
-        out
+        self.blend_per_biome(grid, |biome| (1.0 / biome.hardness) as f32)
     }
 
     /// Metres of soil at each sample of `grid`: its biomes' `soil_depth` (`default` where a
     /// biome sets none), weight-blended.
     #[must_use]
     pub fn soil(&self, grid: &WorldGrid, default: f64) -> Vec<f32> {
+        self.blend_per_biome(grid, |biome| biome.soil_depth.unwrap_or(default) as f32)
+    }
+
+    /// A value per biome, blended by `grid`'s weights at each of its samples (summed in config
+    /// order).
+    fn blend_per_biome(&self, grid: &WorldGrid, value: impl Fn(&BiomeConfig) -> f32) -> Vec<f32> {
         let mut out = vec![0.0f32; grid.heights().len()];
         for (plane, biome) in grid.weights().iter().zip(self.biomes()) {
-            let depth = biome.soil_depth.unwrap_or(default) as f32;
-            for (s, &w) in out.iter_mut().zip(plane) {
-                *s += w * depth;
+            let v = value(biome);
+            for (o, &w) in out.iter_mut().zip(plane) {
+                *o += w * v;
             }
         }
         out
