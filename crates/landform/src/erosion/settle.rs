@@ -11,7 +11,8 @@
 //! concave creases where sediment's flat floor meets the slope above it round off, as hillslope
 //! creep does (the transport-limited creep of landscape evolution models, limited here by the
 //! soil there is to move). Material moves between cells and never leaves the field, so volume
-//! is kept; rows are independent, so threads cannot change a byte.
+//! is kept; every step reads the heights as they stood before it, so the bands the rows are
+//! split into, and the threads, cannot change a byte.
 
 use rayon::prelude::*;
 
@@ -83,12 +84,12 @@ const BAND_ROWS: usize = 16;
 struct Halo {
     /// Heights of the two rows above the band (nearest last), where the field has them.
     above: Vec<Vec<f32>>,
-    /// Loose layer of the row just above.
-    loose_above: Option<Vec<f32>>,
+    /// Loose layer of the row just above, where there is one.
+    loose_above: Vec<Vec<f32>>,
     /// Heights of the two rows below the band (nearest first).
     below: Vec<Vec<f32>>,
     /// Loose layer of the row just below.
-    loose_below: Option<Vec<f32>>,
+    loose_below: Vec<Vec<f32>>,
 }
 
 impl Halo {
@@ -99,17 +100,20 @@ impl Halo {
             above: (rows.start.saturating_sub(2)..rows.start)
                 .map(|r| row(heights, r))
                 .collect(),
-            loose_above: (rows.start > 0).then(|| row(loose, rows.start - 1)),
+            loose_above: (rows.start.saturating_sub(1)..rows.start)
+                .map(|r| row(loose, r))
+                .collect(),
             below: (rows.end..(rows.end + 2).min(height))
                 .map(|r| row(heights, r))
                 .collect(),
-            loose_below: (rows.end < height).then(|| row(loose, rows.end)),
+            loose_below: (rows.end..(rows.end + 1).min(height))
+                .map(|r| row(loose, r))
+                .collect(),
         }
     }
 }
 
 /// One row's outflows to the west, east, north and south.
-#[derive(Clone)]
 struct RowFlows {
     west: Vec<f32>,
     east: Vec<f32>,
@@ -165,20 +169,20 @@ impl Grid {
     fn step_band(&self, first: usize, rows: &mut [f32], lrows: &mut [f32], halo: &Halo) {
         let width = self.width;
         let count = rows.len() / width;
-        // Field row `r`'s heights and loose layer as they stood at the step's start, for rows
-        // not yet changed in this pass (and the halo's).
+        // Field row `r` of a plane (heights or loose layer) as it stood at the step's start:
+        // from the band for its rows not yet changed in this pass, else from the halo's copies
+        // of the rows above and below it.
         fn at<'a>(
-            rows: &'a [f32],
-            halo: &'a Halo,
+            (band, above, below): (&'a [f32], &'a [Vec<f32>], &'a [Vec<f32>]),
             (first, count, width): (usize, usize, usize),
             r: usize,
         ) -> &'a [f32] {
             if r < first {
-                &halo.above[halo.above.len() - (first - r)]
+                &above[above.len() - (first - r)]
             } else if r >= first + count {
-                &halo.below[r - first - count]
+                &below[r - first - count]
             } else {
-                &rows[(r - first) * width..(r - first + 1) * width]
+                &band[(r - first) * width..(r - first + 1) * width]
             }
         }
         let shape = (first, count, width);
@@ -190,16 +194,11 @@ impl Grid {
         let slot = |r: usize| r % 3;
         // The outflows of field row `r` (inside the field), from rows not yet changed.
         let outflows = |rows: &[f32], lrows: &[f32], r: usize, out: &mut RowFlows| {
-            let up = (r > 0).then(|| at(rows, halo, shape, r - 1));
-            let down = (r + 1 < self.height).then(|| at(rows, halo, shape, r + 1));
-            let loose = if r < first {
-                halo.loose_above.as_deref().expect("the row above the band")
-            } else if r >= first + count {
-                halo.loose_below.as_deref().expect("the row below the band")
-            } else {
-                &lrows[(r - first) * width..(r - first + 1) * width]
-            };
-            self.outflow_row(up, at(rows, halo, shape, r), down, loose, out);
+            let heights = (rows, &halo.above[..], &halo.below[..]);
+            let loose = (lrows, &halo.loose_above[..], &halo.loose_below[..]);
+            let up = (r > 0).then(|| at(heights, shape, r - 1));
+            let down = (r + 1 < self.height).then(|| at(heights, shape, r + 1));
+            self.outflow_row(up, at(heights, shape, r), down, at(loose, shape, r), out);
         };
         if first > 0 {
             outflows(rows, lrows, first - 1, &mut ring[slot(first - 1)]);
