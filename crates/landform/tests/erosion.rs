@@ -564,3 +564,49 @@ fn lengths_in_metres_follow_the_cell_size() {
     let err = World::new(&wide).unwrap_err().to_string();
     assert!(err.contains("erosion.radius_m"), "{err}");
 }
+
+/// A draw of the property test above that once failed: a droplet's sediment rounded a hair
+/// below zero and it was asked to lay a negative amount, which dug through the brush with no
+/// floor and drove its sediment further below zero each step (a hole 36 m below the field's
+/// lowest ground). Heights now stay within the field's range.
+#[test]
+fn sediment_a_hair_below_zero_digs_no_hole() {
+    let mut config = ErosionConfig {
+        droplets_per_cell: 30.0,
+        height_unit: 1.0,
+        inertia: 0.7103219685442642,
+        capacity: 0.01,
+        min_slope: 0.36380091337440623,
+        erode_speed: 0.01,
+        deposit_speed: 0.01,
+        evaporation: 0.9707342874519929,
+        gravity: 0.01,
+        max_lifetime: 73,
+        initial_water: 1.1905828350453662,
+        initial_speed: 8.130494561267982,
+        radius: 2,
+        humidity_rainfall: 0.0,
+        settle_iterations: 0,
+        thermal_iterations: 0,
+        fill_after: false,
+        ..ErosionConfig::default()
+    };
+    config.fluvial.enabled = false;
+    let mut field = noisy_field(40, 36, 3.0, 1451.9983);
+    let (lo, hi) = field
+        .data()
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+    let humidity = vec![0.7f32; 40 * 36];
+    let climate = Climate {
+        humidity: Some(&humidity),
+        ..Climate::default()
+    };
+    erode(&mut field, &config, 5, &climate, &|_| {}).unwrap();
+    let slack = 1e-3 * (hi - lo);
+    let low = field.data().iter().copied().fold(f32::MAX, f32::min);
+    assert!(
+        low >= lo - slack,
+        "lowest {low} m against the field's {lo} m"
+    );
+}

@@ -194,6 +194,11 @@ impl Patch {
         sign: f32,
         reference: f32,
     ) -> f32 {
+        // Never against the sign: a droplet whose sediment rounded a hair below zero once asked
+        // to lay a negative amount, which dug through the brush with no floor, and what it
+        // "laid" (the size of the change) drove its sediment further below zero each step, so
+        // the hole doubled in depth a step (tens of metres below the field's lowest ground).
+        let amount = amount.max(0.0);
         let change = |h: f32, share: f32| brush_change(h, share, sign, reference);
         let (ci, ri) = (c as i32, r as i32);
         let inside = ci >= brush.radius
