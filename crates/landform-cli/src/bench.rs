@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use landform::noise::{Fbm, NoiseSettings, RowScratch};
+use landform::noise::{Fbm, FbmGrid, NoiseSettings, RowScratch};
 use landform::simd::Kernel;
 use landform::{Region, World, WorldConfig};
 
@@ -28,9 +28,26 @@ pub fn bench_settings() -> NoiseSettings {
     }
 }
 
-/// Landform's fBm over the grid with `kernel`, one thread; returns the checksum of the values.
+/// Landform's fBm over the grid with `kernel` through [`FbmGrid`] (columns prepared once per
+/// grid, lattice rows once per lattice row), one thread; returns the checksum of the values.
 #[must_use]
 pub fn landform_grid(size: usize, kernel: Kernel) -> f64 {
+    let fbm = Fbm::new(&bench_settings(), 0);
+    let xs: Vec<f64> = (0..size).map(|c| c as f64).collect();
+    let mut grid = FbmGrid::new(&fbm, &xs, kernel);
+    let mut row = vec![0.0f32; size];
+    let mut sum = 0.0f64;
+    for r in 0..size {
+        grid.sample_row(0..size, r as f64, &mut row);
+        sum += row.iter().map(|&v| f64::from(v)).sum::<f64>();
+    }
+    sum
+}
+
+/// [`landform_grid`] row by row through [`Fbm::sample_row`] (each row on its own), the same
+/// checksum.
+#[must_use]
+pub fn landform_rows(size: usize, kernel: Kernel) -> f64 {
     let fbm = Fbm::new(&bench_settings(), 0);
     let mut scratch = RowScratch::new(kernel);
     let xs: Vec<f64> = (0..size).map(|c| c as f64).collect();
@@ -257,13 +274,23 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     let base_name = if cfg!(feature = "peers") {
         "libnoise"
     } else {
-        "landform (scalar)"
+        "landform grid (scalar)"
     };
     for kernel in Kernel::available() {
         let t = median_seconds(args.repeat, || {
             std::hint::black_box(landform_grid(n, kernel));
         });
-        rows.push((format!("landform ({})", kernel.name()), samples / t / 1e6));
+        rows.push((
+            format!("landform grid ({})", kernel.name()),
+            samples / t / 1e6,
+        ));
+        let t = median_seconds(args.repeat, || {
+            std::hint::black_box(landform_rows(n, kernel));
+        });
+        rows.push((
+            format!("landform rows ({})", kernel.name()),
+            samples / t / 1e6,
+        ));
     }
     let base = rows[if cfg!(feature = "peers") { 1 } else { 0 }].1;
     for (name, rate) in &rows {

@@ -104,7 +104,11 @@ impl BiomeWeights {
         sum: &mut [f32],
         kept: &mut [f32],
     ) {
-        simd::with_kernel(kernel, || self.weights_row_body(maps, out, sum, kept));
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || self.weights_row_body(maps, out, sum, kept),
+        );
     }
 
     #[inline(always)]

@@ -152,7 +152,11 @@ impl Curve {
 
     /// [`Self::remap_slice`] compiled for `kernel` (every kernel gives the same bits).
     pub fn remap_slice_with(&self, kernel: Kernel, values: &mut [f32], lo: f32, hi: f32) {
-        simd::with_kernel(kernel, || self.remap_slice_body(values, lo, hi));
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || self.remap_slice_body(values, lo, hi),
+        );
     }
 
     #[inline(always)]

@@ -6,7 +6,7 @@
 
 use crate::config::{LayoutConfig, LayoutMap};
 use crate::curve::Curve;
-use crate::noise::{Fbm, RowScratch};
+use crate::noise::Fbm;
 use crate::seed::derive_seed;
 
 /// The four layout values at one point, each in [0, 1], in [`LayoutMap::ALL`] order.
@@ -83,17 +83,13 @@ impl Layout {
         }))
     }
 
-    /// Fills `out` with `map`'s values along a row, bit for bit equal to [`Self::sample`].
-    pub fn sample_row(
-        &self,
-        map: LayoutMap,
-        xs: &[f64],
-        z: f64,
-        out: &mut [f32],
-        scratch: &mut RowScratch,
-    ) {
-        let m = &self.maps[map.index()];
-        m.fbm.sample_row(xs, z, out, scratch);
-        m.remap(out);
+    /// The fBm of `map`, before its curve.
+    pub(crate) fn fbm(&self, map: LayoutMap) -> &Fbm {
+        &self.maps[map.index()].fbm
+    }
+
+    /// Applies `map`'s curve (if any) to values of its fBm, as [`Self::sample`] does.
+    pub(crate) fn remap(&self, map: LayoutMap, values: &mut [f32]) {
+        self.maps[map.index()].remap(values);
     }
 }

@@ -132,3 +132,24 @@ pub(crate) fn with_kernel<R>(kernel: Kernel, body: impl FnOnce() -> R) -> R {
 unsafe fn run_avx2<R>(body: impl FnOnce() -> R) -> R {
     body()
 }
+
+/// [`with_kernel`] that also compiles `body` with AVX-512 (F and DQ) when `kernel` is AVX-512:
+/// for loops that gain from the wider lanes. The result is the same on every path.
+#[inline(always)]
+pub(crate) fn with_wide_kernel<R>(kernel: Kernel, body: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if kernel.supported() == Kernel::Avx512 {
+            // SAFETY: `supported` caps the kernel at what the CPU reports (AVX-512 F and DQ).
+            return unsafe { run_avx512(body) };
+        }
+    }
+    with_kernel(kernel, body)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq")]
+#[inline]
+unsafe fn run_avx512<R>(body: impl FnOnce() -> R) -> R {
+    body()
+}

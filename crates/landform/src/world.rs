@@ -14,7 +14,7 @@ use crate::erosion::{self, Climate, ErosionError, ErosionMaps};
 use crate::grid::{HeightField, Region, RegionError, WorldGrid};
 use crate::layout::{Layout, LayoutValues};
 use crate::mesh::{self, Mesh, MeshError, MeshOptions};
-use crate::noise::{Fbm, RowScratch};
+use crate::noise::{Fbm, FbmGrid};
 use crate::scatter::{self, Ground, Instance, Species};
 use crate::seed::derive_seed;
 use crate::simd::{self, Kernel};
@@ -39,14 +39,6 @@ struct BiomeShape {
 }
 
 impl BiomeShape {
-    /// The biome's remapped noise along (part of) a row: its fBm, then its curve.
-    fn shaped_row(&self, xs: &[f64], z: f64, out: &mut [f32], scratch: &mut RowScratch) {
-        self.fbm.sample_row(xs, z, out, scratch);
-        if let Some(c) = &self.curve {
-            c.remap_slice_with(scratch.kernel(), out, f32::MIN, f32::MAX);
-        }
-    }
-
     /// [`Self::shaped_row`] at one point, bit for bit.
     fn shaped(&self, x: f64, z: f64) -> f32 {
         let mut v = [self.fbm.sample(x, z)];
@@ -174,18 +166,26 @@ impl World {
         let mut acc = vec![0.0f64; n];
         match self.method {
             BlendMethod::Heights | BlendMethod::Smoothed => {}
-            BlendMethod::Adaptive => simd::with_kernel(kernel, || {
-                self.adapt_row_body(weights, raw, noise, &mut acc);
-            }),
+            BlendMethod::Adaptive => simd::with_kernel(
+                kernel,
+                #[inline(always)]
+                || {
+                    self.adapt_row_body(weights, raw, noise, &mut acc);
+                },
+            ),
             BlendMethod::Parameters => {
                 self.parameters_row(kernel, elevation, weights, noise, &mut acc, out);
                 return;
             }
         }
         let weights: Vec<&[f32]> = weights.iter().map(|p| &**p).collect();
-        simd::with_kernel(kernel, || {
-            self.blend_row_body(elevation, &weights, noise, &mut acc, out);
-        });
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || {
+                self.blend_row_body(elevation, &weights, noise, &mut acc, out);
+            },
+        );
     }
 
     /// `elevation_base + elevation_height * e + Σ_b w_b (baseline_b + multiplier_b * v_b)` along
@@ -271,21 +271,25 @@ impl World {
     ) {
         let n = out.len();
         let mut mixed = vec![0.0f32; n];
-        simd::with_kernel(kernel, || {
-            acc.fill(0.0);
-            for (wb, nb) in weights.iter().zip(noise.chunks(n)) {
-                for ((a, &w), &v) in acc.iter_mut().zip(wb.iter()).zip(nb.iter()) {
-                    *a += if w > 0.0 {
-                        f64::from(w) * f64::from(v)
-                    } else {
-                        0.0
-                    };
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || {
+                acc.fill(0.0);
+                for (wb, nb) in weights.iter().zip(noise.chunks(n)) {
+                    for ((a, &w), &v) in acc.iter_mut().zip(wb.iter()).zip(nb.iter()) {
+                        *a += if w > 0.0 {
+                            f64::from(w) * f64::from(v)
+                        } else {
+                            0.0
+                        };
+                    }
                 }
-            }
-            for (m, &a) in mixed.iter_mut().zip(acc.iter()) {
-                *m = a as f32;
-            }
-        });
+                for (m, &a) in mixed.iter_mut().zip(acc.iter()) {
+                    *m = a as f32;
+                }
+            },
+        );
         // C(N): each weighted biome's curve at the blended noise.
         let mut value = vec![0.0f64; n];
         let (mut base, mut mult) = (vec![0.0f64; n], vec![0.0f64; n]);
@@ -295,24 +299,32 @@ impl World {
             if let Some(c) = &shape.curve {
                 c.remap_slice_with(kernel, &mut remapped, f32::MIN, f32::MAX);
             }
-            simd::with_kernel(kernel, || {
-                for i in 0..n {
-                    let w = f64::from(wb[i]);
-                    if w > 0.0 {
-                        value[i] += w * f64::from(remapped[i]);
-                        base[i] += w * shape.baseline;
-                        mult[i] += w * shape.multiplier;
+            simd::with_kernel(
+                kernel,
+                #[inline(always)]
+                || {
+                    for i in 0..n {
+                        let w = f64::from(wb[i]);
+                        if w > 0.0 {
+                            value[i] += w * f64::from(remapped[i]);
+                            base[i] += w * shape.baseline;
+                            mult[i] += w * shape.multiplier;
+                        }
                     }
-                }
-            });
+                },
+            );
         }
         let (b0, height) = (self.config.elevation_base, self.config.elevation_height);
-        simd::with_kernel(kernel, || {
-            for i in 0..n {
-                out[i] =
-                    (b0 + height * f64::from(elevation[i]) + base[i] + mult[i] * value[i]) as f32;
-            }
-        });
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || {
+                for i in 0..n {
+                    out[i] = (b0 + height * f64::from(elevation[i]) + base[i] + mult[i] * value[i])
+                        as f32;
+                }
+            },
+        );
     }
 
     /// Each biome's noise as the method blends it: remapped by its curve, or the bare fBm for
@@ -325,19 +337,21 @@ impl World {
         }
     }
 
-    /// [`Self::noise_at`] along (part of) a row, bit for bit.
+    /// [`Self::noise_at`] along the grid columns `columns` of row `z`, bit for bit.
     fn noise_row(
         &self,
         shape: &BiomeShape,
-        xs: &[f64],
+        grid: &mut FbmGrid<'_>,
+        columns: std::ops::Range<usize>,
         z: f64,
         out: &mut [f32],
-        scratch: &mut RowScratch,
+        kernel: Kernel,
     ) {
-        if self.method == BlendMethod::Parameters {
-            shape.fbm.sample_row(xs, z, out, scratch);
-        } else {
-            shape.shaped_row(xs, z, out, scratch);
+        grid.sample_row(columns, z, out);
+        if self.method != BlendMethod::Parameters {
+            if let Some(c) = &shape.curve {
+                c.remap_slice_with(kernel, out, f32::MIN, f32::MAX);
+            }
         }
     }
 
@@ -683,13 +697,15 @@ impl World {
             })
             .collect();
         if !self.method.smooths() {
-            rows.into_par_iter().for_each_init(
-                || RowScratch::new(kernel),
-                |scratch, mut row| {
-                    self.fill_row(xs, &mut row, None, scratch);
-                    progress(1);
-                },
-            );
+            rows.into_par_iter()
+                .with_min_len(ROWS_PER_TASK)
+                .for_each_init(
+                    || RowWork::new(self, kernel),
+                    |work, mut row| {
+                        self.fill_row(xs, &mut row, None, work);
+                        progress(1);
+                    },
+                );
             return grid;
         }
         // Bands of rows, each with the lattice it reads (one band unless the grid is far
@@ -711,40 +727,39 @@ impl World {
             }
             let band_zs: Vec<f64> = band.iter().map(|r| r.z).collect();
             let nodes = WeightNodes::new(self, xs, &band_zs);
-            band.into_par_iter().for_each_init(
-                || RowScratch::new(kernel),
-                |scratch, mut row| {
-                    self.fill_row(xs, &mut row, Some(&nodes), scratch);
-                    progress(1);
-                },
-            );
+            band.into_par_iter()
+                .with_min_len(ROWS_PER_TASK)
+                .for_each_init(
+                    || RowWork::new(self, kernel),
+                    |work, mut row| {
+                        self.fill_row(xs, &mut row, Some(&nodes), work);
+                        progress(1);
+                    },
+                );
         }
         grid
     }
 
-    fn fill_row(
-        &self,
-        xs: &[f64],
+    fn fill_row<'a>(
+        &'a self,
+        xs: &'a [f64],
         row: &mut RowTarget<'_>,
         nodes: Option<&WeightNodes>,
-        scratch: &mut RowScratch,
+        work: &mut RowWork<'a>,
     ) {
         let (w, z) = (xs.len(), row.z);
         let n_biomes = self.shapes.len();
+        let kernel = work.kernel;
         for (m, out) in LayoutMap::ALL.into_iter().zip(row.layout.iter_mut()) {
-            self.layout.sample_row(m, xs, z, out, scratch);
+            work.layout[m.index()]
+                .get_or_insert_with(|| FbmGrid::new(self.layout.fbm(m), xs, kernel))
+                .sample_row(0..w, z, out);
+            self.layout.remap(m, out);
         }
         let maps = row.layout.each_ref().map(|p| &**p);
         let adaptive = self.method == BlendMethod::Adaptive;
         let mut raw = vec![vec![0.0f32; w]; if adaptive { n_biomes } else { 0 }];
-        self.row_weights(
-            scratch.kernel(),
-            maps,
-            (xs, z),
-            nodes,
-            &mut row.weights,
-            &mut raw,
-        );
+        self.row_weights(kernel, maps, (xs, z), nodes, &mut row.weights, &mut raw);
         // Each biome's noise only over the runs of samples where it is needed.
         let mut noise = vec![0.0f32; n_biomes * w];
         for (b, nb) in noise.chunks_mut(w).enumerate() {
@@ -757,24 +772,43 @@ impl World {
                 let end = (start..w)
                     .find(|&i| !self.needs_noise(&row.weights, &raw, b, i))
                     .unwrap_or(w);
-                self.noise_row(
-                    &self.shapes[b],
-                    &xs[start..end],
-                    z,
-                    &mut nb[start..end],
-                    scratch,
-                );
+                let shape = &self.shapes[b];
+                let grid =
+                    work.biomes[b].get_or_insert_with(|| FbmGrid::new(&shape.fbm, xs, kernel));
+                self.noise_row(shape, grid, start..end, z, &mut nb[start..end], kernel);
                 start = end;
             }
         }
         self.finish_row(
-            scratch.kernel(),
+            kernel,
             row.layout[LayoutMap::Elevation.index()],
             &mut row.weights,
             &raw,
             &noise,
             row.heights,
         );
+    }
+}
+
+/// Rows of a grid one task fills in order at least: its noises' columns are prepared once for
+/// them, and neighbouring rows share lattice rows.
+const ROWS_PER_TASK: usize = 16;
+
+/// What one worker keeps from row to row of a grid: each noise prepared for the grid's columns
+/// (made when a row first needs it), so that rows share their columns' and lattice rows' work.
+struct RowWork<'a> {
+    kernel: Kernel,
+    layout: [Option<FbmGrid<'a>>; 4],
+    biomes: Vec<Option<FbmGrid<'a>>>,
+}
+
+impl RowWork<'_> {
+    fn new(world: &World, kernel: Kernel) -> Self {
+        Self {
+            kernel,
+            layout: Default::default(),
+            biomes: world.shapes.iter().map(|_| None).collect(),
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! Improved noise against Ken Perlin's published Java reference, and the grid kernels against
 //! the point sampler.
 
-use landform::noise::{Fbm, ImprovedNoise, NoiseSettings, RowScratch};
+use landform::noise::{Fbm, FbmGrid, ImprovedNoise, NoiseSettings, RowScratch};
 use landform::seed::SplitMix64;
 use landform::simd::Kernel;
 
@@ -191,6 +191,60 @@ fn every_kernel_matches_point_sampling_bit_for_bit() {
                 "case {case}, kernel {}, settings {settings:?}",
                 kernel.name()
             );
+        }
+    }
+}
+
+/// A grid's rows, in any order and over any run of its columns, hold the points' bits: rows
+/// walked down in order (each lattice row reused) or jumping about (lattice rows revisited),
+/// columns evenly or unevenly spaced, any run of them.
+#[test]
+fn every_kernel_samples_grids_as_points_bit_for_bit() {
+    let mut rng = SplitMix64::new(78);
+    for case in 0..150 {
+        let settings = random_settings(&mut rng);
+        let fbm = Fbm::new(&settings, rng.next_u64());
+        let width = 1 + rng.below(200) as usize;
+        let cell = 10f64.powf(rng.next_f64() * 3.0 - 1.0);
+        let origin = (rng.next_f64() - 0.5) * 2e5;
+        let z0 = (rng.next_f64() - 0.5) * 2e5;
+        let mut xs: Vec<f64> = (0..width).map(|c| origin + c as f64 * cell).collect();
+        if case % 5 == 4 {
+            // Columns unevenly spaced, some repeated.
+            let mut x = origin;
+            for v in &mut xs {
+                x += cell * [0.0, 0.3, 1.0, 7.0][rng.below(4) as usize];
+                *v = x;
+            }
+        }
+        let zs: Vec<f64> = (0..12)
+            .map(|r| {
+                if case % 2 == 0 {
+                    z0 + r as f64 * cell
+                } else {
+                    z0 + (rng.next_f64() - 0.5) * 40.0 * cell
+                }
+            })
+            .collect();
+        for kernel in Kernel::available() {
+            let mut grid = FbmGrid::new(&fbm, &xs, kernel);
+            for &z in &zs {
+                for _ in 0..3 {
+                    let a = rng.below(width as u32) as usize;
+                    let b = a + rng.below((width - a) as u32 + 1) as usize;
+                    let mut row = vec![0.0; b - a];
+                    grid.sample_row(a..b, z, &mut row);
+                    for (k, v) in row.iter().enumerate() {
+                        assert_eq!(
+                            v.to_bits(),
+                            fbm.sample(xs[a + k], z).to_bits(),
+                            "case {case}, kernel {}, column {}, z {z}, settings {settings:?}",
+                            kernel.name(),
+                            a + k
+                        );
+                    }
+                }
+            }
         }
     }
 }

@@ -41,10 +41,10 @@ impl Default for NoiseSettings {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Octave {
-    x: Axis,
-    z: Axis,
-    amplitude: f32,
+pub(super) struct Octave {
+    pub x: Axis,
+    pub z: Axis,
+    pub amplitude: f32,
 }
 
 /// A ready-to-sample fBm: a seeded permutation and the per-octave frequencies, amplitudes and
@@ -105,8 +105,16 @@ impl Fbm {
         }
     }
 
+    pub(super) fn octaves(&self) -> &[Octave] {
+        &self.octaves
+    }
+
+    pub(super) fn noise(&self) -> &ImprovedNoise {
+        &self.noise
+    }
+
     #[inline]
-    fn finish(&self, sum: f32) -> f32 {
+    pub(super) fn finish(&self, sum: f32) -> f32 {
         ((sum * self.inv_total) * 0.5 + 0.5).clamp(0.0, 1.0)
     }
 

@@ -4,9 +4,11 @@
 //! biomes or heights: those live in [`crate::layout`] and [`crate::biome`].
 
 mod fbm;
+mod grid;
 mod improved;
 mod row;
 
 pub use fbm::{Fbm, NoiseSettings};
+pub use grid::FbmGrid;
 pub use improved::ImprovedNoise;
 pub use row::RowScratch;

@@ -17,20 +17,29 @@ const PAD: usize = 32;
 /// Per-column gradient coefficients of one lattice row pair, reused across rows by
 /// [`RowScratch`] so that no row allocates.
 #[derive(Debug, Default)]
-struct Lattice {
+pub(super) struct Lattice {
     /// `GRAD_X` of the corner hash on lattice row `yi` (used at `dx = fx` or `fx - 1`).
-    gx0: Vec<f32>,
-    /// `GRAD_Y * fy` on lattice row `yi`.
-    gy0: Vec<f32>,
+    pub gx0: Vec<f32>,
+    /// `GRAD_Y` on lattice row `yi` (used at `dy = fy`).
+    pub gy0: Vec<f32>,
     /// `GRAD_X` on lattice row `yi + 1`.
-    gx1: Vec<f32>,
-    /// `GRAD_Y * (fy - 1)` on lattice row `yi + 1`.
-    gy1: Vec<f32>,
+    pub gx1: Vec<f32>,
+    /// `GRAD_Y` on lattice row `yi + 1` (used at `dy = fy - 1`).
+    pub gy1: Vec<f32>,
 }
 
 impl Lattice {
-    fn fill(&mut self, noise: &ImprovedNoise, first_cell: f64, columns: usize, y: f64, vbmi: bool) {
-        let (yi, fy) = split_coordinate(y);
+    /// The coefficients of lattice columns `first_cell .. first_cell + columns` on lattice rows
+    /// `yi` and `yi + 1`. They depend on the lattice row alone, so every row of a grid inside
+    /// one lattice row can share them.
+    pub fn fill(
+        &mut self,
+        noise: &ImprovedNoise,
+        first_cell: f64,
+        columns: usize,
+        yi: usize,
+        vbmi: bool,
+    ) {
         // Whole blocks of 64 for the byte-permute path, then room for a SIMD window past the end.
         let len = columns.next_multiple_of(64) + PAD;
         for v in [&mut self.gx0, &mut self.gy0, &mut self.gx1, &mut self.gy1] {
@@ -44,7 +53,7 @@ impl Lattice {
         #[cfg(target_arch = "x86_64")]
         if vbmi {
             // SAFETY: `vbmi` is only set when the CPU reports AVX-512 F, BW and VBMI.
-            unsafe { self.fill_vbmi(noise, first, columns, yi, fy) };
+            unsafe { self.fill_vbmi(noise, first, columns, yi) };
             return;
         }
         let _ = vbmi;
@@ -52,9 +61,9 @@ impl Lattice {
             let (h0, h1) = noise.column_hashes(first + k, yi);
             let (h0, h1) = (usize::from(h0 & 15), usize::from(h1 & 15));
             self.gx0[k] = GRAD_X[h0];
-            self.gy0[k] = GRAD_Y[h0] * fy;
+            self.gy0[k] = GRAD_Y[h0];
             self.gx1[k] = GRAD_X[h1];
-            self.gy1[k] = GRAD_Y[h1] * (fy - 1.0);
+            self.gy1[k] = GRAD_Y[h1];
         }
     }
 
@@ -63,14 +72,7 @@ impl Lattice {
     /// arithmetic wraps modulo 256 exactly as the reference's doubled table does.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512vbmi")]
-    unsafe fn fill_vbmi(
-        &mut self,
-        noise: &ImprovedNoise,
-        first: usize,
-        columns: usize,
-        yi: usize,
-        fy: f32,
-    ) {
+    unsafe fn fill_vbmi(&mut self, noise: &ImprovedNoise, first: usize, columns: usize, yi: usize) {
         use std::arch::x86_64::*;
         let perm = noise.permutation();
         // SAFETY: `perm` has 256 bytes: four loads of 64.
@@ -93,8 +95,6 @@ impl Lattice {
                 _mm512_loadu_ps(GRAD_Y.as_ptr()),
             )
         };
-        let fy0 = _mm512_set1_ps(fy);
-        let fy1 = _mm512_set1_ps(fy - 1.0);
         let mut k = 0;
         while k < columns {
             let xi = _mm512_add_epi8(_mm512_set1_epi8((first + k) as u8 as i8), iota);
@@ -122,7 +122,7 @@ impl Lattice {
                     );
                     _mm512_storeu_ps(
                         self.gy0.as_mut_ptr().add(at),
-                        _mm512_mul_ps(_mm512_permutexvar_ps(i0, grad_y), fy0),
+                        _mm512_permutexvar_ps(i0, grad_y),
                     );
                     _mm512_storeu_ps(
                         self.gx1.as_mut_ptr().add(at),
@@ -130,7 +130,7 @@ impl Lattice {
                     );
                     _mm512_storeu_ps(
                         self.gy1.as_mut_ptr().add(at),
-                        _mm512_mul_ps(_mm512_permutexvar_ps(i1, grad_y), fy1),
+                        _mm512_permutexvar_ps(i1, grad_y),
                     );
                 }
             }
@@ -219,18 +219,46 @@ pub(crate) fn accumulate_octave(
         return;
     }
     let columns = span as usize + 2;
+    let (yi, fy) = split_coordinate(y);
     scratch
         .lattice
-        .fill(noise, first_cell, columns, y, scratch.vbmi);
-    let v = fade32(split_coordinate(y).1);
+        .fill(noise, first_cell, columns, yi, scratch.vbmi);
+    accumulate_on_lattice(
+        &scratch.lattice,
+        first_cell,
+        xs,
+        axis_x,
+        fy,
+        amplitude,
+        acc,
+        scratch.kernel,
+    );
+}
+
+/// Adds `amplitude * noise2` to `acc[i]` for each `x = xs[i]` on a lattice row already hashed
+/// into `lattice` from lattice column `first_cell` on: `fy` is the row's offset inside the
+/// lattice row, and `lattice` holds every column the samples read.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn accumulate_on_lattice(
+    lattice: &Lattice,
+    first_cell: f64,
+    xs: &[f64],
+    axis_x: Axis,
+    fy: f32,
+    amplitude: f32,
+    acc: &mut [f32],
+    kernel: Kernel,
+) {
     let row = Row {
-        lattice: &scratch.lattice,
+        lattice,
         axis_x,
         first_cell,
-        v,
+        fy,
+        fy1: fy - 1.0,
+        v: fade32(fy),
         amplitude,
     };
-    match scratch.kernel {
+    match kernel {
         Kernel::Scalar => row.scalar(xs, acc),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `RowScratch::new` only keeps a SIMD kernel the CPU reports (`supported`).
@@ -247,6 +275,8 @@ struct Row<'a> {
     lattice: &'a Lattice,
     axis_x: Axis,
     first_cell: f64,
+    fy: f32,
+    fy1: f32,
     v: f32,
     amplitude: f32,
 }
@@ -260,10 +290,10 @@ impl Row<'_> {
         let fx = (t - cell) as f32;
         let j = (cell - self.first_cell) as usize;
         let l = self.lattice;
-        let g00 = l.gx0[j] * fx + l.gy0[j];
-        let g10 = l.gx0[j + 1] * (fx - 1.0) + l.gy0[j + 1];
-        let g01 = l.gx1[j] * fx + l.gy1[j];
-        let g11 = l.gx1[j + 1] * (fx - 1.0) + l.gy1[j + 1];
+        let g00 = l.gx0[j] * fx + l.gy0[j] * self.fy;
+        let g10 = l.gx0[j + 1] * (fx - 1.0) + l.gy0[j + 1] * self.fy;
+        let g01 = l.gx1[j] * fx + l.gy1[j] * self.fy1;
+        let g11 = l.gx1[j + 1] * (fx - 1.0) + l.gy1[j + 1] * self.fy1;
         let u = fade32(fx);
         lerp32(self.v, lerp32(u, g00, g10), lerp32(u, g01, g11))
     }
@@ -293,6 +323,7 @@ impl Row<'_> {
         let fifteen = _mm512_set1_ps(15.0);
         let ten = _mm512_set1_ps(10.0);
         let v = _mm512_set1_ps(self.v);
+        let (fy, fy1) = (_mm512_set1_ps(self.fy), _mm512_set1_ps(self.fy1));
         let amplitude = _mm512_set1_ps(self.amplitude);
         let max_rel = _mm512_set1_epi32(30);
         let n = xs.len() / LANES * LANES;
@@ -335,10 +366,16 @@ impl Row<'_> {
                 }
             };
             let fx1 = _mm512_sub_ps(fx, one);
-            let g00 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx0, rel), fx), pick(&l.gy0, rel));
-            let g10 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx0, rel1), fx1), pick(&l.gy0, rel1));
-            let g01 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx1, rel), fx), pick(&l.gy1, rel));
-            let g11 = _mm512_add_ps(_mm512_mul_ps(pick(&l.gx1, rel1), fx1), pick(&l.gy1, rel1));
+            let corner = |gx: &[f32], gy: &[f32], idx, dx, dy| {
+                _mm512_add_ps(
+                    _mm512_mul_ps(pick(gx, idx), dx),
+                    _mm512_mul_ps(pick(gy, idx), dy),
+                )
+            };
+            let g00 = corner(&l.gx0, &l.gy0, rel, fx, fy);
+            let g10 = corner(&l.gx0, &l.gy0, rel1, fx1, fy);
+            let g01 = corner(&l.gx1, &l.gy1, rel, fx, fy1);
+            let g11 = corner(&l.gx1, &l.gy1, rel1, fx1, fy1);
             // fade(fx) = fx * fx * fx * (fx * (fx * 6 - 15) + 10), in that order.
             let inner = _mm512_add_ps(
                 _mm512_mul_ps(fx, _mm512_sub_ps(_mm512_mul_ps(fx, six), fifteen)),
@@ -379,6 +416,7 @@ impl Row<'_> {
         let fifteen = _mm256_set1_ps(15.0);
         let ten = _mm256_set1_ps(10.0);
         let v = _mm256_set1_ps(self.v);
+        let (fy, fy1) = (_mm256_set1_ps(self.fy), _mm256_set1_ps(self.fy1));
         let amplitude = _mm256_set1_ps(self.amplitude);
         let seven = _mm256_set1_epi32(7);
         let n = xs.len() / LANES * LANES;
@@ -424,10 +462,16 @@ impl Row<'_> {
                 }
             };
             let fx1 = _mm256_sub_ps(fx, one);
-            let g00 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx0, rel), fx), pick(&l.gy0, rel));
-            let g10 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx0, rel1), fx1), pick(&l.gy0, rel1));
-            let g01 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx1, rel), fx), pick(&l.gy1, rel));
-            let g11 = _mm256_add_ps(_mm256_mul_ps(pick(&l.gx1, rel1), fx1), pick(&l.gy1, rel1));
+            let corner = |gx: &[f32], gy: &[f32], idx, dx, dy| {
+                _mm256_add_ps(
+                    _mm256_mul_ps(pick(gx, idx), dx),
+                    _mm256_mul_ps(pick(gy, idx), dy),
+                )
+            };
+            let g00 = corner(&l.gx0, &l.gy0, rel, fx, fy);
+            let g10 = corner(&l.gx0, &l.gy0, rel1, fx1, fy);
+            let g01 = corner(&l.gx1, &l.gy1, rel, fx, fy1);
+            let g11 = corner(&l.gx1, &l.gy1, rel1, fx1, fy1);
             let inner = _mm256_add_ps(
                 _mm256_mul_ps(fx, _mm256_sub_ps(_mm256_mul_ps(fx, six), fifteen)),
                 ten,
