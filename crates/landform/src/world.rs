@@ -119,7 +119,7 @@ impl World {
         kernel: Kernel,
         maps: [&[f32]; 4],
         (xs, z): (&[f64], f64),
-        nodes: Option<&WeightNodes>,
+        nodes: Option<(&WeightNodes, &ColumnTaps)>,
         out: &mut [&mut [f32]],
         raw: &mut [Vec<f32>],
     ) {
@@ -131,8 +131,12 @@ impl World {
                     .weights_row_with(kernel, maps, out, &mut sum, &mut kept);
             }
             BlendMethod::Smoothed | BlendMethod::Adaptive => {
-                let nodes = nodes.expect("a smoothing method has its lattice");
-                nodes.interpolate_row(xs, z, out);
+                let (nodes, columns) = nodes.expect("a smoothing method has its lattice");
+                simd::with_wide_kernel(
+                    kernel,
+                    #[inline(always)]
+                    || nodes.interpolate_row(columns, z, out),
+                );
                 if self.method == BlendMethod::Adaptive {
                     let mut planes: Vec<&mut [f32]> = raw.iter_mut().map(|p| &mut p[..w]).collect();
                     self.weights
@@ -146,6 +150,27 @@ impl World {
     /// or blurred weight, above 0).
     fn needs_noise(&self, weights: &[&mut [f32]], raw: &[Vec<f32>], b: usize, i: usize) -> bool {
         weights[b][i] > 0.0 || (self.method == BlendMethod::Adaptive && raw[b][i] > 0.0)
+    }
+
+    /// [`Self::needs_noise`] at every sample of a row, into `need`.
+    fn needs_noise_row(
+        &self,
+        weights: &[&mut [f32]],
+        raw: &[Vec<f32>],
+        b: usize,
+        need: &mut [bool],
+    ) {
+        let wb: &[f32] = weights[b];
+        if self.method == BlendMethod::Adaptive {
+            let rb = &raw[b][..need.len()];
+            for ((n, &w), &r) in need.iter_mut().zip(wb).zip(rb) {
+                *n = w > 0.0 || r > 0.0;
+            }
+        } else {
+            for (n, &w) in need.iter_mut().zip(wb) {
+                *n = w > 0.0;
+            }
+        }
     }
 
     /// The last stage along a row: heights from the elevation map, the weights and each biome's
@@ -394,6 +419,8 @@ impl World {
             }
         ];
         let mut planes: Vec<&mut [f32]> = weights.chunks_mut(1).take(nb).collect();
+        let columns = nodes.map(|n| n.column_taps(&[x]));
+        let nodes = nodes.zip(columns.as_ref());
         self.row_weights(kernel, maps, (&[x], z), nodes, &mut planes, &mut raw);
         let mut noise = [0.0f32; MAX_BIOMES];
         for (b, shape) in self.shapes.iter().enumerate() {
@@ -727,12 +754,13 @@ impl World {
             }
             let band_zs: Vec<f64> = band.iter().map(|r| r.z).collect();
             let nodes = WeightNodes::new(self, xs, &band_zs);
+            let columns = nodes.column_taps(xs);
             band.into_par_iter()
                 .with_min_len(ROWS_PER_TASK)
                 .for_each_init(
                     || RowWork::new(self, kernel),
                     |work, mut row| {
-                        self.fill_row(xs, &mut row, Some(&nodes), work);
+                        self.fill_row(xs, &mut row, Some((&nodes, &columns)), work);
                         progress(1);
                     },
                 );
@@ -744,7 +772,7 @@ impl World {
         &'a self,
         xs: &'a [f64],
         row: &mut RowTarget<'_>,
-        nodes: Option<&WeightNodes>,
+        nodes: Option<(&WeightNodes, &ColumnTaps)>,
         work: &mut RowWork<'a>,
     ) {
         let (w, z) = (xs.len(), row.z);
@@ -762,21 +790,21 @@ impl World {
         self.row_weights(kernel, maps, (xs, z), nodes, &mut row.weights, &mut raw);
         // Each biome's noise only over the runs of samples where it is needed.
         let mut noise = vec![0.0f32; n_biomes * w];
+        let mut need = vec![false; w];
         for (b, nb) in noise.chunks_mut(w).enumerate() {
-            let mut start = 0;
-            while start < w {
-                if !self.needs_noise(&row.weights, &raw, b, start) {
-                    start += 1;
-                    continue;
-                }
-                let end = (start..w)
-                    .find(|&i| !self.needs_noise(&row.weights, &raw, b, i))
-                    .unwrap_or(w);
+            self.needs_noise_row(&row.weights, &raw, b, &mut need);
+            let mut from = 0;
+            while let Some(k) = need[from..].iter().position(|&n| n) {
+                let start = from + k;
+                let end = need[start..]
+                    .iter()
+                    .position(|&n| !n)
+                    .map_or(w, |k| start + k);
                 let shape = &self.shapes[b];
                 let grid =
                     work.biomes[b].get_or_insert_with(|| FbmGrid::new(&shape.fbm, xs, kernel));
                 self.noise_row(shape, grid, start..end, z, &mut nb[start..end], kernel);
-                start = end;
+                from = end;
             }
         }
         self.finish_row(
@@ -922,12 +950,31 @@ impl WeightNodes {
         (at, b)
     }
 
-    /// The blurred weights along the row at `z`, into `out[b][i]` for the sample at `xs[i]`.
+    /// Where the samples at `xs` read the lattice's node columns, for [`Self::interpolate_row`].
+    fn column_taps(&self, xs: &[f64]) -> ColumnTaps {
+        let mut runs: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
+        let mut bx: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(xs.len()));
+        for (i, &x) in xs.iter().enumerate() {
+            let (c0, b) = Self::taps(&self.cols, x, self.spacing);
+            for (list, w) in bx.iter_mut().zip(b) {
+                list.push(w);
+            }
+            match runs.last_mut() {
+                Some((c, run)) if *c == c0 => run.end = i + 1,
+                _ => runs.push((c0, i..i + 1)),
+            }
+        }
+        ColumnTaps { runs, bx }
+    }
+
+    /// The blurred weights along the row at `z`, into `out[b][i]` for sample `i` of `columns`.
     ///
     /// The B-spline is separable: the row first blends each node column's four rows at `z`
-    /// (every column it holds, once), then each sample its four columns; a point (a row of one)
-    /// does the same in the same order.
-    fn interpolate_row(&self, xs: &[f64], z: f64, out: &mut [&mut [f32]]) {
+    /// (every column it holds, once), then each sample its four columns, each run of samples
+    /// between two node columns with their values held; a point (a row of one) does the same
+    /// in the same order.
+    #[inline(always)]
+    fn interpolate_row(&self, columns: &ColumnTaps, z: f64, out: &mut [&mut [f32]]) {
         let (r0, bz) = Self::taps(&self.rows, z, self.spacing);
         let stride = self.cols.len() * self.biomes;
         let mut along = vec![0.0f64; stride];
@@ -937,26 +984,44 @@ impl WeightNodes {
                 *a += wz * f64::from(v);
             }
         }
-        let mut blurred = [0.0f64; MAX_BIOMES];
-        for (i, &x) in xs.iter().enumerate() {
-            let (c0, bx) = Self::taps(&self.cols, x, self.spacing);
-            let mut kept = 0.0f64;
-            for (b, v) in blurred[..self.biomes].iter_mut().enumerate() {
-                let mut sum = 0.0f64;
-                for (k, &wx) in bx.iter().enumerate() {
-                    sum += wx * along[(c0 + k) * self.biomes + b];
+        let w = columns.bx[0].len();
+        let mut blurred = vec![0.0f64; w * self.biomes];
+        let mut kept = vec![0.0f64; w];
+        for (b, plane) in blurred.chunks_mut(w.max(1)).enumerate() {
+            for (c0, run) in &columns.runs {
+                let a: [f64; 4] = std::array::from_fn(|k| along[(c0 + k) * self.biomes + b]);
+                let [b0, b1, b2, b3] = columns.bx.each_ref().map(|l| &l[run.clone()]);
+                let (p, kp) = (&mut plane[run.clone()], &mut kept[run.clone()]);
+                for i in 0..p.len() {
+                    let mut sum = 0.0f64;
+                    sum += b0[i] * a[0];
+                    sum += b1[i] * a[1];
+                    sum += b2[i] * a[2];
+                    sum += b3[i] * a[3];
+                    // The blur's thin tails cut as the rules' weights are: biomes this weak
+                    // drop out without a jump, so a biome's core keeps its own shape.
+                    let v = (sum - self.min_weight).max(0.0);
+                    p[i] = v;
+                    kp[i] += v;
                 }
-                // The blur's thin tails cut as the rules' weights are: biomes this weak drop
-                // out without a jump, so a biome's core keeps its own shape.
-                *v = (sum - self.min_weight).max(0.0);
-                kept += *v;
             }
-            // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0.
-            for (plane, &v) in out.iter_mut().zip(&blurred) {
-                plane[i] = (v / kept) as f32;
+        }
+        // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0.
+        for (o, plane) in out.iter_mut().zip(blurred.chunks(w.max(1))) {
+            for i in 0..w {
+                o[i] = (plane[i] / kept[i]) as f32;
             }
         }
     }
+}
+
+/// Where each sample of a row reads a [`WeightNodes`] lattice: runs of samples that read the
+/// same four node columns (the position in the lattice's list of the first), and each sample's
+/// four B-spline weights.
+#[derive(Debug)]
+struct ColumnTaps {
+    runs: Vec<(usize, std::ops::Range<usize>)>,
+    bx: [Vec<f64>; 4],
 }
 
 /// One row of every output plane.
