@@ -9,7 +9,7 @@ use landform::simd::Kernel;
 use landform::{World, WorldConfig};
 use landform_cli::bench::{
     baseline_erosion, bench_settings, build_mesh, default_world_grid, erosion_field,
-    landform_erosion, landform_grid, mesh_grid,
+    landform_erosion, landform_grid, landform_rows, mesh_grid,
 };
 use landform_cli::erosion_baseline::LagueErosion;
 use landform_cli::peers::{libnoise_grid, noise_rs_grid};
@@ -28,8 +28,11 @@ fn fbm_grid(c: &mut Criterion) {
         b.iter(|| black_box(libnoise_grid(SIZE, &bench_settings())))
     });
     for kernel in Kernel::available() {
-        group.bench_function(format!("landform_{}", kernel.name()), |b| {
+        group.bench_function(format!("landform_grid_{}", kernel.name()), |b| {
             b.iter(|| black_box(landform_grid(SIZE, kernel)));
+        });
+        group.bench_function(format!("landform_rows_{}", kernel.name()), |b| {
+            b.iter(|| black_box(landform_rows(SIZE, kernel)));
         });
     }
     group.finish();
