@@ -39,12 +39,17 @@ struct BiomeShape {
 }
 
 impl BiomeShape {
-    /// [`Self::shaped_row`] at one point, bit for bit.
+    /// Applies the biome's curve (if any) to values of its fBm.
+    fn remap(&self, kernel: Kernel, values: &mut [f32]) {
+        if let Some(c) = &self.curve {
+            c.remap_slice_with(kernel, values, f32::MIN, f32::MAX);
+        }
+    }
+
+    /// The biome's remapped noise at one point, bit for bit what a grid's rows give.
     fn shaped(&self, x: f64, z: f64) -> f32 {
         let mut v = [self.fbm.sample(x, z)];
-        if let Some(c) = &self.curve {
-            c.remap_slice(&mut v, f32::MIN, f32::MAX);
-        }
+        self.remap(Kernel::detect(), &mut v);
         v[0]
     }
 }
@@ -146,13 +151,8 @@ impl World {
         }
     }
 
-    /// Whether biome `b`'s noise is needed at sample `i` (its weight, or for `adaptive` its raw
-    /// or blurred weight, above 0).
-    fn needs_noise(&self, weights: &[&mut [f32]], raw: &[Vec<f32>], b: usize, i: usize) -> bool {
-        weights[b][i] > 0.0 || (self.method == BlendMethod::Adaptive && raw[b][i] > 0.0)
-    }
-
-    /// [`Self::needs_noise`] at every sample of a row, into `need`.
+    /// Whether biome `b`'s noise is needed at each sample of a row (its weight, or for
+    /// `adaptive` its raw or blurred weight, above 0), into `need`.
     fn needs_noise_row(
         &self,
         weights: &[&mut [f32]],
@@ -174,7 +174,7 @@ impl World {
     }
 
     /// The last stage along a row: heights from the elevation map, the weights and each biome's
-    /// noise (`noise[b * n + i]`, read only where [`Self::needs_noise`]; remapped by its curve
+    /// noise (`noise[b * n + i]`, read only where [`Self::needs_noise_row`]; remapped by its curve
     /// except for `parameters`, which takes the fBm value and applies the curves itself).
     /// `adaptive` rewrites `weights` to the mix it blends by. The single definition that points
     /// (rows of one) and grids share.
@@ -374,9 +374,7 @@ impl World {
     ) {
         grid.sample_row(columns, z, out);
         if self.method != BlendMethod::Parameters {
-            if let Some(c) = &shape.curve {
-                c.remap_slice_with(kernel, out, f32::MIN, f32::MAX);
-            }
+            shape.remap(kernel, out);
         }
     }
 
@@ -424,7 +422,9 @@ impl World {
         self.row_weights(kernel, maps, (&[x], z), nodes, &mut planes, &mut raw);
         let mut noise = [0.0f32; MAX_BIOMES];
         for (b, shape) in self.shapes.iter().enumerate() {
-            if self.needs_noise(&planes, &raw, b, 0) {
+            let mut need = [false];
+            self.needs_noise_row(&planes, &raw, b, &mut need);
+            if need[0] {
                 noise[b] = self.noise_at(shape, x, z);
             }
         }
