@@ -205,7 +205,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
     let mut shared = 0u64;
     if args.erosion {
         let probe = ErosionTiles::new(&world, EROSION_TILE, 1);
-        let window = (probe.window() * probe.window()) as u64;
+        let window = (probe.largest_window() * probe.largest_window()) as u64;
         crate::budget::check_erosion_steps(
             &config.erosion,
             (window, config.cell),

@@ -218,10 +218,9 @@ mod eroded {
         );
     }
 
-    /// Outside the cross-fade, an eroded chunk is its erosion tile's window eroded as one
-    /// larger field (385 or so samples a side); within rounding of adding the erosion back.
+    /// An eroded chunk is its finish tile's window eroded as one larger field, to the bit.
     #[test]
-    fn an_eroded_chunk_matches_its_tile_eroded_as_a_larger_field_outside_the_fade() {
+    fn an_eroded_chunk_is_its_finish_tiles_window_eroded_as_a_larger_field() {
         let w = small_world();
         let tiles = ErosionTiles::new(&w, 64, 16);
         let n = w.chunk_size() as i64;
@@ -232,26 +231,54 @@ mod eroded {
         let window = tiles.tile_window((tx, tz)).unwrap();
         let (first, eroded) = (window.first(), window.eroded());
         let win = tiles.window() as i64;
-        let (tile, half) = (tiles.tile_size() as i64, tiles.fade() as i64 / 2);
-        let (mut compared, mut worst) = (0, 0.0f32);
+        let tile = tiles.tile_size() as i64;
+        let mut compared = 0;
         for r in 0..=n {
             for c in 0..=n {
                 let (i, j) = (x0 + c, z0 + r);
-                let inside = |v: i64, t: i64| v >= t * tile + half && v <= (t + 1) * tile - half;
-                if !(inside(i, tx) && inside(j, tz)) {
+                if tiles.tile_of(i, j) != (tx, tz) {
                     continue;
                 }
                 let got = chunk.grid().heights()[(r * (n + 1) + c) as usize];
                 let want = eroded[((j - first[1]) * win + (i - first[0])) as usize];
-                worst = worst.max((got - want).abs());
+                assert_eq!(got.to_bits(), want.to_bits(), "sample ({i}, {j})");
                 compared += 1;
             }
         }
-        assert!(compared > 200, "compared {compared} samples");
         assert!(
-            worst <= 1e-4,
-            "worst difference {worst} m over {compared} samples"
+            compared >= (n * n) as usize,
+            "compared {compared} of tile {tile}'s samples"
         );
+    }
+
+    /// The rain tiles make one eroded field and the finish tiles settle it exactly: the eroded
+    /// world does not depend on the finish tiles' size (a grid across several tiles' edges,
+    /// eroded through tiles of 64 and of 48 cells, gets the same bits), where tiles that each
+    /// rained on their own would differ by the droplets' whole work along every edge.
+    #[test]
+    fn the_eroded_world_does_not_depend_on_the_finish_tile_size() {
+        let w = small_world();
+        let eroded = |tile: usize| {
+            let tiles = ErosionTiles::new(&w, tile, 16);
+            let at = [-70, 30];
+            let mut g = w.generate_lattice(at, w.config().cell, 200, 150).unwrap();
+            tiles.erode_grid(&mut g, at).unwrap();
+            g
+        };
+        let (a, b) = (eroded(64), eroded(48));
+        let plain = w
+            .generate_lattice([-70, 30], w.config().cell, 200, 150)
+            .unwrap();
+        let moved = a
+            .heights()
+            .iter()
+            .zip(plain.heights())
+            .map(|(e, p)| (e - p).abs())
+            .fold(0.0f32, f32::max);
+        assert!(moved > 1.0, "erosion moved at most {moved} m");
+        for (k, (x, y)) in a.heights().iter().zip(b.heights()).enumerate() {
+            assert_eq!(x.to_bits(), y.to_bits(), "sample {k}: {x} against {y}");
+        }
     }
 }
 

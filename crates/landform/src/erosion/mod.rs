@@ -178,41 +178,8 @@ pub fn erode(
     if w >= 2 && h >= 2 {
         hydraulic(field, config, seed, climate, &mut maps, progress);
     }
-    if config.settle_iterations > 0 {
-        // The loose layer is what the fluvial pass and the droplets laid down, and the soil of
-        // land (creep is a process of land: the sea floor keeps its rock).
-        let default = config.soil_depth as f32;
-        let soil: Vec<f32> = before
-            .iter()
-            .enumerate()
-            .map(|(i, &b)| match sea {
-                Some(s) if b <= s => 0.0,
-                _ => climate.soil.map_or(default, |plane| plane[i].max(0.0)),
-            })
-            .collect();
-        let soil = soil.iter().any(|&s| s > 0.0).then_some(soil.as_slice());
-        settle::settle(
-            field.data_mut(),
-            &before,
-            soil,
-            w,
-            h,
-            config.settle_rate as f32,
-            config.settle_iterations,
-        );
-    }
-    if config.thermal_iterations > 0 {
-        let cell = field.region().cell();
-        thermal::thermal_erosion(
-            field.data_mut(),
-            w,
-            h,
-            cell,
-            config.talus_angle,
-            config.thermal_rate,
-            config.thermal_iterations,
-        );
-    }
+    let cell = field.region().cell();
+    settle_and_slide(field.data_mut(), &before, w, h, cell, config, climate);
     // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
     if config.fill_after && field.data() != before.as_slice() {
         fill::fill_shallow(
@@ -240,6 +207,54 @@ pub fn erode(
     maps.stats.deposited = maps.deposited.iter().map(|&v| f64::from(v)).sum::<f64>() * area;
     maps.stats.lost *= area;
     Ok(maps)
+}
+
+/// Settling then thermal erosion of `heights` (`w x h`, `cell` metres apart), as [`erode`]
+/// runs them after the droplets: the loose layer is what was laid on `before` (the ground
+/// before any erosion) and the soil of land (`climate.soil`, else `config.soil_depth`; none at
+/// or below sea level: the sea floor keeps its rock).
+pub(crate) fn settle_and_slide(
+    heights: &mut [f32],
+    before: &[f32],
+    w: usize,
+    h: usize,
+    cell: f64,
+    config: &ErosionConfig,
+    climate: &Climate<'_>,
+) {
+    let sea = climate.sea_level.map(|s| s as f32);
+    if config.settle_iterations > 0 {
+        let default = config.soil_depth as f32;
+        let soil: Vec<f32> = before
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| match sea {
+                Some(s) if b <= s => 0.0,
+                _ => climate.soil.map_or(default, |plane| plane[i].max(0.0)),
+            })
+            .collect();
+        let soil = soil.iter().any(|&s| s > 0.0).then_some(soil.as_slice());
+        settle::settle(
+            heights,
+            before,
+            soil,
+            w,
+            h,
+            config.settle_rate as f32,
+            config.settle_iterations,
+        );
+    }
+    if config.thermal_iterations > 0 {
+        thermal::thermal_erosion(
+            heights,
+            w,
+            h,
+            cell,
+            config.talus_angle,
+            config.thermal_rate,
+            config.thermal_iterations,
+        );
+    }
 }
 
 /// The fluvial pass over `field`: its heights averaged onto a grid of `config.cell` metres
@@ -378,6 +393,119 @@ pub(crate) fn bspline_taps(t: f64, k: usize, len: usize) -> [(usize, f64); 4] {
     ]
 }
 
+/// Where droplets start: `size` cells from `origin`, on a field `width` cells wide, given in
+/// the coordinates of a patch whose first cell is the field's `patch`.
+#[derive(Debug, Clone, Copy)]
+struct Area {
+    origin: (usize, usize),
+    size: (usize, usize),
+    patch: (usize, usize),
+    width: usize,
+}
+
+/// `count` droplets spread evenly over `area`, drawing two numbers each from `placed`: their
+/// starts in patch coordinates (below `bounds`) and their water, `water0` scaled by the
+/// field's `humidity` with `rain` its weight.
+fn starts<'a>(
+    area: Area,
+    bounds: Bounds,
+    humidity: Option<&'a [f32]>,
+    (water0, rain): (f32, f32),
+    placed: &'a mut SplitMix64,
+    count: u64,
+) -> impl Iterator<Item = ((f32, f32), f32)> + 'a {
+    let Area {
+        origin,
+        size,
+        patch: (c0, r0),
+        width,
+    } = area;
+    (0..count).map(move |_| {
+        let gx = origin.0 as f64 + placed.next_f64() * size.0 as f64;
+        let gz = origin.1 as f64 + placed.next_f64() * size.1 as f64;
+        // Rounding to f32 may land on the field's far edge: keep inside it.
+        let start = (
+            ((gx - c0 as f64) as f32).min(bounds.max_x.next_down()),
+            ((gz - r0 as f64) as f32).min(bounds.max_z.next_down()),
+        );
+        let water = match humidity {
+            Some(hum) => {
+                let hv = hum[gz as usize * width + gx as usize];
+                water0 * ((1.0 - rain) + rain * 2.0 * hv).max(0.0)
+            }
+            None => water0,
+        };
+        (start, water)
+    })
+}
+
+/// One tile of an endless world's rain ([`crate::join::ErosionTiles`]): `count` droplets
+/// starting in the `core` of a `width x height` window (its first cell and size) and running
+/// on the whole window, which is larger than the core by at least a droplet's reach on every
+/// side, so none reaches the window's edge. The same droplet physics as [`erode`]'s, with one
+/// sequence of droplets drawn from `seed` (no rounds: the tile runs all its rain at once).
+/// Returns the sediment lost, in metres (cell areas).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rain_on_window(
+    heights: &mut Vec<f32>,
+    hardness: &[f32],
+    humidity: Option<&[f32]>,
+    (width, height): (usize, usize),
+    core: ((usize, usize), (usize, usize)),
+    config: &ErosionConfig,
+    sea_level: Option<f64>,
+    seed: u64,
+) -> f64 {
+    debug_assert_eq!(heights.len(), width * height);
+    if width < 2 || height < 2 {
+        return 0.0;
+    }
+    let count = config.droplet_count(core.1 .0 * core.1 .1);
+    let params = Params::new(config, sea_level);
+    let brush = Brush::new(config.radius);
+    let mut patch = Patch {
+        origin: (0, 0),
+        width,
+        height,
+        heights: std::mem::take(heights),
+        hardness: hardness.to_vec(),
+        flow: vec![0; width * height],
+        lost: 0.0,
+    };
+    let bounds = Bounds {
+        max_x: (width - 1) as f32,
+        max_z: (height - 1) as f32,
+    };
+    let mut placed = SplitMix64::new(mix64(seed ^ 1));
+    let mut rng = SplitMix64::new(mix64(seed ^ 2));
+    let mut droplets = starts(
+        Area {
+            origin: core.0,
+            size: core.1,
+            patch: (0, 0),
+            width,
+        },
+        bounds,
+        humidity,
+        (config.initial_water as f32, config.humidity_rainfall as f32),
+        &mut placed,
+        count,
+    );
+    run_droplets(
+        crate::simd::Kernel::detect(),
+        Rain {
+            patch: &mut patch,
+            params: &params,
+            brush: &brush,
+            bounds,
+            droplets: &mut droplets,
+            rng: &mut rng,
+        },
+    );
+    *heights = patch.heights;
+    patch.lost
+}
+
 fn hydraulic(
     field: &mut HeightField,
     config: &ErosionConfig,
@@ -477,24 +605,19 @@ fn hydraulic(
                         placed.next_u64();
                         placed.next_u64();
                     }
-                    let humidity = climate.humidity;
-                    let mut droplets = (first..last).map(|_| {
-                        let gx = tile.origin.0 as f64 + placed.next_f64() * tile.size.0 as f64;
-                        let gz = tile.origin.1 as f64 + placed.next_f64() * tile.size.1 as f64;
-                        // Rounding to f32 may land on the field's far edge: keep inside it.
-                        let start = (
-                            ((gx - c0 as f64) as f32).min(bounds.max_x.next_down()),
-                            ((gz - r0 as f64) as f32).min(bounds.max_z.next_down()),
-                        );
-                        let water = match humidity {
-                            Some(hum) => {
-                                let hv = hum[gz as usize * w + gx as usize];
-                                water0 * ((1.0 - rain) + rain * 2.0 * hv).max(0.0)
-                            }
-                            None => water0,
-                        };
-                        (start, water)
-                    });
+                    let mut droplets = starts(
+                        Area {
+                            origin: tile.origin,
+                            size: tile.size,
+                            patch: (c0, r0),
+                            width: w,
+                        },
+                        bounds,
+                        climate.humidity,
+                        (water0, rain),
+                        &mut placed,
+                        last - first,
+                    );
                     run_droplets(
                         kernel,
                         Rain {

@@ -1,30 +1,63 @@
 //! Erosion without seams for endless worlds.
 //!
 //! Droplets travel, so a chunk eroded on its own disagrees with its neighbour along their edge.
-//! Instead the world's lattice is cut into fixed erosion tiles of `tile` cells. Tile `(tx, tz)`
-//! erodes the window of its core plus an apron of `apron` cells on every side, from the
-//! un-eroded world, with droplets seeded by the world seed and the tile's coordinates: a pure
-//! function of the tile, whoever asks for it and whenever. A point's eroded height is its
-//! un-eroded height plus the tiles' erosion there, cross-faded: each tile's weight is 1 inside
-//! its core, easing to 0 over `fade` cells centred on the core's edge, so that the weights of
-//! the (at most four) tiles at a point sum to 1. The fade band lies where both tiles are
-//! trustworthy: at least `apron - fade / 2` cells from either window's edge, more than a
-//! droplet's reach and the settling's, so no droplet was cut short there. Every point's eroded
-//! height therefore depends only on the config, the seed and its position.
+//! The world's lattice is eroded in two stages of fixed tiles, each a pure function of the
+//! config, the seed and the tile's coordinates, whoever asks for it and whenever:
+//!
+//! 1. **Rain tiles** of `rain` cells (the in-field erosion tile: a power of two above twice a
+//!    droplet's reach). Rain tile `(x, z)`'s droplets start in its core and run on its window,
+//!    the core and a droplet's reach on every side. The tiles rain in four phases by the
+//!    parity of their coordinates (`x mod 2 + 2 (z mod 2)`), as [`crate::erosion::erode`]'s
+//!    colours do: a tile's window starts from the ground its neighbours of earlier phases left
+//!    (each point the output of the latest-phase neighbour whose window holds it, else the
+//!    un-eroded world), and tiles of one phase are too far apart to touch. So the droplets make
+//!    one consistent eroded field, each droplet simulated once: no droplet is run again in an
+//!    apron, and no seam is left between tiles. The dependencies reach at most three tiles.
+//! 2. **Finish tiles** of `tile` cells settle the sediment and run the thermal steps on their
+//!    window of the rained field: the core and an apron of one cell more than the settling's
+//!    and the thermal steps' iterations. Both are Jacobi steps over the eight neighbours (a
+//!    cell's next value depends on its neighbours' values before the step alone), so what the
+//!    window's edge changes travels one cell a step and never reaches the core: every sample
+//!    of a core is what settling and sliding the whole rained world would give, to the bit.
+//!    A point's eroded height is its finish tile's core there; no cross-fade is needed.
+//!
+//! Every point's eroded height therefore depends only on the config, the seed and its
+//! position. The endless world runs the droplets, settling and thermal steps of its
+//! `[erosion]` settings; the fluvial pass, pit filling before and the last filling need the
+//! whole of a finite field (rivers gather from anywhere upstream, a hollow drains over its
+//! lowest rim), which an endless world is not; a finite range's valleys come from [`Valleys`],
+//! cut into the ground before the droplets.
+//!
+//! Tiles are kept in a bounded cache. A thread that needs a tile another thread is making
+//! waits for it, unless it is a worker of rayon's pool: a worker that waited could, while
+//! waiting, run (steal) a job that needs a tile it is making itself, so it makes the tile too
+//! (the same bytes) and keeps whichever was stored first.
 
 use std::collections::{HashMap, VecDeque};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Condvar, Mutex};
 
 use super::valleys::Valleys;
 use super::JoinError;
-use crate::config::ErosionConfig;
+use crate::config::{ErosionConfig, LayoutMap};
+use crate::erosion::{rain_on_window, settle_and_slide, Climate};
 use crate::grid::WorldGrid;
 use crate::seed::{derive_seed, mix64};
 use crate::world::World;
 
 type TileKey = (i64, i64);
 
-/// One erosion tile's window, eroded on its own: its un-eroded and eroded heights, each
+/// Which stage a cached tile belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Stage {
+    /// A rain tile's heights over its window after its droplets.
+    Rain,
+    /// A finish tile's erosion (eroded minus un-eroded height) over its window.
+    Finish,
+}
+
+type Key = (Stage, i64, i64);
+
+/// One finish tile's window, eroded: its un-eroded and eroded heights, each
 /// [`ErosionTiles::window`] squared, row-major.
 #[derive(Debug, Clone)]
 pub struct TileWindow {
@@ -52,7 +85,8 @@ impl TileWindow {
         &self.eroded
     }
 }
-type TileDelta = Arc<Vec<f32>>;
+
+type Plane = Arc<Vec<f32>>;
 
 /// The world erosion tiles read: borrowed, or shared with the threads that ask for tiles.
 #[derive(Debug)]
@@ -71,26 +105,82 @@ impl std::ops::Deref for WorldRef<'_> {
     }
 }
 
+/// A square of lattice samples: its first sample and side.
+#[derive(Debug, Clone, Copy)]
+struct Window {
+    first: [i64; 2],
+    side: i64,
+}
+
+impl Window {
+    /// The samples both windows hold, as ranges of lattice indices along x and z.
+    fn overlap(self, other: Window) -> Option<[std::ops::Range<i64>; 2]> {
+        let along = |a: usize| {
+            let lo = self.first[a].max(other.first[a]);
+            let hi = (self.first[a] + self.side).min(other.first[a] + other.side);
+            (lo < hi).then_some(lo..hi)
+        };
+        Some([along(0)?, along(1)?])
+    }
+}
+
 /// Eroded tiles of one world, made on demand and kept in a bounded cache. One set of tiles can
 /// serve many threads (it is `Sync`); [`ErosionTiles::shared`] owns its world, so worker
 /// threads that outlive any one borrow can hold it in an `Arc`.
 #[derive(Debug)]
 pub struct ErosionTiles<'w> {
     world: WorldRef<'w>,
+    /// The world's erosion settings in cells, the steps an endless world runs.
+    settings: ErosionConfig,
+    /// Finish tiles: side and apron, in cells.
     tile: i64,
     apron: i64,
-    fade: i64,
+    /// Rain tiles: side, and the droplets' reach around the core.
+    rain: i64,
+    reach: i64,
     capacity: usize,
+    rain_capacity: usize,
     cache: Mutex<Cache>,
     /// The fluvial change of a finite range, added to the un-eroded ground before the droplets
     /// (`tiles`); none for the endless explorer.
     valleys: Option<Arc<Valleys>>,
 }
 
+/// A cached tile: made, or being made by a thread that others may wait for.
+#[derive(Debug)]
+enum Slot {
+    Ready(Plane),
+    Making(Arc<Making>),
+}
+
+/// A tile being made; `done` turns true (and the condition is notified) when it is stored or
+/// its maker failed.
+#[derive(Debug, Default)]
+struct Making {
+    done: Mutex<bool>,
+    ready: Condvar,
+}
+
+impl Making {
+    fn finish(&self) {
+        *self.done.lock().expect("tile lock") = true;
+        self.ready.notify_all();
+    }
+
+    fn wait(&self) {
+        let mut done = self.done.lock().expect("tile lock");
+        while !*done {
+            done = self.ready.wait(done).expect("tile lock");
+        }
+    }
+}
+
 #[derive(Debug, Default)]
 struct Cache {
-    tiles: HashMap<TileKey, Arc<OnceLock<Result<TileDelta, JoinError>>>>,
-    order: VecDeque<TileKey>,
+    slots: HashMap<Key, Slot>,
+    /// Made tiles of each stage, oldest first.
+    rain: VecDeque<Key>,
+    finish: VecDeque<Key>,
 }
 
 impl ErosionTiles<'static> {
@@ -103,29 +193,42 @@ impl ErosionTiles<'static> {
 }
 
 impl<'w> ErosionTiles<'w> {
-    /// Erosion tiles of `tile` cells for `world` (its `[erosion]` settings), keeping up to
-    /// `capacity` tiles. The apron is the droplet reach plus the settling's reach and half the
-    /// fade, rounded up to a multiple of 16; the fade is 32 cells.
+    /// Erosion tiles for `world` (its `[erosion]` settings) with finish tiles of `tile` cells
+    /// (at least 16), keeping up to `capacity` of them and the rain tiles of as large an area
+    /// around them.
     #[must_use]
     pub fn new(world: &'w World, tile: usize, capacity: usize) -> Self {
         Self::with_world(WorldRef::Borrowed(world), tile, capacity)
     }
 
     fn with_world(world: WorldRef<'w>, tile: usize, capacity: usize) -> Self {
-        let fade = 32i64;
         let config = world.config();
-        let settings = config
+        let mut settings = config
             .erosion
             .resolved(config.cell)
             .expect("a validated config's erosion");
-        let reach = (settings.reach() + settings.settle_reach()) as i64;
-        let apron = (reach + fade / 2 + 15) / 16 * 16;
+        settings.fluvial.enabled = false;
+        settings.fill_pits = false;
+        settings.fill_after = false;
+        // What a window's edge changes travels one cell a settling or thermal step.
+        let apron =
+            i64::from(settings.settle_iterations) + i64::from(settings.thermal_iterations) + 1;
+        let tile = tile.max(16) as i64;
+        let rain = settings.tile_size() as i64;
+        let reach = settings.reach() as i64;
+        let capacity = capacity.max(4);
+        // The rain tiles under the finish tiles kept, and a ring of them around.
+        let per = (tile + 2 * apron).div_euclid(rain) + 3;
+        let rain_capacity = (capacity as i64 * per * per).max(36) as usize;
         Self {
             world,
-            tile: tile.max(fade as usize * 2) as i64,
+            settings,
+            tile,
             apron,
-            fade,
-            capacity: capacity.max(4),
+            rain,
+            reach,
+            capacity,
+            rain_capacity,
             cache: Mutex::new(Cache::default()),
             valleys: None,
         }
@@ -151,83 +254,249 @@ impl<'w> ErosionTiles<'w> {
         &self.world
     }
 
-    /// Samples a side of one tile's window.
+    /// Samples a side of one finish tile's window.
     #[must_use]
     pub fn window(&self) -> usize {
-        (self.tile + 2 * self.apron + 1) as usize
+        self.finish_window((0, 0)).side as usize
     }
 
-    /// Bytes the cache holds when full: `capacity` windows of f32 deltas.
+    /// Samples a side of the largest window one tile erodes (a finish or a rain tile's).
+    #[must_use]
+    pub fn largest_window(&self) -> usize {
+        self.window().max(self.rain_window((0, 0)).side as usize)
+    }
+
+    /// Bytes the cache holds when full: `capacity` finish cores and the rain windows kept
+    /// with them, f32 each sample.
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
-        self.capacity * self.window() * self.window() * 4
+        let side = self.rain_window((0, 0)).side as usize;
+        self.capacity * self.tile_size().pow(2) * 4 + self.rain_capacity * side * side * 4
     }
 
-    /// Tile side in cells.
+    /// Finish tile side in cells.
     #[must_use]
     pub fn tile_size(&self) -> usize {
         self.tile as usize
     }
 
-    /// The erosion (eroded minus un-eroded height) over tile `key`'s window.
-    fn delta(&self, key: TileKey) -> Result<TileDelta, JoinError> {
-        let slot = {
+    /// Rain tile side in cells.
+    #[must_use]
+    pub fn rain_tile_size(&self) -> usize {
+        self.rain as usize
+    }
+
+    fn finish_window(&self, (tx, tz): TileKey) -> Window {
+        Window {
+            first: [tx * self.tile - self.apron, tz * self.tile - self.apron],
+            side: self.tile + 2 * self.apron + 1,
+        }
+    }
+
+    fn rain_window(&self, (tx, tz): TileKey) -> Window {
+        Window {
+            first: [tx * self.rain - self.reach, tz * self.rain - self.reach],
+            side: self.rain + 2 * self.reach + 1,
+        }
+    }
+
+    /// A rain tile's phase: the order in which neighbours rain.
+    fn phase((tx, tz): TileKey) -> i64 {
+        tx.rem_euclid(2) + 2 * tz.rem_euclid(2)
+    }
+
+    /// The tile `key` from the cache, made with `make` if it is not there.
+    fn cached(
+        &self,
+        key: Key,
+        make: impl FnOnce() -> Result<Plane, JoinError>,
+    ) -> Result<Plane, JoinError> {
+        let claim = loop {
             let mut cache = self.cache.lock().expect("cache lock");
-            if let Some(slot) = cache.tiles.get(&key) {
-                slot.clone()
-            } else {
-                while cache.order.len() >= self.capacity {
-                    if let Some(old) = cache.order.pop_front() {
-                        cache.tiles.remove(&old);
+            match cache.slots.get(&key) {
+                Some(Slot::Ready(plane)) => return Ok(plane.clone()),
+                Some(Slot::Making(making)) => {
+                    if rayon::current_thread_index().is_some() {
+                        break None;
                     }
+                    let making = making.clone();
+                    drop(cache);
+                    making.wait();
                 }
-                let slot = Arc::new(OnceLock::new());
-                cache.tiles.insert(key, slot.clone());
-                cache.order.push_back(key);
-                slot
+                None => {
+                    let making = Arc::new(Making::default());
+                    cache.slots.insert(key, Slot::Making(making.clone()));
+                    break Some(making);
+                }
             }
         };
-        slot.get_or_init(|| self.erode_tile(key)).clone()
+        let made = make();
+        let mut cache = self.cache.lock().expect("cache lock");
+        let stored = match &made {
+            Ok(plane) => match cache.slots.get(&key) {
+                Some(Slot::Ready(first)) => first.clone(),
+                _ => {
+                    cache.slots.insert(key, Slot::Ready(plane.clone()));
+                    let (order, capacity) = match key.0 {
+                        Stage::Rain => (&mut cache.rain, self.rain_capacity),
+                        Stage::Finish => (&mut cache.finish, self.capacity),
+                    };
+                    order.push_back(key);
+                    let old: Vec<Key> = (capacity..order.len())
+                        .filter_map(|_| order.pop_front())
+                        .collect();
+                    for k in old {
+                        cache.slots.remove(&k);
+                    }
+                    plane.clone()
+                }
+            },
+            Err(_) => {
+                if claim.is_some() {
+                    cache.slots.remove(&key);
+                }
+                drop(cache);
+                if let Some(making) = claim {
+                    making.finish();
+                }
+                return made;
+            }
+        };
+        drop(cache);
+        if let Some(making) = claim {
+            making.finish();
+        }
+        Ok(stored)
     }
 
-    fn erode_tile(&self, key: TileKey) -> Result<TileDelta, JoinError> {
-        let t = self.tile_window(key)?;
-        Ok(Arc::new(
-            t.eroded.iter().zip(&t.base).map(|(e, b)| e - b).collect(),
-        ))
+    /// The un-eroded ground over `window`, with the valleys cut.
+    fn ground(&self, window: Window) -> Result<WorldGrid, JoinError> {
+        let n = window.side as usize;
+        let mut grid = self
+            .world
+            .generate_lattice(window.first, self.world.config().cell, n, n)?;
+        if let Some(v) = &self.valleys {
+            v.apply(grid.heights_mut(), window.first, n);
+        }
+        Ok(grid)
     }
 
-    /// Tile `key`'s window eroded on its own, as a field larger than any chunk.
+    /// Writes onto `heights` (the samples of `window`) the rained heights of the tiles in
+    /// `tiles` over it, in order of phase: each sample ends as the output of the latest
+    /// phase's tile whose window holds it.
+    fn lay_rain(
+        &self,
+        heights: &mut [f32],
+        window: Window,
+        mut tiles: Vec<TileKey>,
+    ) -> Result<(), JoinError> {
+        tiles.sort_by_key(|&k| (Self::phase(k), k));
+        let n = window.side;
+        for key in tiles {
+            let from = self.rain_window(key);
+            let Some([xs, zs]) = window.overlap(from) else {
+                continue;
+            };
+            let out = self.rained(key)?;
+            for j in zs {
+                let dst = ((j - window.first[1]) * n + xs.start - window.first[0]) as usize;
+                let src = ((j - from.first[1]) * from.side + xs.start - from.first[0]) as usize;
+                let len = (xs.end - xs.start) as usize;
+                heights[dst..dst + len].copy_from_slice(&out[src..src + len]);
+            }
+        }
+        Ok(())
+    }
+
+    /// Rain tile `key`'s heights over its window after its droplets.
+    fn rained(&self, key: TileKey) -> Result<Plane, JoinError> {
+        self.cached((Stage::Rain, key.0, key.1), || {
+            let window = self.rain_window(key);
+            let grid = self.ground(window)?;
+            let mut heights = grid.heights().to_vec();
+            let phase = Self::phase(key);
+            let earlier: Vec<TileKey> = (-1..=1)
+                .flat_map(|dz| (-1..=1).map(move |dx| (key.0 + dx, key.1 + dz)))
+                .filter(|&k| Self::phase(k) < phase)
+                .collect();
+            self.lay_rain(&mut heights, window, earlier)?;
+            let config = self.world.config();
+            let seed = mix64(
+                derive_seed(config.seed, "erosion/rain-tiles")
+                    ^ mix64(key.0 as u64 ^ mix64(key.1 as u64)),
+            );
+            let n = window.side as usize;
+            let core = self.reach as usize;
+            rain_on_window(
+                &mut heights,
+                &self.world.erodibility(&grid),
+                Some(&grid.layout()[LayoutMap::Humidity.index()]),
+                (n, n),
+                ((core, core), (self.rain as usize, self.rain as usize)),
+                &self.settings,
+                config.sea_level,
+                seed,
+            );
+            Ok(Arc::new(heights))
+        })
+    }
+
+    /// Finish tile `key`'s window: un-eroded, rained, settled and slid.
+    fn finished(&self, key: TileKey) -> Result<TileWindow, JoinError> {
+        let window = self.finish_window(key);
+        let grid = self.ground(window)?;
+        let base = grid.heights().to_vec();
+        let mut heights = base.clone();
+        let span = |a: usize| {
+            let lo = -((self.rain + self.reach - window.first[a]).div_euclid(self.rain));
+            let hi = (window.first[a] + window.side - 1 + self.reach).div_euclid(self.rain);
+            lo..=hi
+        };
+        let tiles: Vec<TileKey> = span(1).flat_map(|z| span(0).map(move |x| (x, z))).collect();
+        self.lay_rain(&mut heights, window, tiles)?;
+        let n = window.side as usize;
+        let soil = self.world.soil(&grid, self.settings.soil_depth);
+        let climate = Climate {
+            soil: Some(&soil),
+            sea_level: self.world.config().sea_level,
+            ..Climate::default()
+        };
+        settle_and_slide(
+            &mut heights,
+            &base,
+            n,
+            n,
+            self.world.config().cell,
+            &self.settings,
+            &climate,
+        );
+        Ok(TileWindow {
+            first: window.first,
+            base,
+            eroded: heights,
+        })
+    }
+
+    /// Finish tile `key`'s core eroded: its `tile x tile` samples from the first, row-major.
+    fn core(&self, key: TileKey) -> Result<Plane, JoinError> {
+        self.cached((Stage::Finish, key.0, key.1), || {
+            let t = self.finished(key)?;
+            let (n, a, tile) = (self.window(), self.apron as usize, self.tile as usize);
+            let mut core = Vec::with_capacity(tile * tile);
+            for r in a..a + tile {
+                core.extend_from_slice(&t.eroded[r * n + a..r * n + a + tile]);
+            }
+            Ok(Arc::new(core))
+        })
+    }
+
+    /// Finish tile `key`'s window eroded on its own (made anew, not from the cache of finish
+    /// tiles).
     ///
     /// # Errors
-    /// If the tile lies beyond the supported coordinates or the erosion settings are out of
-    /// range.
-    pub fn tile_window(&self, (tx, tz): TileKey) -> Result<TileWindow, JoinError> {
-        let n = self.window();
-        let first = [tx * self.tile - self.apron, tz * self.tile - self.apron];
-        let config = self.world.config();
-        let mut grid = self.world.generate_lattice(first, config.cell, n, n)?;
-        if let Some(v) = &self.valleys {
-            v.apply(grid.heights_mut(), first, n);
-        }
-        let base = grid.heights().to_vec();
-        let seed =
-            mix64(derive_seed(config.seed, "erosion/tiles") ^ mix64(tx as u64 ^ mix64(tz as u64)));
-        // The droplets, settling and thermal erosion only: the fluvial pass and the last
-        // filling need the whole of a finite field (rivers gather from anywhere upstream, a
-        // hollow drains over its lowest rim), which an endless world's tile is not; a finite
-        // range's valleys come from [`Valleys`], cut into the window above.
-        let mut settings = ErosionConfig {
-            fill_after: false,
-            ..config.erosion.clone()
-        };
-        settings.fluvial.enabled = false;
-        self.world.erode_with(&mut grid, &settings, seed, &|_| {})?;
-        Ok(TileWindow {
-            first,
-            base,
-            eroded: grid.heights().to_vec(),
-        })
+    /// If the tile lies beyond the supported coordinates.
+    pub fn tile_window(&self, key: TileKey) -> Result<TileWindow, JoinError> {
+        self.finished(key)
     }
 
     /// The tile whose core holds lattice sample `(i, j)`.
@@ -236,58 +505,29 @@ impl<'w> ErosionTiles<'w> {
         (i.div_euclid(self.tile), j.div_euclid(self.tile))
     }
 
-    /// Cells of the cross-fade band (centred on each tile edge).
-    #[must_use]
-    pub fn fade(&self) -> usize {
-        self.fade as usize
-    }
-
-    /// A tile's weight along one axis at lattice index `i`: 1 in its core, a smoothstep over
-    /// `fade` cells centred on each edge of the core.
-    fn axis_weight(&self, t: i64, i: i64) -> f32 {
-        let half = self.fade / 2;
-        let ramp = |x: i64| {
-            let u = ((x + half) as f32 / self.fade as f32).clamp(0.0, 1.0);
-            u * u * (3.0 - 2.0 * u)
-        };
-        let (lo, hi) = (t * self.tile, (t + 1) * self.tile);
-        ramp(i - lo) * (1.0 - ramp(i - hi))
-    }
-
     /// Erodes `grid`, a grid on the world lattice starting at sample `first`, in place: each
-    /// sample gets the valleys' change (if any) and the cross-faded erosion of the tiles over it.
+    /// sample takes its finish tile's eroded height (the valleys, if any, included).
     ///
     /// # Errors
-    /// If the erosion settings are out of range (a validated config's never are).
+    /// If the grid lies beyond the supported coordinates.
     pub fn erode_grid(&self, grid: &mut WorldGrid, first: [i64; 2]) -> Result<(), JoinError> {
         let (w, h) = (grid.region().width() as i64, grid.region().height() as i64);
-        let half = self.fade / 2;
-        let span =
-            |a: i64, b: i64| (a - half).div_euclid(self.tile)..=(b + half).div_euclid(self.tile);
-        let n = self.window() as i64;
-        if let Some(v) = &self.valleys {
-            v.apply(grid.heights_mut(), first, w as usize);
+        if w == 0 || h == 0 {
+            return Ok(());
         }
+        let t = self.tile;
+        let span = |a: i64, len: i64| a.div_euclid(t)..=(a + len - 1).div_euclid(t);
         let heights = grid.heights_mut();
-        for tz in span(first[1], first[1] + h - 1) {
-            for tx in span(first[0], first[0] + w - 1) {
-                let delta = self.delta((tx, tz))?;
-                let origin = [tx * self.tile - self.apron, tz * self.tile - self.apron];
-                for r in 0..h {
-                    let j = first[1] + r;
-                    let wz = self.axis_weight(tz, j);
-                    if wz == 0.0 {
-                        continue;
-                    }
-                    for c in 0..w {
-                        let i = first[0] + c;
-                        let wgt = wz * self.axis_weight(tx, i);
-                        if wgt > 0.0 {
-                            let (li, lj) = (i - origin[0], j - origin[1]);
-                            debug_assert!((0..n).contains(&li) && (0..n).contains(&lj));
-                            heights[(r * w + c) as usize] += wgt * delta[(lj * n + li) as usize];
-                        }
-                    }
+        for tz in span(first[1], h) {
+            for tx in span(first[0], w) {
+                let core = self.core((tx, tz))?;
+                let xs = first[0].max(tx * t)..(first[0] + w).min((tx + 1) * t);
+                let zs = first[1].max(tz * t)..(first[1] + h).min((tz + 1) * t);
+                let len = (xs.end - xs.start) as usize;
+                for j in zs {
+                    let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
+                    let src = ((j - tz * t) * t + xs.start - tx * t) as usize;
+                    heights[dst..dst + len].copy_from_slice(&core[src..src + len]);
                 }
             }
         }
