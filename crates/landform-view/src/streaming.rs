@@ -85,7 +85,8 @@ struct WorldState {
 
 impl WorldState {
     fn new(world: Arc<World>, ground: Arc<GroundLayers>, settings: &StreamSettings) -> Self {
-        // Enough tiles for the view and its neighbours, bounded: 0.6 MB a tile.
+        // Enough finish tiles for the view and its neighbours, bounded: about 0.6 MB a finish
+        // tile with its share of rain tiles (`ErosionTiles::cache_bytes`).
         let span = EROSION_TILE as f64 * world.config().cell;
         let across = (2.0 * settings.view_distance / span).ceil() as usize + 3;
         Self {

@@ -194,8 +194,8 @@ impl ErosionTiles<'static> {
 
 impl<'w> ErosionTiles<'w> {
     /// Erosion tiles for `world` (its `[erosion]` settings) with finish tiles of `tile` cells
-    /// (at least 16), keeping up to `capacity` of them and the rain tiles of as large an area
-    /// around them.
+    /// (at least 16), keeping up to `capacity` of them and rain tiles of half their area and
+    /// 64 more.
     #[must_use]
     pub fn new(world: &'w World, tile: usize, capacity: usize) -> Self {
         Self::with_world(WorldRef::Borrowed(world), tile, capacity)
@@ -217,9 +217,10 @@ impl<'w> ErosionTiles<'w> {
         let rain = settings.tile_size() as i64;
         let reach = settings.reach() as i64;
         let capacity = capacity.max(4);
-        // The rain tiles under the finish tiles kept, and a ring of them around.
-        let per = (tile + 2 * apron).div_euclid(rain) + 3;
-        let rain_capacity = (capacity as i64 * per * per).max(36) as usize;
+        // Rain tiles are needed while the finish tiles beside them are made: half the area of
+        // the finish tiles kept, and room for the frontier of a small cache.
+        let per = (tile as usize).div_ceil(rain as usize);
+        let rain_capacity = capacity * per * per / 2 + 64;
         Self {
             world,
             settings,

@@ -1,6 +1,7 @@
 //! The joining layer: pieces of an endless world that can be made on their own, in any order,
 //! on any thread, and join their neighbours exactly: chunks with meshes and instances
-//! ([`chunk`]), and erosion on fixed overlapping tiles cross-faded into a seamless eroded world
+//! ([`chunk`]), and erosion on fixed tiles (rain tiles in phases, then exact finish tiles) into
+//! one seamless eroded world
 //! ([`erosion_tiles`]), and the valleys of a finite range that tiles share ([`valleys`]).
 //! Everything here is built from [`crate::world::World`] and the grids
 //! below it; nothing below imports from here.
