@@ -254,7 +254,8 @@ mod eroded {
     /// The rain tiles make one eroded field and the finish tiles settle it exactly: the eroded
     /// world does not depend on the finish tiles' size (a grid across several tiles' edges,
     /// eroded through tiles of 64 and of 48 cells, gets the same bits), where tiles that each
-    /// rained on their own would differ by the droplets' whole work along every edge.
+    /// rained on their own would differ by the droplets' whole work along every edge; and a
+    /// sliver of a tile, eroded on a window of its own, agrees with it.
     #[test]
     fn the_eroded_world_does_not_depend_on_the_finish_tile_size() {
         let w = small_world();
@@ -278,6 +279,21 @@ mod eroded {
         assert!(moved > 1.0, "erosion moved at most {moved} m");
         for (k, (x, y)) in a.heights().iter().zip(b.heights()).enumerate() {
             assert_eq!(x.to_bits(), y.to_bits(), "sample {k}: {x} against {y}");
+        }
+        // A sliver of a tile is eroded on its own window, not through the whole tile: the same
+        // bits as the grid's columns there.
+        let tiles = ErosionTiles::new(&w, 64, 16);
+        let at = [-70 + 121, 30];
+        let mut strip = w.generate_lattice(at, w.config().cell, 3, 150).unwrap();
+        tiles.erode_grid(&mut strip, at).unwrap();
+        for r in 0..150 {
+            for c in 0..3 {
+                assert_eq!(
+                    strip.height(c, r).to_bits(),
+                    a.height(c + 121, r).to_bits(),
+                    "strip sample ({c}, {r})"
+                );
+            }
         }
     }
 }

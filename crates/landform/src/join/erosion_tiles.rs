@@ -105,11 +105,11 @@ impl std::ops::Deref for WorldRef<'_> {
     }
 }
 
-/// A square of lattice samples: its first sample and side.
+/// A rectangle of lattice samples: its first sample and its size along x and z.
 #[derive(Debug, Clone, Copy)]
 struct Window {
     first: [i64; 2],
-    side: i64,
+    size: [i64; 2],
 }
 
 impl Window {
@@ -117,7 +117,7 @@ impl Window {
     fn overlap(self, other: Window) -> Option<[std::ops::Range<i64>; 2]> {
         let along = |a: usize| {
             let lo = self.first[a].max(other.first[a]);
-            let hi = (self.first[a] + self.side).min(other.first[a] + other.side);
+            let hi = (self.first[a] + self.size[a]).min(other.first[a] + other.size[a]);
             (lo < hi).then_some(lo..hi)
         };
         Some([along(0)?, along(1)?])
@@ -258,20 +258,20 @@ impl<'w> ErosionTiles<'w> {
     /// Samples a side of one finish tile's window.
     #[must_use]
     pub fn window(&self) -> usize {
-        self.finish_window((0, 0)).side as usize
+        self.finish_window((0, 0)).size[0] as usize
     }
 
     /// Samples a side of the largest window one tile erodes (a finish or a rain tile's).
     #[must_use]
     pub fn largest_window(&self) -> usize {
-        self.window().max(self.rain_window((0, 0)).side as usize)
+        self.window().max(self.rain_window((0, 0)).size[0] as usize)
     }
 
     /// Bytes the cache holds when full: `capacity` finish cores and the rain windows kept
     /// with them, f32 each sample.
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
-        let side = self.rain_window((0, 0)).side as usize;
+        let side = self.rain_window((0, 0)).size[0] as usize;
         self.capacity * self.tile_size().pow(2) * 4 + self.rain_capacity * side * side * 4
     }
 
@@ -290,14 +290,14 @@ impl<'w> ErosionTiles<'w> {
     fn finish_window(&self, (tx, tz): TileKey) -> Window {
         Window {
             first: [tx * self.tile - self.apron, tz * self.tile - self.apron],
-            side: self.tile + 2 * self.apron + 1,
+            size: [self.tile + 2 * self.apron + 1; 2],
         }
     }
 
     fn rain_window(&self, (tx, tz): TileKey) -> Window {
         Window {
             first: [tx * self.rain - self.reach, tz * self.rain - self.reach],
-            side: self.rain + 2 * self.reach + 1,
+            size: [self.rain + 2 * self.reach + 1; 2],
         }
     }
 
@@ -370,14 +370,22 @@ impl<'w> ErosionTiles<'w> {
         Ok(stored)
     }
 
+    /// The tile `key` if the cache holds it made.
+    fn ready(&self, key: Key) -> Option<Plane> {
+        match self.cache.lock().expect("cache lock").slots.get(&key) {
+            Some(Slot::Ready(plane)) => Some(plane.clone()),
+            _ => None,
+        }
+    }
+
     /// The un-eroded ground over `window`, with the valleys cut.
     fn ground(&self, window: Window) -> Result<WorldGrid, JoinError> {
-        let n = window.side as usize;
+        let [w, h] = window.size.map(|v| v as usize);
         let mut grid = self
             .world
-            .generate_lattice(window.first, self.world.config().cell, n, n)?;
+            .generate_lattice(window.first, self.world.config().cell, w, h)?;
         if let Some(v) = &self.valleys {
-            v.apply(grid.heights_mut(), window.first, n);
+            v.apply(grid.heights_mut(), window.first, w);
         }
         Ok(grid)
     }
@@ -392,7 +400,7 @@ impl<'w> ErosionTiles<'w> {
         mut tiles: Vec<TileKey>,
     ) -> Result<(), JoinError> {
         tiles.sort_by_key(|&k| (Self::phase(k), k));
-        let n = window.side;
+        let n = window.size[0];
         for key in tiles {
             let from = self.rain_window(key);
             let Some([xs, zs]) = window.overlap(from) else {
@@ -401,7 +409,7 @@ impl<'w> ErosionTiles<'w> {
             let out = self.rained(key)?;
             for j in zs {
                 let dst = ((j - window.first[1]) * n + xs.start - window.first[0]) as usize;
-                let src = ((j - from.first[1]) * from.side + xs.start - from.first[0]) as usize;
+                let src = ((j - from.first[1]) * from.size[0] + xs.start - from.first[0]) as usize;
                 let len = (xs.end - xs.start) as usize;
                 heights[dst..dst + len].copy_from_slice(&out[src..src + len]);
             }
@@ -426,7 +434,7 @@ impl<'w> ErosionTiles<'w> {
                 derive_seed(config.seed, "erosion/rain-tiles")
                     ^ mix64(key.0 as u64 ^ mix64(key.1 as u64)),
             );
-            let n = window.side as usize;
+            let n = window.size[0] as usize;
             let core = self.reach as usize;
             rain_on_window(
                 &mut heights,
@@ -444,18 +452,23 @@ impl<'w> ErosionTiles<'w> {
 
     /// Finish tile `key`'s window: un-eroded, rained, settled and slid.
     fn finished(&self, key: TileKey) -> Result<TileWindow, JoinError> {
-        let window = self.finish_window(key);
+        self.settled(self.finish_window(key))
+    }
+
+    /// `window` un-eroded, rained, settled and slid: exact (the whole world's) at least the
+    /// finish apron inside its edges.
+    fn settled(&self, window: Window) -> Result<TileWindow, JoinError> {
         let grid = self.ground(window)?;
         let base = grid.heights().to_vec();
         let mut heights = base.clone();
         let span = |a: usize| {
             let lo = -((self.rain + self.reach - window.first[a]).div_euclid(self.rain));
-            let hi = (window.first[a] + window.side - 1 + self.reach).div_euclid(self.rain);
+            let hi = (window.first[a] + window.size[a] - 1 + self.reach).div_euclid(self.rain);
             lo..=hi
         };
         let tiles: Vec<TileKey> = span(1).flat_map(|z| span(0).map(move |x| (x, z))).collect();
         self.lay_rain(&mut heights, window, tiles)?;
-        let n = window.side as usize;
+        let [w, h] = window.size.map(|v| v as usize);
         let soil = self.world.soil(&grid, self.settings.soil_depth);
         let climate = Climate {
             soil: Some(&soil),
@@ -465,8 +478,8 @@ impl<'w> ErosionTiles<'w> {
         settle_and_slide(
             &mut heights,
             &base,
-            n,
-            n,
+            w,
+            h,
             self.world.config().cell,
             &self.settings,
             &climate,
@@ -521,10 +534,31 @@ impl<'w> ErosionTiles<'w> {
         let heights = grid.heights_mut();
         for tz in span(first[1], h) {
             for tx in span(first[0], w) {
-                let core = self.core((tx, tz))?;
                 let xs = first[0].max(tx * t)..(first[0] + w).min((tx + 1) * t);
                 let zs = first[1].max(tz * t)..(first[1] + h).min((tz + 1) * t);
                 let len = (xs.end - xs.start) as usize;
+                let ready = self.ready((Stage::Finish, tx, tz));
+                if ready.is_none() && 4 * len as i64 * (zs.end - zs.start) < t * t {
+                    // A sliver of the tile (a chunk's apron of normals, a grid's edge): erode
+                    // the sliver and the finish apron around it rather than the whole tile.
+                    // The same bits: the settling and sliding are exact that far inside.
+                    let a = self.apron;
+                    let window = Window {
+                        first: [xs.start - a, zs.start - a],
+                        size: [xs.end - xs.start + 2 * a, zs.end - zs.start + 2 * a],
+                    };
+                    let part = self.settled(window)?;
+                    for j in zs {
+                        let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
+                        let src = ((j - window.first[1]) * window.size[0] + a) as usize;
+                        heights[dst..dst + len].copy_from_slice(&part.eroded[src..src + len]);
+                    }
+                    continue;
+                }
+                let core = match ready {
+                    Some(core) => core,
+                    None => self.core((tx, tz))?,
+                };
                 for j in zs {
                     let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
                     let src = ((j - tz * t) * t + xs.start - tx * t) as usize;
