@@ -51,8 +51,11 @@ type TileKey = (i64, i64);
 enum Stage {
     /// A rain tile's heights over its window after its droplets.
     Rain,
-    /// A finish tile's erosion (eroded minus un-eroded height) over its window.
+    /// A finish tile's core, eroded.
     Finish,
+    /// A block of `rain x rain` samples of un-eroded ground: heights, humidity, erodibility
+    /// and soil, four planes one after another.
+    Ground,
 }
 
 type Key = (Stage, i64, i64);
@@ -181,6 +184,7 @@ struct Cache {
     /// Made tiles of each stage, oldest first.
     rain: VecDeque<Key>,
     finish: VecDeque<Key>,
+    ground: VecDeque<Key>,
 }
 
 impl ErosionTiles<'static> {
@@ -267,12 +271,21 @@ impl<'w> ErosionTiles<'w> {
         self.window().max(self.rain_window((0, 0)).size[0] as usize)
     }
 
-    /// Bytes the cache holds when full: `capacity` finish cores and the rain windows kept
-    /// with them, f32 each sample.
+    /// Bytes the cache holds when full: `capacity` finish cores, the rain windows kept with
+    /// them and the ground blocks under those being made, f32 each sample.
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
         let side = self.rain_window((0, 0)).size[0] as usize;
-        self.capacity * self.tile_size().pow(2) * 4 + self.rain_capacity * side * side * 4
+        let block = 4 * self.rain_tile_size().pow(2);
+        (self.capacity * self.tile_size().pow(2)
+            + self.rain_capacity * side * side
+            + self.ground_capacity() * block)
+            * 4
+    }
+
+    /// Ground blocks kept: enough for the windows being made, a quarter of the rain tiles.
+    fn ground_capacity(&self) -> usize {
+        (self.rain_capacity / 4).max(64)
     }
 
     /// Finish tile side in cells.
@@ -341,6 +354,7 @@ impl<'w> ErosionTiles<'w> {
                     let (order, capacity) = match key.0 {
                         Stage::Rain => (&mut cache.rain, self.rain_capacity),
                         Stage::Finish => (&mut cache.finish, self.capacity),
+                        Stage::Ground => (&mut cache.ground, self.ground_capacity()),
                     };
                     order.push_back(key);
                     let old: Vec<Key> = (capacity..order.len())
@@ -378,16 +392,61 @@ impl<'w> ErosionTiles<'w> {
         }
     }
 
-    /// The un-eroded ground over `window`, with the valleys cut.
-    fn ground(&self, window: Window) -> Result<WorldGrid, JoinError> {
+    /// Ground block `key`: `rain x rain` samples from `key * rain`, the un-eroded heights with
+    /// the valleys cut, the humidity, erodibility and soil, one plane after another.
+    fn ground_block(&self, key: TileKey) -> Result<Plane, JoinError> {
+        self.cached((Stage::Ground, key.0, key.1), || {
+            let d = self.rain as usize;
+            let first = [key.0 * self.rain, key.1 * self.rain];
+            let mut grid = self
+                .world
+                .generate_lattice(first, self.world.config().cell, d, d)?;
+            if let Some(v) = &self.valleys {
+                v.apply(grid.heights_mut(), first, d);
+            }
+            let mut planes = Vec::with_capacity(4 * d * d);
+            planes.extend_from_slice(grid.heights());
+            planes.extend_from_slice(&grid.layout()[LayoutMap::Humidity.index()]);
+            planes.extend_from_slice(&self.world.erodibility(&grid));
+            planes.extend_from_slice(&self.world.soil(&grid, self.settings.soil_depth));
+            Ok(Arc::new(planes))
+        })
+    }
+
+    /// The un-eroded ground over `window` from the ground blocks under it (each sample made
+    /// once, however many windows hold it): heights (the valleys cut), humidity, erodibility
+    /// and soil.
+    fn ground(&self, window: Window) -> Result<[Vec<f32>; 4], JoinError> {
         let [w, h] = window.size.map(|v| v as usize);
-        let mut grid = self
-            .world
-            .generate_lattice(window.first, self.world.config().cell, w, h)?;
-        if let Some(v) = &self.valleys {
-            v.apply(grid.heights_mut(), window.first, w);
+        let d = self.rain;
+        let mut out: [Vec<f32>; 4] = std::array::from_fn(|_| vec![0.0; w * h]);
+        let blocks = |a: usize| {
+            window.first[a].div_euclid(d)..=(window.first[a] + window.size[a] - 1).div_euclid(d)
+        };
+        for bz in blocks(1) {
+            for bx in blocks(0) {
+                let block = Window {
+                    first: [bx * d, bz * d],
+                    size: [d, d],
+                };
+                let Some([xs, zs]) = window.overlap(block) else {
+                    continue;
+                };
+                let planes = self.ground_block((bx, bz))?;
+                let len = (xs.end - xs.start) as usize;
+                let plane = (d * d) as usize;
+                for j in zs {
+                    let dst =
+                        ((j - window.first[1]) * w as i64 + xs.start - window.first[0]) as usize;
+                    let src = ((j - bz * d) * d + xs.start - bx * d) as usize;
+                    for (k, o) in out.iter_mut().enumerate() {
+                        let from = &planes[k * plane + src..k * plane + src + len];
+                        o[dst..dst + len].copy_from_slice(from);
+                    }
+                }
+            }
         }
-        Ok(grid)
+        Ok(out)
     }
 
     /// Writes onto `heights` (the samples of `window`) the rained heights of the tiles in
@@ -421,8 +480,7 @@ impl<'w> ErosionTiles<'w> {
     fn rained(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Rain, key.0, key.1), || {
             let window = self.rain_window(key);
-            let grid = self.ground(window)?;
-            let mut heights = grid.heights().to_vec();
+            let [mut heights, humidity, erodibility, _] = self.ground(window)?;
             let phase = Self::phase(key);
             let earlier: Vec<TileKey> = (-1..=1)
                 .flat_map(|dz| (-1..=1).map(move |dx| (key.0 + dx, key.1 + dz)))
@@ -438,8 +496,8 @@ impl<'w> ErosionTiles<'w> {
             let core = self.reach as usize;
             rain_on_window(
                 &mut heights,
-                &self.world.erodibility(&grid),
-                Some(&grid.layout()[LayoutMap::Humidity.index()]),
+                &erodibility,
+                Some(&humidity),
                 (n, n),
                 ((core, core), (self.rain as usize, self.rain as usize)),
                 &self.settings,
@@ -458,8 +516,7 @@ impl<'w> ErosionTiles<'w> {
     /// `window` un-eroded, rained, settled and slid: exact (the whole world's) at least the
     /// finish apron inside its edges.
     fn settled(&self, window: Window) -> Result<TileWindow, JoinError> {
-        let grid = self.ground(window)?;
-        let base = grid.heights().to_vec();
+        let [base, _, _, soil] = self.ground(window)?;
         let mut heights = base.clone();
         let span = |a: usize| {
             let lo = -((self.rain + self.reach - window.first[a]).div_euclid(self.rain));
@@ -469,7 +526,6 @@ impl<'w> ErosionTiles<'w> {
         let tiles: Vec<TileKey> = span(1).flat_map(|z| span(0).map(move |x| (x, z))).collect();
         self.lay_rain(&mut heights, window, tiles)?;
         let [w, h] = window.size.map(|v| v as usize);
-        let soil = self.world.soil(&grid, self.settings.soil_depth);
         let climate = Climate {
             soil: Some(&soil),
             sea_level: self.world.config().sea_level,
