@@ -213,11 +213,13 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
             args.world.force,
         )?;
         // A worker erodes one window at a time (the grid and the erosion's own planes); the
-        // cache keeps deltas of a few windows per thread.
+        // cache keeps the finish tiles of a few windows per thread and the rain tiles and
+        // ground around them.
         per_tile = per_tile.saturating_add(
             window.saturating_mul((crate::args::bytes_per_sample(config.biomes.len()) + 16) as u64),
         );
-        shared = (4 * threads + 8).saturating_mul(window).saturating_mul(4);
+        let capacity = (4 * threads + 8) as usize;
+        shared = ErosionTiles::new(&world, EROSION_TILE, capacity).cache_bytes() as u64;
         if config.erosion.fluvial.enabled {
             // The valleys: one fluvial pass over the range plus a margin, on a coarse grid.
             let ([w, h], _) = Valleys::nodes_of(&world, range_first, range_cells);

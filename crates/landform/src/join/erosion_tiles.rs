@@ -15,11 +15,18 @@
 //!    apron, and no seam is left between tiles. The dependencies reach at most three tiles.
 //! 2. **Finish tiles** of `tile` cells settle the sediment and run the thermal steps on their
 //!    window of the rained field: the core and an apron of one cell more than the settling's
-//!    and the thermal steps' iterations. Both are Jacobi steps over the eight neighbours (a
-//!    cell's next value depends on its neighbours' values before the step alone), so what the
-//!    window's edge changes travels one cell a step and never reaches the core: every sample
-//!    of a core is what settling and sliding the whole rained world would give, to the bit.
-//!    A point's eroded height is its finish tile's core there; no cross-fade is needed.
+//!    and the thermal steps' iterations. Both are Jacobi steps over a cell's neighbours (four
+//!    for settling, eight for the thermal steps: a cell's next value depends on its
+//!    neighbours' values before the step alone), so what the window's edge changes travels
+//!    one cell a step and never reaches the core: every sample of a core is what settling and
+//!    sliding the whole rained world would give, to the bit. A point's eroded height is its
+//!    finish tile's core there; no cross-fade is needed. Since any window gives those bits that
+//!    far inside its edges, a grid that needs only a sliver of a tile not yet made (a chunk's
+//!    apron of normals) settles a window around the sliver instead of making the whole tile.
+//!
+//! The un-eroded ground the windows start from (heights with the valleys cut, humidity,
+//! erodibility, soil) is made once per block of `rain x rain` samples and shared by every
+//! window over it.
 //!
 //! Every point's eroded height therefore depends only on the config, the seed and its
 //! position. The endless world runs the droplets, settling and thermal steps of its
