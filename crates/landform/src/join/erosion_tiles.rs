@@ -21,8 +21,11 @@
 //!    one cell a step and never reaches the core: every sample of a core is what settling and
 //!    sliding the whole rained world would give, to the bit. A point's eroded height is its
 //!    finish tile's core there; no cross-fade is needed. Since any window gives those bits that
-//!    far inside its edges, a grid that needs only a sliver of a tile not yet made (a chunk's
-//!    apron of normals) settles a window around the sliver instead of making the whole tile.
+//!    far inside its edges, a finish tile keeps a ring of 8 samples around its core as well
+//!    (its apron is 8 cells wider), so that a grid a little larger than a core (a chunk's
+//!    apron of normals, its plants' margin) is served by one tile; and a grid that needs only
+//!    a sliver of a tile nobody has made settles a window around the sliver instead of making
+//!    the whole tile (the edge of a finite range).
 //!
 //! The un-eroded ground the windows start from (heights with the valleys cut, humidity,
 //! erodibility, soil) is made once per block of `rain x rain` samples and shared by every
@@ -35,12 +38,16 @@
 //! lowest rim), which an endless world is not; a finite range's valleys come from [`Valleys`],
 //! cut into the ground before the droplets.
 //!
-//! Tiles are kept in a bounded cache. A thread that needs a tile another thread is making
+//! The rain tiles a finish window needs, and the earlier-phase tiles they rain after, are made
+//! phase by phase, the tiles of a phase in parallel on rayon's pool. Tiles are kept in a
+//! bounded cache. A thread that needs a tile another thread is making
 //! waits for it, unless it is a worker of rayon's pool: a worker that waited could, while
 //! waiting, run (steal) a job that needs a tile it is making itself, so it makes the tile too
 //! (the same bytes) and keeps whichever was stored first.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
+
+use rayon::prelude::*;
 use std::sync::{Arc, Condvar, Mutex};
 
 use super::valleys::Valleys;
@@ -142,9 +149,14 @@ pub struct ErosionTiles<'w> {
     world: WorldRef<'w>,
     /// The world's erosion settings in cells, the steps an endless world runs.
     settings: ErosionConfig,
-    /// Finish tiles: side and apron, in cells.
+    /// Finish tiles: side and apron, in cells; `exact`, the cells inside a window's edge from
+    /// which its settled samples are the whole world's; `ring`, the samples around the core a
+    /// finish tile keeps (exact too), so that a grid a little larger than a core (a chunk's
+    /// apron of normals, its plants' margin) is served by one tile.
     tile: i64,
     apron: i64,
+    exact: i64,
+    ring: i64,
     /// Rain tiles: side, and the droplets' reach around the core.
     rain: i64,
     reach: i64,
@@ -222,8 +234,10 @@ impl<'w> ErosionTiles<'w> {
         settings.fill_pits = false;
         settings.fill_after = false;
         // What a window's edge changes travels one cell a settling or thermal step.
-        let apron =
+        let exact =
             i64::from(settings.settle_iterations) + i64::from(settings.thermal_iterations) + 1;
+        let ring = 8;
+        let apron = exact + ring;
         let tile = tile.max(16) as i64;
         let rain = settings.tile_size() as i64;
         let reach = settings.reach() as i64;
@@ -237,6 +251,8 @@ impl<'w> ErosionTiles<'w> {
             settings,
             tile,
             apron,
+            exact,
+            ring,
             rain,
             reach,
             capacity,
@@ -483,6 +499,37 @@ impl<'w> ErosionTiles<'w> {
         Ok(())
     }
 
+    /// Makes the rain tiles `tiles` and every earlier-phase neighbour they rain after, phase
+    /// by phase, the tiles of a phase in parallel (each tile's droplets run on one thread, so
+    /// one tile at a time would leave the other cores idle).
+    fn make_rain(&self, tiles: &[TileKey]) -> Result<(), JoinError> {
+        let mut need: HashSet<TileKey> = tiles.iter().copied().collect();
+        let mut todo: Vec<TileKey> = tiles.to_vec();
+        while let Some(key) = todo.pop() {
+            for dz in -1..=1 {
+                for dx in -1..=1 {
+                    let k = (key.0 + dx, key.1 + dz);
+                    if Self::phase(k) < Self::phase(key) && need.insert(k) {
+                        todo.push(k);
+                    }
+                }
+            }
+        }
+        for phase in 0..4 {
+            let mut group: Vec<TileKey> = need
+                .iter()
+                .copied()
+                .filter(|&k| Self::phase(k) == phase)
+                .filter(|&k| self.ready((Stage::Rain, k.0, k.1)).is_none())
+                .collect();
+            group.sort_unstable();
+            group
+                .par_iter()
+                .try_for_each(|&k| self.rained(k).map(|_| ()))?;
+        }
+        Ok(())
+    }
+
     /// Rain tile `key`'s heights over its window after its droplets.
     fn rained(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Rain, key.0, key.1), || {
@@ -531,6 +578,7 @@ impl<'w> ErosionTiles<'w> {
             lo..=hi
         };
         let tiles: Vec<TileKey> = span(1).flat_map(|z| span(0).map(move |x| (x, z))).collect();
+        self.make_rain(&tiles)?;
         self.lay_rain(&mut heights, window, tiles)?;
         let [w, h] = window.size.map(|v| v as usize);
         let climate = Climate {
@@ -554,17 +602,32 @@ impl<'w> ErosionTiles<'w> {
         })
     }
 
-    /// Finish tile `key`'s core eroded: its `tile x tile` samples from the first, row-major.
+    /// Finish tile `key`'s core and ring eroded: `tile + 2 ring` samples a side from `ring`
+    /// before the core's first, row-major.
     fn core(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Finish, key.0, key.1), || {
             let t = self.finished(key)?;
-            let (n, a, tile) = (self.window(), self.apron as usize, self.tile as usize);
-            let mut core = Vec::with_capacity(tile * tile);
-            for r in a..a + tile {
-                core.extend_from_slice(&t.eroded[r * n + a..r * n + a + tile]);
+            let n = self.window();
+            let (from, side) = ((self.apron - self.ring) as usize, self.core_side() as usize);
+            let mut core = Vec::with_capacity(side * side);
+            for r in from..from + side {
+                core.extend_from_slice(&t.eroded[r * n + from..r * n + from + side]);
             }
             Ok(Arc::new(core))
         })
+    }
+
+    /// Samples a side of a finish tile's core and ring.
+    fn core_side(&self) -> i64 {
+        self.tile + 2 * self.ring
+    }
+
+    /// Finish tile `key`'s core and ring as a window.
+    fn kept(&self, (tx, tz): TileKey) -> Window {
+        Window {
+            first: [tx * self.tile - self.ring, tz * self.tile - self.ring],
+            size: [self.core_side(); 2],
+        }
     }
 
     /// Finish tile `key`'s window eroded on its own (made anew, not from the cache of finish
@@ -594,39 +657,74 @@ impl<'w> ErosionTiles<'w> {
         }
         let t = self.tile;
         let span = |a: i64, len: i64| a.div_euclid(t)..=(a + len - 1).div_euclid(t);
+        let area = Window {
+            first,
+            size: [w, h],
+        };
+        // Each sample from one tile: its own core's, or a neighbour's ring where that tile is
+        // made or will be made for this grid anyway (the same bits either way).
+        let parts: Vec<(TileKey, [std::ops::Range<i64>; 2])> = span(first[1], h)
+            .flat_map(|tz| span(first[0], w).map(move |tx| (tx, tz)))
+            .filter_map(|key| {
+                let core = Window {
+                    first: [key.0 * t, key.1 * t],
+                    size: [t, t],
+                };
+                area.overlap(core).map(|r| (key, r))
+            })
+            .collect();
+        let large = |r: &[std::ops::Range<i64>; 2]| {
+            4 * (r[0].end - r[0].start) * (r[1].end - r[1].start) >= t * t
+        };
         let heights = grid.heights_mut();
-        for tz in span(first[1], h) {
-            for tx in span(first[0], w) {
-                let xs = first[0].max(tx * t)..(first[0] + w).min((tx + 1) * t);
-                let zs = first[1].max(tz * t)..(first[1] + h).min((tz + 1) * t);
-                let len = (xs.end - xs.start) as usize;
-                let ready = self.ready((Stage::Finish, tx, tz));
-                if ready.is_none() && 4 * len as i64 * (zs.end - zs.start) < t * t {
-                    // A sliver of the tile (a chunk's apron of normals, a grid's edge): erode
-                    // the sliver and the finish apron around it rather than the whole tile.
-                    // The same bits: the settling and sliding are exact that far inside.
-                    let a = self.apron;
+        let mut copy = |from: Window, plane: &[f32], [xs, zs]: [std::ops::Range<i64>; 2]| {
+            let len = (xs.end - xs.start) as usize;
+            for j in zs {
+                let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
+                let src = ((j - from.first[1]) * from.size[0] + xs.start - from.first[0]) as usize;
+                heights[dst..dst + len].copy_from_slice(&plane[src..src + len]);
+            }
+        };
+        for (key, region) in &parts {
+            let inside = |k: TileKey| {
+                let kept = self.kept(k);
+                region[0].start >= kept.first[0]
+                    && region[0].end <= kept.first[0] + kept.size[0]
+                    && region[1].start >= kept.first[1]
+                    && region[1].end <= kept.first[1] + kept.size[1]
+            };
+            let ready = |k: TileKey| self.ready((Stage::Finish, k.0, k.1));
+            let source = std::iter::once(*key)
+                .chain(parts.iter().map(|p| p.0))
+                .filter(|&k| inside(k))
+                .find_map(|k| ready(k).map(|plane| (k, Some(plane))))
+                .or_else(|| {
+                    parts
+                        .iter()
+                        .find(|p| large(&p.1) && inside(p.0))
+                        .map(|p| (p.0, None))
+                });
+            match source {
+                Some((k, plane)) => {
+                    let plane = match plane {
+                        Some(plane) => plane,
+                        None => self.core(k)?,
+                    };
+                    copy(self.kept(k), &plane, region.clone());
+                }
+                None if !large(region) => {
+                    // A sliver of a tile not made (a grid's edge): settle the sliver and the
+                    // cells around it from which it is exact, not the whole tile.
+                    let a = self.exact;
+                    let [xs, zs] = region.clone();
                     let window = Window {
                         first: [xs.start - a, zs.start - a],
                         size: [xs.end - xs.start + 2 * a, zs.end - zs.start + 2 * a],
                     };
                     let part = self.settled(window)?;
-                    for j in zs {
-                        let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
-                        let src = ((j - window.first[1]) * window.size[0] + a) as usize;
-                        heights[dst..dst + len].copy_from_slice(&part.eroded[src..src + len]);
-                    }
-                    continue;
+                    copy(window, &part.eroded, region.clone());
                 }
-                let core = match ready {
-                    Some(core) => core,
-                    None => self.core((tx, tz))?,
-                };
-                for j in zs {
-                    let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
-                    let src = ((j - tz * t) * t + xs.start - tx * t) as usize;
-                    heights[dst..dst + len].copy_from_slice(&core[src..src + len]);
-                }
+                None => copy(self.kept(*key), &self.core(*key)?, region.clone()),
             }
         }
         Ok(())
