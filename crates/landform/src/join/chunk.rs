@@ -201,8 +201,8 @@ impl Chunk {
         Self::from_apron(world, coord, apron, options)
     }
 
-    /// Chunk `coord` of the eroded `world`: its samples (and apron) get the cross-faded erosion
-    /// of `tiles`, so eroded chunks join exactly too.
+    /// Chunk `coord` of the eroded `world`: its samples (and apron) get the eroded heights of
+    /// `tiles`, the same bits from any chunk, so eroded chunks join exactly too.
     ///
     /// # Errors
     /// As [`Chunk::new`], or if erosion fails.
