@@ -190,6 +190,48 @@ mod eroded {
         );
     }
 
+    /// Threads outside rayon's pool (the explorer's chunk workers) asking for the same tiles at
+    /// once wait for each other's tiles instead of making them twice: they get the same bytes
+    /// as one thread alone, whatever order they finish in.
+    #[test]
+    fn threads_asking_for_the_same_tiles_at_once_get_the_same_bytes() {
+        let w = small_world();
+        let coords: Vec<(i32, i32)> = (0..3).flat_map(|z| (0..3).map(move |x| (x, z))).collect();
+        let alone = eroded_block(&w, &coords, 1);
+        let tiles = ErosionTiles::new(&w, 64, 16);
+        let together: Vec<Vec<(ChunkCoord, u64)>> = std::thread::scope(|s| {
+            let workers: Vec<_> = (0..3)
+                .map(|k| {
+                    let (tiles, w, coords) = (&tiles, &w, &coords);
+                    s.spawn(move || {
+                        let mut order = coords.clone();
+                        order.rotate_left(k * 3);
+                        let mut out: Vec<(ChunkCoord, u64)> = order
+                            .iter()
+                            .map(|&(x, z)| {
+                                let c = Chunk::eroded(
+                                    w,
+                                    ChunkCoord::new(x, z),
+                                    &MeshOptions::default(),
+                                    tiles,
+                                )
+                                .unwrap();
+                                let bytes = crate::util::chunk_bytes(&c);
+                                (c.coord(), landform::seed::fnv1a64(&bytes))
+                            })
+                            .collect();
+                        out.sort();
+                        out
+                    })
+                })
+                .collect();
+            workers.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for got in together {
+            assert_eq!(got, alone);
+        }
+    }
+
     #[test]
     fn eroded_neighbours_share_their_edges_and_differ_from_the_uneroded_world() {
         let w = small_world();
