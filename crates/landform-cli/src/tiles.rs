@@ -191,6 +191,8 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         )));
     }
     let threads = rayon::current_num_threads() as u64;
+    // Finish tiles the erosion cache keeps: a few windows per worker.
+    let tile_cache = (4 * threads + 8) as usize;
     let samples = ((n + 1) * (n + 1)) as u64;
     // The range in lattice cells: its tiles' samples, shared edges included.
     let range_first = [xs.start * n as i64, zs.start * n as i64];
@@ -218,8 +220,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         per_tile = per_tile.saturating_add(
             window.saturating_mul((crate::args::bytes_per_sample(config.biomes.len()) + 16) as u64),
         );
-        let capacity = (4 * threads + 8) as usize;
-        shared = ErosionTiles::new(&world, EROSION_TILE, capacity).cache_bytes() as u64;
+        shared = ErosionTiles::new(&world, EROSION_TILE, tile_cache).cache_bytes() as u64;
         if config.erosion.fluvial.enabled {
             // The valleys: one fluvial pass over the range plus a margin, on a coarse grid.
             let ([w, h], _) = Valleys::nodes_of(&world, range_first, range_cells);
@@ -274,7 +275,7 @@ pub fn run(args: &TilesArgs) -> Result<(), Failure> {
         None
     };
     let tiles = args.erosion.then(|| {
-        let tiles = ErosionTiles::new(&world, EROSION_TILE, 4 * threads as usize + 8);
+        let tiles = ErosionTiles::new(&world, EROSION_TILE, tile_cache);
         match &valleys {
             Some(v) => tiles.with_valleys(v.clone()),
             None => tiles,

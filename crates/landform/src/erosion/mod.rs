@@ -439,8 +439,58 @@ fn starts<'a>(
     })
 }
 
-/// One tile of an endless world's rain ([`crate::join::ErosionTiles`]): `count` droplets
-/// starting in the `core` of a `width x height` window (its first cell and size) and running
+/// What rain falls with: the droplet physics, brush, kernel and water of one run of erosion.
+struct Shower<'a> {
+    kernel: crate::simd::Kernel,
+    params: Params,
+    brush: Brush,
+    /// Humidity per cell of the field the areas are given in, scaling each droplet's water.
+    humidity: Option<&'a [f32]>,
+    /// Water of a droplet and the weight of humidity in it.
+    water: (f32, f32),
+}
+
+impl<'a> Shower<'a> {
+    /// The rain of `config` (settings in cells) over a field with `humidity`.
+    fn new(config: &ErosionConfig, sea_level: Option<f64>, humidity: Option<&'a [f32]>) -> Self {
+        Self {
+            kernel: crate::simd::Kernel::detect(),
+            params: Params::new(config, sea_level),
+            brush: Brush::new(config.radius),
+            humidity,
+            water: (config.initial_water as f32, config.humidity_rainfall as f32),
+        }
+    }
+
+    /// Runs `count` droplets on `patch`, their starts spread over `area` drawn from `placed`,
+    /// their flat-ground directions from `rng`.
+    fn fall(
+        &self,
+        patch: &mut Patch,
+        bounds: Bounds,
+        area: Area,
+        placed: &mut SplitMix64,
+        rng: &mut SplitMix64,
+        count: u64,
+    ) {
+        let mut droplets = starts(area, bounds, self.humidity, self.water, placed, count);
+        run_droplets(
+            self.kernel,
+            Rain {
+                patch,
+                params: &self.params,
+                brush: &self.brush,
+                bounds,
+                droplets: &mut droplets,
+                rng,
+            },
+        );
+    }
+}
+
+/// One tile of an endless world's rain ([`crate::join::ErosionTiles`]): the config's droplets
+/// for the cells of the `core` of a `width x height` window (its first cell and size; the
+/// window's `hardness` and `humidity` per cell), starting in the core and running
 /// on the whole window, which is larger than the core by at least a droplet's reach on every
 /// side, so none reaches the window's edge. The same droplet physics as [`erode`]'s, with one
 /// sequence of droplets drawn from `seed` (no rounds: the tile runs all its rain at once).
@@ -448,7 +498,7 @@ fn starts<'a>(
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rain_on_window(
     heights: &mut Vec<f32>,
-    hardness: &[f32],
+    hardness: Vec<f32>,
     humidity: Option<&[f32]>,
     (width, height): (usize, usize),
     core: ((usize, usize), (usize, usize)),
@@ -457,18 +507,16 @@ pub(crate) fn rain_on_window(
     seed: u64,
 ) -> f64 {
     debug_assert_eq!(heights.len(), width * height);
+    debug_assert_eq!(hardness.len(), width * height);
     if width < 2 || height < 2 {
         return 0.0;
     }
-    let count = config.droplet_count(core.1 .0 * core.1 .1);
-    let params = Params::new(config, sea_level);
-    let brush = Brush::new(config.radius);
     let mut patch = Patch {
         origin: (0, 0),
         width,
         height,
         heights: std::mem::take(heights),
-        hardness: hardness.to_vec(),
+        hardness,
         flow: vec![0; width * height],
         lost: 0.0,
     };
@@ -476,31 +524,19 @@ pub(crate) fn rain_on_window(
         max_x: (width - 1) as f32,
         max_z: (height - 1) as f32,
     };
-    let mut placed = SplitMix64::new(mix64(seed ^ 1));
-    let mut rng = SplitMix64::new(mix64(seed ^ 2));
-    let mut droplets = starts(
-        Area {
-            origin: core.0,
-            size: core.1,
-            patch: (0, 0),
-            width,
-        },
+    let area = Area {
+        origin: core.0,
+        size: core.1,
+        patch: (0, 0),
+        width,
+    };
+    Shower::new(config, sea_level, humidity).fall(
+        &mut patch,
         bounds,
-        humidity,
-        (config.initial_water as f32, config.humidity_rainfall as f32),
-        &mut placed,
-        count,
-    );
-    run_droplets(
-        crate::simd::Kernel::detect(),
-        Rain {
-            patch: &mut patch,
-            params: &params,
-            brush: &brush,
-            bounds,
-            droplets: &mut droplets,
-            rng: &mut rng,
-        },
+        area,
+        &mut SplitMix64::new(mix64(seed ^ 1)),
+        &mut SplitMix64::new(mix64(seed ^ 2)),
+        config.droplet_count(core.1 .0 * core.1 .1),
     );
     *heights = patch.heights;
     patch.lost
@@ -541,12 +577,8 @@ fn hydraulic(
     for t in tiles.iter_mut().take((total - assigned) as usize) {
         t.droplets += 1;
     }
-    let params = Params::new(config, climate.sea_level);
-    let brush = Brush::new(config.radius);
-    let kernel = crate::simd::Kernel::detect();
+    let shower = Shower::new(config, climate.sea_level, climate.humidity);
     let droplet_seed = mix64(seed ^ derive_seed(0, "erosion/droplets"));
-    let water0 = config.initial_water as f32;
-    let rain = config.humidity_rainfall as f32;
     let ones;
     let erodibility = match climate.erodibility {
         Some(e) => e,
@@ -605,29 +637,19 @@ fn hydraulic(
                         placed.next_u64();
                         placed.next_u64();
                     }
-                    let mut droplets = starts(
-                        Area {
-                            origin: tile.origin,
-                            size: tile.size,
-                            patch: (c0, r0),
-                            width: w,
-                        },
+                    let area = Area {
+                        origin: tile.origin,
+                        size: tile.size,
+                        patch: (c0, r0),
+                        width: w,
+                    };
+                    shower.fall(
+                        &mut patch,
                         bounds,
-                        climate.humidity,
-                        (water0, rain),
+                        area,
                         &mut placed,
+                        &mut rng,
                         last - first,
-                    );
-                    run_droplets(
-                        kernel,
-                        Rain {
-                            patch: &mut patch,
-                            params: &params,
-                            brush: &brush,
-                            bounds,
-                            droplets: &mut droplets,
-                            rng: &mut rng,
-                        },
                     );
                     progress(last - first);
                     patch

@@ -129,9 +129,31 @@ struct Window {
     size: [i64; 2],
 }
 
+/// Samples of a window as ranges of lattice indices along x and z.
+type Region = [std::ops::Range<i64>; 2];
+
 impl Window {
+    /// Whether the window holds every sample of `region`.
+    fn holds(self, [xs, zs]: &Region) -> bool {
+        xs.start >= self.first[0]
+            && xs.end <= self.first[0] + self.size[0]
+            && zs.start >= self.first[1]
+            && zs.end <= self.first[1] + self.size[1]
+    }
+
+    /// Copies `region` (which both windows hold) from `src`, a plane laid over `self`, into
+    /// `dst`, a plane laid over `to`, a row at a time.
+    fn copy(self, src: &[f32], to: Window, dst: &mut [f32], [xs, zs]: Region) {
+        let len = (xs.end - xs.start) as usize;
+        for j in zs {
+            let at = |w: Window| ((j - w.first[1]) * w.size[0] + xs.start - w.first[0]) as usize;
+            let (from, into) = (at(self), at(to));
+            dst[into..into + len].copy_from_slice(&src[from..from + len]);
+        }
+    }
+
     /// The samples both windows hold, as ranges of lattice indices along x and z.
-    fn overlap(self, other: Window) -> Option<[std::ops::Range<i64>; 2]> {
+    fn overlap(self, other: Window) -> Option<Region> {
         let along = |a: usize| {
             let lo = self.first[a].max(other.first[a]);
             let hi = (self.first[a] + self.size[a]).min(other.first[a] + other.size[a]);
@@ -456,16 +478,8 @@ impl<'w> ErosionTiles<'w> {
                     continue;
                 };
                 let planes = self.ground_block((bx, bz))?;
-                let len = (xs.end - xs.start) as usize;
-                let plane = (d * d) as usize;
-                for j in zs {
-                    let dst =
-                        ((j - window.first[1]) * w as i64 + xs.start - window.first[0]) as usize;
-                    let src = ((j - bz * d) * d + xs.start - bx * d) as usize;
-                    for (k, o) in out.iter_mut().enumerate() {
-                        let from = &planes[k * plane + src..k * plane + src + len];
-                        o[dst..dst + len].copy_from_slice(from);
-                    }
+                for (from, o) in planes.chunks_exact((d * d) as usize).zip(&mut out) {
+                    block.copy(from, window, o, [xs.clone(), zs.clone()]);
                 }
             }
         }
@@ -482,21 +496,20 @@ impl<'w> ErosionTiles<'w> {
         mut tiles: Vec<TileKey>,
     ) -> Result<(), JoinError> {
         tiles.sort_by_key(|&k| (Self::phase(k), k));
-        let n = window.size[0];
         for key in tiles {
             let from = self.rain_window(key);
-            let Some([xs, zs]) = window.overlap(from) else {
-                continue;
-            };
-            let out = self.rained(key)?;
-            for j in zs {
-                let dst = ((j - window.first[1]) * n + xs.start - window.first[0]) as usize;
-                let src = ((j - from.first[1]) * from.size[0] + xs.start - from.first[0]) as usize;
-                let len = (xs.end - xs.start) as usize;
-                heights[dst..dst + len].copy_from_slice(&out[src..src + len]);
+            if let Some(region) = window.overlap(from) {
+                from.copy(&self.rained(key)?, window, heights, region);
             }
         }
         Ok(())
+    }
+
+    /// The neighbours of rain tile `key` of earlier phases: the tiles it rains after.
+    fn earlier(key: TileKey) -> impl Iterator<Item = TileKey> {
+        (-1..=1)
+            .flat_map(move |dz| (-1..=1).map(move |dx| (key.0 + dx, key.1 + dz)))
+            .filter(move |&k| Self::phase(k) < Self::phase(key))
     }
 
     /// Makes the rain tiles `tiles` and every earlier-phase neighbour they rain after, phase
@@ -506,12 +519,9 @@ impl<'w> ErosionTiles<'w> {
         let mut need: HashSet<TileKey> = tiles.iter().copied().collect();
         let mut todo: Vec<TileKey> = tiles.to_vec();
         while let Some(key) = todo.pop() {
-            for dz in -1..=1 {
-                for dx in -1..=1 {
-                    let k = (key.0 + dx, key.1 + dz);
-                    if Self::phase(k) < Self::phase(key) && need.insert(k) {
-                        todo.push(k);
-                    }
+            for k in Self::earlier(key) {
+                if need.insert(k) {
+                    todo.push(k);
                 }
             }
         }
@@ -535,12 +545,7 @@ impl<'w> ErosionTiles<'w> {
         self.cached((Stage::Rain, key.0, key.1), || {
             let window = self.rain_window(key);
             let [mut heights, humidity, erodibility, _] = self.ground(window)?;
-            let phase = Self::phase(key);
-            let earlier: Vec<TileKey> = (-1..=1)
-                .flat_map(|dz| (-1..=1).map(move |dx| (key.0 + dx, key.1 + dz)))
-                .filter(|&k| Self::phase(k) < phase)
-                .collect();
-            self.lay_rain(&mut heights, window, earlier)?;
+            self.lay_rain(&mut heights, window, Self::earlier(key).collect())?;
             let config = self.world.config();
             let seed = mix64(
                 derive_seed(config.seed, "erosion/rain-tiles")
@@ -550,7 +555,7 @@ impl<'w> ErosionTiles<'w> {
             let core = self.reach as usize;
             rain_on_window(
                 &mut heights,
-                &erodibility,
+                erodibility,
                 Some(&humidity),
                 (n, n),
                 ((core, core), (self.rain as usize, self.rain as usize)),
@@ -607,12 +612,11 @@ impl<'w> ErosionTiles<'w> {
     fn core(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Finish, key.0, key.1), || {
             let t = self.finished(key)?;
-            let n = self.window();
-            let (from, side) = ((self.apron - self.ring) as usize, self.core_side() as usize);
-            let mut core = Vec::with_capacity(side * side);
-            for r in from..from + side {
-                core.extend_from_slice(&t.eroded[r * n + from..r * n + from + side]);
-            }
+            let kept = self.kept(key);
+            let mut core = vec![0.0; (kept.size[0] * kept.size[1]) as usize];
+            let whole = kept.overlap(kept).expect("a window holds itself");
+            self.finish_window(key)
+                .copy(&t.eroded, kept, &mut core, whole);
             Ok(Arc::new(core))
         })
     }
@@ -663,7 +667,7 @@ impl<'w> ErosionTiles<'w> {
         };
         // Each sample from one tile: its own core's, or a neighbour's ring where that tile is
         // made or will be made for this grid anyway (the same bits either way).
-        let parts: Vec<(TileKey, [std::ops::Range<i64>; 2])> = span(first[1], h)
+        let parts: Vec<(TileKey, Region)> = span(first[1], h)
             .flat_map(|tz| span(first[0], w).map(move |tx| (tx, tz)))
             .filter_map(|key| {
                 let core = Window {
@@ -673,58 +677,40 @@ impl<'w> ErosionTiles<'w> {
                 area.overlap(core).map(|r| (key, r))
             })
             .collect();
-        let large = |r: &[std::ops::Range<i64>; 2]| {
-            4 * (r[0].end - r[0].start) * (r[1].end - r[1].start) >= t * t
-        };
+        let large = |[xs, zs]: &Region| 4 * (xs.end - xs.start) * (zs.end - zs.start) >= t * t;
         let heights = grid.heights_mut();
-        let mut copy = |from: Window, plane: &[f32], [xs, zs]: [std::ops::Range<i64>; 2]| {
-            let len = (xs.end - xs.start) as usize;
-            for j in zs {
-                let dst = ((j - first[1]) * w + xs.start - first[0]) as usize;
-                let src = ((j - from.first[1]) * from.size[0] + xs.start - from.first[0]) as usize;
-                heights[dst..dst + len].copy_from_slice(&plane[src..src + len]);
-            }
-        };
         for (key, region) in &parts {
-            let inside = |k: TileKey| {
-                let kept = self.kept(k);
-                region[0].start >= kept.first[0]
-                    && region[0].end <= kept.first[0] + kept.size[0]
-                    && region[1].start >= kept.first[1]
-                    && region[1].end <= kept.first[1] + kept.size[1]
-            };
             let ready = |k: TileKey| self.ready((Stage::Finish, k.0, k.1));
-            let source = std::iter::once(*key)
+            // A made tile that holds the region, else one this grid makes anyway (a tile with
+            // a large part of the grid in its core, the region's own among them when large).
+            let made = std::iter::once(*key)
                 .chain(parts.iter().map(|p| p.0))
-                .filter(|&k| inside(k))
-                .find_map(|k| ready(k).map(|plane| (k, Some(plane))))
-                .or_else(|| {
-                    parts
-                        .iter()
-                        .find(|p| large(&p.1) && inside(p.0))
-                        .map(|p| (p.0, None))
-                });
+                .filter(|&k| self.kept(k).holds(region))
+                .find_map(|k| ready(k).map(|plane| (k, plane)));
+            let source = match made {
+                Some(made) => Some(made),
+                None => match parts
+                    .iter()
+                    .find(|p| large(&p.1) && self.kept(p.0).holds(region))
+                {
+                    Some(&(k, _)) => Some((k, self.core(k)?)),
+                    None => None,
+                },
+            };
             match source {
-                Some((k, plane)) => {
-                    let plane = match plane {
-                        Some(plane) => plane,
-                        None => self.core(k)?,
-                    };
-                    copy(self.kept(k), &plane, region.clone());
-                }
-                None if !large(region) => {
-                    // A sliver of a tile not made (a grid's edge): settle the sliver and the
+                Some((k, plane)) => self.kept(k).copy(&plane, area, heights, region.clone()),
+                None => {
+                    // A sliver of a tile nobody made (a grid's edge): settle the sliver and the
                     // cells around it from which it is exact, not the whole tile.
                     let a = self.exact;
-                    let [xs, zs] = region.clone();
+                    let [xs, zs] = region;
                     let window = Window {
                         first: [xs.start - a, zs.start - a],
                         size: [xs.end - xs.start + 2 * a, zs.end - zs.start + 2 * a],
                     };
                     let part = self.settled(window)?;
-                    copy(window, &part.eroded, region.clone());
+                    window.copy(&part.eroded, area, heights, region.clone());
                 }
-                None => copy(self.kept(*key), &self.core(*key)?, region.clone()),
             }
         }
         Ok(())
