@@ -260,7 +260,8 @@ mod eroded {
         );
     }
 
-    /// An eroded chunk is its finish tile's window eroded as one larger field, to the bit.
+    /// An eroded chunk is its finish tile's window eroded as one larger field (every step on
+    /// the whole window), to the bit.
     #[test]
     fn an_eroded_chunk_is_its_finish_tiles_window_eroded_as_a_larger_field() {
         let w = small_world();
@@ -272,7 +273,7 @@ mod eroded {
         let (tx, tz) = tiles.tile_of(x0, z0);
         let window = tiles.tile_window((tx, tz)).unwrap();
         let (first, eroded) = (window.first(), window.eroded());
-        let win = tiles.window() as i64;
+        let win = window.size()[0] as i64;
         let tile = tiles.tile_size() as i64;
         let mut compared = 0;
         for r in 0..=n {

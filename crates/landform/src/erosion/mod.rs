@@ -179,7 +179,15 @@ pub fn erode(
         hydraulic(field, config, seed, climate, &mut maps, progress);
     }
     let cell = field.region().cell();
-    settle_and_slide(field.data_mut(), &before, w, h, cell, config, climate);
+    settle_and_slide(
+        field.data_mut(),
+        &before,
+        (w, h),
+        cell,
+        config,
+        climate,
+        Inset::Whole,
+    );
     // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
     if config.fill_after && field.data() != before.as_slice() {
         fill::fill_shallow(
@@ -212,17 +220,23 @@ pub fn erode(
 /// Settling then thermal erosion of `heights` (`w x h`, `cell` metres apart), as [`erode`]
 /// runs them after the droplets: the loose layer is what was laid on `before` (the ground
 /// before any erosion) and the soil of land (`climate.soil`, else `config.soil_depth`; none at
-/// or below sea level: the sea floor keeps its rock).
+/// or below sea level: the sea floor keeps its rock). With [`Inset::Shrinking`] the field is
+/// cropped as the steps go; the part left at the start of `heights` is returned.
 pub(crate) fn settle_and_slide(
     heights: &mut [f32],
     before: &[f32],
-    w: usize,
-    h: usize,
+    (w, h): (usize, usize),
     cell: f64,
     config: &ErosionConfig,
     climate: &Climate<'_>,
-) {
+    inset: Inset,
+) -> Cropped {
     let sea = climate.sea_level.map(|s| s as f32);
+    let mut field = Cropped {
+        offset: 0,
+        width: w,
+        height: h,
+    };
     if config.settle_iterations > 0 {
         let default = config.soil_depth as f32;
         let soil: Vec<f32> = before
@@ -234,27 +248,103 @@ pub(crate) fn settle_and_slide(
             })
             .collect();
         let soil = soil.iter().any(|&s| s > 0.0).then_some(soil.as_slice());
-        settle::settle(
-            heights,
-            before,
-            soil,
-            w,
-            h,
-            config.settle_rate as f32,
-            config.settle_iterations,
-        );
+        let mut settling = settle::Settling::new(heights, before, soil, config.settle_rate as f32);
+        for k in 0..config.settle_iterations {
+            let reach = if k > 0 { SETTLE_REACH } else { 0 };
+            let n = field.before_step(inset, reach, heights, Some(&mut settling));
+            settling.step(&mut heights[..n], field.width, field.height);
+        }
     }
     if config.thermal_iterations > 0 {
-        thermal::thermal_erosion(
-            heights,
-            w,
-            h,
-            cell,
-            config.talus_angle,
-            config.thermal_rate,
-            config.thermal_iterations,
-        );
+        let mut sliding = thermal::Sliding::new(cell, config.talus_angle, config.thermal_rate);
+        for k in 0..config.thermal_iterations {
+            let reach = match (k, config.settle_iterations) {
+                (0, 0) => 0,
+                (0, _) => SETTLE_REACH,
+                _ => THERMAL_REACH,
+            };
+            let n = field.before_step(inset, reach, heights, None);
+            sliding.step(&mut heights[..n], field.width, field.height);
+        }
     }
+    field
+}
+
+/// Cells a settling step reaches: two, since what a neighbour sends a cell is scaled by all
+/// the neighbour's outflows together (no more than its loose layer), which read all of the
+/// neighbour's neighbours.
+pub(crate) const SETTLE_REACH: usize = 2;
+
+/// Cells a thermal step reaches: two, since what a neighbour sends a cell is its share of the
+/// neighbour's largest excess, which reads all of the neighbour's neighbours.
+pub(crate) const THERMAL_REACH: usize = 2;
+
+/// Cells inside a window's edge from which [`settle_and_slide`] gives the whole world's
+/// heights, to the bit: the reach of all its steps. What the edge changes (a cell there misses
+/// its neighbours beyond) travels no farther.
+#[must_use]
+pub(crate) fn exact_margin(config: &ErosionConfig) -> usize {
+    config.settle_iterations as usize * SETTLE_REACH
+        + config.thermal_iterations as usize * THERMAL_REACH
+}
+
+/// Whether [`settle_and_slide`] steps the whole field, or only what is still exact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Inset {
+    /// Every step on every cell: the whole field's settling (one field eroded whole).
+    Whole,
+    /// A window of a larger world, each step on the part of the window the last step's reach
+    /// inside the part it ran on: what the window's edge has changed is never stepped again,
+    /// and the cells [`exact_margin`] inside the window's edge are the whole world's to the
+    /// bit, as when every step ran on the whole window.
+    Shrinking,
+}
+
+/// The field [`settle_and_slide`] leaves at the start of its buffer: `width x height` cells
+/// from `offset` cells inside the first cell's row and column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Cropped {
+    pub(crate) offset: usize,
+    pub(crate) width: usize,
+    pub(crate) height: usize,
+}
+
+impl Cropped {
+    /// Before a step, where the field is inset: crops it (and the loose layer of `settling`)
+    /// by `reach`, the last step's. Returns the cells left.
+    fn before_step(
+        &mut self,
+        inset: Inset,
+        reach: usize,
+        heights: &mut [f32],
+        settling: Option<&mut settle::Settling>,
+    ) -> usize {
+        let (w, h) = (self.width, self.height);
+        if inset == Inset::Shrinking && reach > 0 && w > 2 * reach && h > 2 * reach {
+            if let Some(s) = settling {
+                s.crop(w, h, reach);
+            }
+            (self.width, self.height) = crop(heights, w, h, reach);
+            self.offset += reach;
+        }
+        self.width * self.height
+    }
+}
+
+/// Crops the `width x height` field at the start of `plane` to its cells `margin` inside every
+/// edge, moved to the plane's start; returns their width and height.
+pub(crate) fn crop(
+    plane: &mut [f32],
+    width: usize,
+    height: usize,
+    margin: usize,
+) -> (usize, usize) {
+    let (w, h) = (width - 2 * margin, height - 2 * margin);
+    for r in 0..h {
+        let from = (r + margin) * width + margin;
+        plane.copy_within(from..from + w, r * w);
+    }
+    (w, h)
 }
 
 /// The fluvial pass over `field`: its heights averaged onto a grid of `config.cell` metres
@@ -672,4 +762,126 @@ fn hydraulic(
         }
     }
     maps.stats.lost = lost;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rough field (steps of metres between neighbours, steeper than the talus almost
+    /// everywhere) and the rock under it: with its sediment and soil, a cell's loose layer is
+    /// thinner than what its slopes would move in some places and not in others, so the
+    /// settling's limit and the thermal shares are at work.
+    fn rough(n: usize) -> (Vec<f32>, Vec<f32>) {
+        let mut rng = SplitMix64::new(23);
+        let rock: Vec<f32> = (0..n * n).map(|_| (rng.next_f64() * 30.0) as f32).collect();
+        let heights = rock
+            .iter()
+            .map(|&r| r + (rng.next_f64() * 3.0) as f32)
+            .collect();
+        (heights, rock)
+    }
+
+    fn config(settle: u32, thermal: u32) -> ErosionConfig {
+        ErosionConfig {
+            settle_iterations: settle,
+            thermal_iterations: thermal,
+            soil_depth: 4.0,
+            talus_angle: 30.0,
+            ..ErosionConfig::default()
+        }
+    }
+
+    /// The steps a window of `margin` around a 12-cell core runs, as one field or shrinking:
+    /// the core's cells that differ from the whole field's.
+    fn core_differences(config: &ErosionConfig, margin: usize, inset: Inset) -> usize {
+        let n = 96;
+        let (heights, rock) = rough(n);
+        let climate = Climate::default();
+        let mut whole = heights.clone();
+        settle_and_slide(
+            &mut whole,
+            &rock,
+            (n, n),
+            2.0,
+            config,
+            &climate,
+            Inset::Whole,
+        );
+        let (lo, core) = (42 - margin, 12);
+        let side = core + 2 * margin;
+        let cut = |plane: &[f32]| -> Vec<f32> {
+            (lo..lo + side)
+                .flat_map(|r| plane[r * n + lo..r * n + lo + side].to_vec())
+                .collect()
+        };
+        let (mut window, base) = (cut(&heights), cut(&rock));
+        let left = settle_and_slide(
+            &mut window,
+            &base,
+            (side, side),
+            2.0,
+            config,
+            &climate,
+            inset,
+        );
+        let mut differ = 0;
+        for r in 0..core {
+            for c in 0..core {
+                let at = (margin - left.offset + r) * left.width + margin - left.offset + c;
+                let want = whole[(42 + r) * n + 42 + c];
+                differ += usize::from(window[at].to_bits() != want.to_bits());
+            }
+        }
+        differ
+    }
+
+    /// A window whose edge is its steps' reach from its core gives the core the whole field's
+    /// bits, whether every step runs on the whole window or each on the part still exact; one
+    /// cell a step is not enough (a neighbour's outflows are scaled or shared by all of them
+    /// together, so what the edge changed travels two cells a step).
+    #[test]
+    fn a_window_its_steps_reach_wide_settles_its_core_exactly() {
+        for (settle, thermal) in [(6, 0), (0, 6), (5, 4)] {
+            let config = config(settle, thermal);
+            let exact = exact_margin(&config);
+            for inset in [Inset::Whole, Inset::Shrinking] {
+                assert_eq!(
+                    core_differences(&config, exact, inset),
+                    0,
+                    "{settle} settling and {thermal} thermal steps, {inset:?}"
+                );
+            }
+            let short = (settle + thermal) as usize;
+            assert!(
+                core_differences(&config, short, Inset::Whole) > 0,
+                "{settle} settling and {thermal} thermal steps: a margin of {short} was enough"
+            );
+        }
+    }
+
+    #[test]
+    fn shrinking_steps_leave_the_field_the_last_steps_reach_inside_each_step() {
+        let (mut heights, rock) = rough(40);
+        let left = settle_and_slide(
+            &mut heights,
+            &rock,
+            (40, 40),
+            2.0,
+            &config(3, 2),
+            &Climate::default(),
+            Inset::Shrinking,
+        );
+        // A settling step's reach before each of the second and third settling steps and the
+        // first thermal step, a thermal step's before the second.
+        let m = 3 * SETTLE_REACH + THERMAL_REACH;
+        assert_eq!(
+            left,
+            Cropped {
+                offset: m,
+                width: 40 - 2 * m,
+                height: 40 - 2 * m
+            }
+        );
+    }
 }

@@ -25,6 +25,7 @@ use rayon::prelude::*;
 /// then row `r`'s change from the outflows of rows `r - 1` to `r + 1`, kept in a ring of three
 /// rows. Bands run on the rayon pool, each with a copy of the two rows either side of it made
 /// before the step, so the result is the Jacobi step's whatever the bands.
+#[cfg(test)]
 pub(crate) fn settle(
     heights: &mut [f32],
     base: &[f32],
@@ -34,34 +35,66 @@ pub(crate) fn settle(
     rate: f32,
     iterations: u32,
 ) {
-    debug_assert_eq!(heights.len(), width * height);
-    debug_assert_eq!(base.len(), heights.len());
-    debug_assert!(soil.is_none_or(|s| s.len() == heights.len()));
-    if width == 0 || height == 0 {
-        return;
-    }
-    let mut loose: Vec<f32> = heights
-        .iter()
-        .zip(base)
-        .enumerate()
-        .map(|(i, (h, b))| (h - b).max(0.0) + soil.map_or(0.0, |s| s[i]))
-        .collect();
-    let grid = Grid {
-        width,
-        height,
-        rate,
-    };
-    // Two bands a thread, of whole rows: a thread's share of a tile's window stays in cache.
-    let band = height
-        .div_ceil(2 * rayon::current_num_threads())
-        .max(BAND_ROWS);
-    let bands = height.div_ceil(band);
+    let mut settling = Settling::new(heights, base, soil, rate);
     for _ in 0..iterations {
+        settling.step(heights, width, height);
+    }
+}
+
+/// Settling steps one at a time, on a field whose size may change between steps (a window
+/// cropped as the steps' reach eats into it, [`Settling::crop`] cropping the loose layer
+/// alike).
+pub(crate) struct Settling {
+    /// Each cell's loose layer, metres: what may still leave it.
+    loose: Vec<f32>,
+    rate: f32,
+}
+
+impl Settling {
+    /// Settling of `heights` whose loose layer is what each cell stands above `base` plus its
+    /// `soil`.
+    pub(crate) fn new(heights: &[f32], base: &[f32], soil: Option<&[f32]>, rate: f32) -> Self {
+        debug_assert_eq!(base.len(), heights.len());
+        debug_assert!(soil.is_none_or(|s| s.len() == heights.len()));
+        let loose = heights
+            .iter()
+            .zip(base)
+            .enumerate()
+            .map(|(i, (h, b))| (h - b).max(0.0) + soil.map_or(0.0, |s| s[i]))
+            .collect();
+        Self { loose, rate }
+    }
+
+    /// Crops the loose layer as [`super::crop`] crops the field of `width x height`.
+    pub(crate) fn crop(&mut self, width: usize, height: usize, margin: usize) {
+        let (w, h) = super::crop(&mut self.loose, width, height, margin);
+        self.loose.truncate(w * h);
+    }
+
+    /// One Jacobi step on `heights` (`width x height`, the loose layer's size).
+    pub(crate) fn step(&mut self, heights: &mut [f32], width: usize, height: usize) {
+        debug_assert_eq!(heights.len(), width * height);
+        debug_assert_eq!(self.loose.len(), heights.len());
+        if width == 0 || height == 0 {
+            return;
+        }
+        let loose = &mut self.loose;
+        let grid = Grid {
+            width,
+            height,
+            rate: self.rate,
+        };
+        // Two bands a thread, of whole rows: a thread's share of a tile's window stays in
+        // cache.
+        let band = height
+            .div_ceil(2 * rayon::current_num_threads())
+            .max(BAND_ROWS);
+        let bands = height.div_ceil(band);
         let halos: Vec<Halo> = (0..bands)
             .map(|k| {
                 Halo::around(
                     heights,
-                    &loose,
+                    loose,
                     width,
                     k * band..((k + 1) * band).min(height),
                 )

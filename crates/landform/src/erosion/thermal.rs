@@ -30,6 +30,7 @@ const NEIGHBOURS: [(i32, i32, f32); 8] = [
 ];
 
 /// Runs `iterations` of thermal erosion on `heights` (`width x height`, `cell` metres apart).
+#[cfg(test)]
 pub(crate) fn thermal_erosion(
     heights: &mut [f32],
     width: usize,
@@ -40,28 +41,54 @@ pub(crate) fn thermal_erosion(
     iterations: u32,
 ) {
     debug_assert_eq!(heights.len(), width * height);
-    if width == 0 || height == 0 {
-        return;
-    }
-    let talus: [f32; 8] =
-        NEIGHBOURS.map(|(_, _, d)| (talus_angle_degrees.to_radians().tan() * cell) as f32 * d);
-    let rate = rate as f32;
-    let kernel = Kernel::detect();
-    // Row r's outflows: eight planes of `width`, direction k's at `k * width`.
-    let mut outflow = vec![0.0f32; 8 * width * height];
+    let mut sliding = Sliding::new(cell, talus_angle_degrees, rate);
     for _ in 0..iterations {
+        sliding.step(heights, width, height);
+    }
+}
+
+/// Thermal steps one at a time, on a field whose size may change between steps (a window
+/// cropped as the steps' reach eats into it).
+pub(crate) struct Sliding {
+    talus: [f32; 8],
+    rate: f32,
+    kernel: Kernel,
+    /// Row r's outflows: eight planes of the field's width, direction k's at `k * width`.
+    outflow: Vec<f32>,
+}
+
+impl Sliding {
+    pub(crate) fn new(cell: f64, talus_angle_degrees: f64, rate: f64) -> Self {
+        Self {
+            talus: NEIGHBOURS
+                .map(|(_, _, d)| (talus_angle_degrees.to_radians().tan() * cell) as f32 * d),
+            rate: rate as f32,
+            kernel: Kernel::detect(),
+            outflow: Vec::new(),
+        }
+    }
+
+    /// One Jacobi step on `heights` (`width x height`).
+    pub(crate) fn step(&mut self, heights: &mut [f32], width: usize, height: usize) {
+        debug_assert_eq!(heights.len(), width * height);
+        if width == 0 || height == 0 {
+            return;
+        }
+        let (talus, rate, kernel) = (&self.talus, self.rate, self.kernel);
+        // Every plane is written before it is read, so the buffer's old contents never matter.
+        self.outflow.resize(8 * width * height, 0.0);
         let field = &*heights;
-        outflow
+        self.outflow
             .par_chunks_mut(8 * width)
             .enumerate()
             .for_each(|(r, out)| {
                 with_kernel(
                     kernel,
                     #[inline(always)]
-                    || outflow_row(field, width, height, r, &talus, rate, out),
+                    || outflow_row(field, width, height, r, talus, rate, out),
                 );
             });
-        let outflow = &outflow;
+        let outflow = &self.outflow[..8 * width * height];
         heights
             .par_chunks_mut(width)
             .enumerate()

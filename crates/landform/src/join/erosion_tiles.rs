@@ -4,32 +4,37 @@
 //! The world's lattice is eroded in two stages of fixed tiles, each a pure function of the
 //! config, the seed and the tile's coordinates, whoever asks for it and whenever:
 //!
-//! 1. **Rain tiles** of `rain` cells (the in-field erosion tile: a power of two above twice a
-//!    droplet's reach). Rain tile `(x, z)`'s droplets start in its core and run on its window,
-//!    the core and a droplet's reach on every side. The tiles rain in four phases by the
-//!    parity of their coordinates (`x mod 2 + 2 (z mod 2)`), as [`crate::erosion::erode`]'s
-//!    colours do: a tile's window starts from the ground its neighbours of earlier phases left
-//!    (each point the output of the latest-phase neighbour whose window holds it, else the
-//!    un-eroded world), and tiles of one phase are too far apart to touch. So the droplets make
-//!    one consistent eroded field, each droplet simulated once: no droplet is run again in an
-//!    apron, and no seam is left between tiles. The dependencies reach at most three tiles.
+//! 1. **Rain tiles** of `rain` cells, the smallest multiple of 16 above twice a droplet's
+//!    reach (80 for the preset's reach of 37). Rain tile `(x, z)`'s droplets start in its core
+//!    and run on its window, the core and a droplet's reach on every side. The tiles rain in
+//!    four phases by the parity of their coordinates (`x mod 2 + 2 (z mod 2)`), as
+//!    [`crate::erosion::erode`]'s colours do: a tile's window starts from the ground its
+//!    neighbours of earlier phases left (each point the output of the latest-phase neighbour
+//!    whose window holds it, else the un-eroded world), and tiles of one phase are too far
+//!    apart to touch. So the droplets make one consistent eroded field, each droplet simulated
+//!    once: no droplet is run again in an apron, and no seam is left between tiles. The
+//!    dependencies reach at most three tiles. Small tiles waste few droplets: a finite block
+//!    of finish tiles needs the rain tiles within reach of its windows, a ring of tiles wide.
 //! 2. **Finish tiles** of `tile` cells settle the sediment and run the thermal steps on their
-//!    window of the rained field: the core and an apron of one cell more than the settling's
-//!    and the thermal steps' iterations. Both are Jacobi steps over a cell's neighbours (four
-//!    for settling, eight for the thermal steps: a cell's next value depends on its
-//!    neighbours' values before the step alone), so what the window's edge changes travels
-//!    one cell a step and never reaches the core: every sample of a core is what settling and
-//!    sliding the whole rained world would give, to the bit. A point's eroded height is its
-//!    finish tile's core there; no cross-fade is needed. Since any window gives those bits that
-//!    far inside its edges, a finish tile keeps a ring of 8 samples around its core as well
-//!    (its apron is 8 cells wider), so that a grid a little larger than a core (a chunk's
-//!    apron of normals, its plants' margin) is served by one tile; and a grid that needs only
-//!    a sliver of a tile nobody has made settles a window around the sliver instead of making
-//!    the whole tile (the edge of a finite range).
+//!    window of the rained field: the core and an apron of `erosion::exact_margin`
+//!    cells, two a step. Both are Jacobi steps whose outflows from a cell read its neighbours
+//!    (four for settling, eight for the thermal steps) and are shared or scaled by all of
+//!    them together, so a cell's next value depends on the values within two cells of it
+//!    before the step: what the window's edge changes travels at most two cells a step and
+//!    never reaches the core. Every sample of a core is what settling and sliding the whole
+//!    rained world would give, to the bit; a point's eroded height is its finish tile's core
+//!    there, and no cross-fade is needed. Each step runs only on the part of the window still
+//!    exact after the step before (`erosion::Inset::Shrinking`), so the wide apron
+//!    costs about what every step on a window half as wide would. Since any window gives
+//!    those bits that far inside its edges, a finish tile keeps a ring of 8 samples around its
+//!    core as well (its apron is 8 cells wider), so that a grid a little larger than a core (a
+//!    chunk's apron of normals, its plants' margin) is served by one tile; and a grid that
+//!    needs only a sliver of a tile nobody has made settles a window around the sliver
+//!    instead of making the whole tile (the edge of a finite range).
 //!
 //! The un-eroded ground the windows start from (heights with the valleys cut, humidity,
-//! erodibility, soil) is made once per block of `rain x rain` samples and shared by every
-//! window over it.
+//! erodibility, soil) is made once per block of `block x block` samples (the in-field erosion
+//! tile, 128 for the preset) and shared by every window over it.
 //!
 //! Every point's eroded height therefore depends only on the config, the seed and its
 //! position. The endless world runs the droplets, settling and thermal steps of its
@@ -53,7 +58,7 @@ use std::sync::{Arc, Condvar, Mutex};
 use super::valleys::Valleys;
 use super::JoinError;
 use crate::config::{ErosionConfig, LayoutMap};
-use crate::erosion::{rain_on_window, settle_and_slide, Climate};
+use crate::erosion::{exact_margin, rain_on_window, settle_and_slide, Climate, Inset};
 use crate::grid::WorldGrid;
 use crate::seed::{derive_seed, mix64};
 use crate::world::World;
@@ -67,27 +72,33 @@ enum Stage {
     Rain,
     /// A finish tile's core, eroded.
     Finish,
-    /// A block of `rain x rain` samples of un-eroded ground: heights, humidity, erodibility
+    /// A block of `block x block` samples of un-eroded ground: heights, humidity, erodibility
     /// and soil, four planes one after another.
     Ground,
 }
 
 type Key = (Stage, i64, i64);
 
-/// One finish tile's window, eroded: its un-eroded and eroded heights, each
-/// [`ErosionTiles::window`] squared, row-major.
+/// The exact part of a finish tile's window, eroded (its core and ring): its un-eroded and
+/// eroded heights, [`TileWindow::size`] squared, row-major.
 #[derive(Debug, Clone)]
 pub struct TileWindow {
-    first: [i64; 2],
+    window: Window,
     base: Vec<f32>,
     eroded: Vec<f32>,
 }
 
 impl TileWindow {
-    /// The window's first lattice sample.
+    /// The first lattice sample.
     #[must_use]
     pub fn first(&self) -> [i64; 2] {
-        self.first
+        self.window.first
+    }
+
+    /// Samples along x and z.
+    #[must_use]
+    pub fn size(&self) -> [usize; 2] {
+        self.window.size.map(|v| v as usize)
     }
 
     /// Un-eroded heights, metres.
@@ -152,6 +163,19 @@ impl Window {
         }
     }
 
+    /// The window's samples `margin` or more inside its edges.
+    fn inset(self, margin: i64) -> Window {
+        Window {
+            first: self.first.map(|v| v + margin),
+            size: self.size.map(|v| v - 2 * margin),
+        }
+    }
+
+    /// Every sample of the window, as ranges of lattice indices.
+    fn region(self) -> Region {
+        [0, 1].map(|a| self.first[a]..self.first[a] + self.size[a])
+    }
+
     /// The samples both windows hold, as ranges of lattice indices along x and z.
     fn overlap(self, other: Window) -> Option<Region> {
         let along = |a: usize| {
@@ -182,6 +206,8 @@ pub struct ErosionTiles<'w> {
     /// Rain tiles: side, and the droplets' reach around the core.
     rain: i64,
     reach: i64,
+    /// Ground blocks: side.
+    block: i64,
     capacity: usize,
     rain_capacity: usize,
     cache: Mutex<Cache>,
@@ -239,8 +265,8 @@ impl ErosionTiles<'static> {
 
 impl<'w> ErosionTiles<'w> {
     /// Erosion tiles for `world` (its `[erosion]` settings) with finish tiles of `tile` cells
-    /// (at least 16), keeping up to `capacity` of them and rain tiles of half their area and
-    /// 64 more.
+    /// (at least 16), keeping up to `capacity` of them and the rain tiles their windows need
+    /// (as many as `capacity` tiles laid out as a square need).
     #[must_use]
     pub fn new(world: &'w World, tile: usize, capacity: usize) -> Self {
         Self::with_world(WorldRef::Borrowed(world), tile, capacity)
@@ -255,19 +281,22 @@ impl<'w> ErosionTiles<'w> {
         settings.fluvial.enabled = false;
         settings.fill_pits = false;
         settings.fill_after = false;
-        // What a window's edge changes travels one cell a settling or thermal step.
-        let exact =
-            i64::from(settings.settle_iterations) + i64::from(settings.thermal_iterations) + 1;
+        // What a window's edge changes travels as far as its steps reach.
+        let exact = exact_margin(&settings) as i64;
         let ring = 8;
         let apron = exact + ring;
         let tile = tile.max(16) as i64;
-        let rain = settings.tile_size() as i64;
         let reach = settings.reach() as i64;
+        // The smallest rain tiles whose phases work (tiles of one phase, a tile apart, too far
+        // apart to touch), so that few droplets fall beyond the finish windows that need them.
+        let rain = ((2 * reach + 1) as u64).div_ceil(16) as i64 * 16;
+        let block = settings.tile_size() as i64;
         let capacity = capacity.max(4);
-        // Rain tiles are needed while the finish tiles beside them are made: half the area of
-        // the finish tiles kept, and room for the frontier of a small cache.
-        let per = (tile as usize).div_ceil(rain as usize);
-        let rain_capacity = capacity * per * per / 2 + 64;
+        // Rain tiles are needed while the finish tiles within their reach are made: as many
+        // as the finish windows of the tiles kept, laid out as a square, need with their
+        // earlier-phase neighbours (a rain tile more each side).
+        let square = (capacity as f64).sqrt().ceil() as i64 * tile;
+        let rain_capacity = ((square + 2 * (apron + reach + rain)) / rain + 1).pow(2) as usize;
         Self {
             world,
             settings,
@@ -277,6 +306,7 @@ impl<'w> ErosionTiles<'w> {
             ring,
             rain,
             reach,
+            block,
             capacity,
             rain_capacity,
             cache: Mutex::new(Cache::default()),
@@ -321,16 +351,19 @@ impl<'w> ErosionTiles<'w> {
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
         let side = self.rain_window((0, 0)).size[0] as usize;
-        let block = 4 * self.rain_tile_size().pow(2);
+        let block = 4 * (self.block * self.block) as usize;
         (self.capacity * self.tile_size().pow(2)
             + self.rain_capacity * side * side
             + self.ground_capacity() * block)
             * 4
     }
 
-    /// Ground blocks kept: enough for the windows being made, a quarter of the rain tiles.
+    /// Ground blocks kept: enough for the windows being made, a quarter of the rain tiles'
+    /// area.
     fn ground_capacity(&self) -> usize {
-        (self.rain_capacity / 4).max(64)
+        (self.rain_capacity * (self.rain * self.rain) as usize
+            / (4 * (self.block * self.block) as usize))
+            .max(64)
     }
 
     /// Finish tile side in cells.
@@ -437,12 +470,12 @@ impl<'w> ErosionTiles<'w> {
         }
     }
 
-    /// Ground block `key`: `rain x rain` samples from `key * rain`, the un-eroded heights with
-    /// the valleys cut, the humidity, erodibility and soil, one plane after another.
+    /// Ground block `key`: `block x block` samples from `key * block`, the un-eroded heights
+    /// with the valleys cut, the humidity, erodibility and soil, one plane after another.
     fn ground_block(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Ground, key.0, key.1), || {
-            let d = self.rain as usize;
-            let first = [key.0 * self.rain, key.1 * self.rain];
+            let d = self.block as usize;
+            let first = [key.0 * self.block, key.1 * self.block];
             let mut grid = self
                 .world
                 .generate_lattice(first, self.world.config().cell, d, d)?;
@@ -463,7 +496,7 @@ impl<'w> ErosionTiles<'w> {
     /// and soil.
     fn ground(&self, window: Window) -> Result<[Vec<f32>; 4], JoinError> {
         let [w, h] = window.size.map(|v| v as usize);
-        let d = self.rain;
+        let d = self.block;
         let mut out: [Vec<f32>; 4] = std::array::from_fn(|_| vec![0.0; w * h]);
         let blocks = |a: usize| {
             window.first[a].div_euclid(d)..=(window.first[a] + window.size[a] - 1).div_euclid(d)
@@ -569,12 +602,14 @@ impl<'w> ErosionTiles<'w> {
 
     /// Finish tile `key`'s window: un-eroded, rained, settled and slid.
     fn finished(&self, key: TileKey) -> Result<TileWindow, JoinError> {
-        self.settled(self.finish_window(key))
+        self.settled(self.finish_window(key), Inset::Shrinking)
     }
 
-    /// `window` un-eroded, rained, settled and slid: exact (the whole world's) at least the
-    /// finish apron inside its edges.
-    fn settled(&self, window: Window) -> Result<TileWindow, JoinError> {
+    /// `window` un-eroded, rained, settled and slid: its part `exact` inside its edges, which
+    /// is the whole world's to the bit. [`Inset::Shrinking`] runs each step on the part of the
+    /// window a step's reach inside the last one's, so a window's steps cost about what every
+    /// step on a window half its apron wider would.
+    fn settled(&self, window: Window, inset: Inset) -> Result<TileWindow, JoinError> {
         let [base, _, _, soil] = self.ground(window)?;
         let mut heights = base.clone();
         let span = |a: usize| {
@@ -591,19 +626,29 @@ impl<'w> ErosionTiles<'w> {
             sea_level: self.world.config().sea_level,
             ..Climate::default()
         };
-        settle_and_slide(
+        let left = settle_and_slide(
             &mut heights,
             &base,
-            w,
-            h,
+            (w, h),
             self.world.config().cell,
             &self.settings,
             &climate,
+            inset,
         );
+        let stepped = Window {
+            first: window.first.map(|v| v + left.offset as i64),
+            size: [left.width as i64, left.height as i64],
+        };
+        let exact = window.inset(self.exact);
+        let cut = |from: Window, plane: &[f32]| {
+            let mut part = vec![0.0; (exact.size[0] * exact.size[1]) as usize];
+            from.copy(plane, exact, &mut part, exact.region());
+            part
+        };
         Ok(TileWindow {
-            first: window.first,
-            base,
-            eroded: heights,
+            window: exact,
+            base: cut(window, &base),
+            eroded: cut(stepped, &heights),
         })
     }
 
@@ -611,12 +656,11 @@ impl<'w> ErosionTiles<'w> {
     /// before the core's first, row-major.
     fn core(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Finish, key.0, key.1), || {
+            // The window's exact part holds the core and ring (its apron is exact + ring).
             let t = self.finished(key)?;
             let kept = self.kept(key);
             let mut core = vec![0.0; (kept.size[0] * kept.size[1]) as usize];
-            let whole = kept.overlap(kept).expect("a window holds itself");
-            self.finish_window(key)
-                .copy(&t.eroded, kept, &mut core, whole);
+            t.window.copy(&t.eroded, kept, &mut core, kept.region());
             Ok(Arc::new(core))
         })
     }
@@ -634,13 +678,15 @@ impl<'w> ErosionTiles<'w> {
         }
     }
 
-    /// Finish tile `key`'s window eroded on its own (made anew, not from the cache of finish
-    /// tiles).
+    /// Finish tile `key`'s window eroded on its own, made anew (not from the cache of finish
+    /// tiles) the plain way: every settling and thermal step on the whole window, as one field
+    /// is eroded. Its exact part is what the cached tiles, which step only what is still
+    /// exact, must give to the bit.
     ///
     /// # Errors
     /// If the tile lies beyond the supported coordinates.
     pub fn tile_window(&self, key: TileKey) -> Result<TileWindow, JoinError> {
-        self.finished(key)
+        self.settled(self.finish_window(key), Inset::Whole)
     }
 
     /// The tile whose core holds lattice sample `(i, j)`.
@@ -708,8 +754,9 @@ impl<'w> ErosionTiles<'w> {
                         first: [xs.start - a, zs.start - a],
                         size: [xs.end - xs.start + 2 * a, zs.end - zs.start + 2 * a],
                     };
-                    let part = self.settled(window)?;
-                    window.copy(&part.eroded, area, heights, region.clone());
+                    let part = self.settled(window, Inset::Shrinking)?;
+                    part.window
+                        .copy(&part.eroded, area, heights, region.clone());
                 }
             }
         }
