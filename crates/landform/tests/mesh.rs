@@ -317,3 +317,52 @@ fn grown_region_adds_one_sample_each_side() {
     let a = r.grown(1).expect("inside the range");
     assert_eq!((a.origin(), a.width(), a.height()), ([8.0, 18.0], 7, 6));
 }
+
+/// Every mode, shading, winding and level of detail (skirts at one) of one default-world
+/// region hashed to the bytes they had before the vertex rows were rewritten (normals a row at
+/// a time, huge pages under the vectors): a speed-up must not change a vertex.
+#[test]
+fn meshes_keep_their_bytes() {
+    let w = world();
+    let region = Region::new([3.0, -7.0], w.config().cell, 257, 129).unwrap();
+    let grid = w.generate(&region.grown(1).unwrap());
+    let colours: Vec<[u8; 3]> = w.config().biomes.iter().map(|b| b.color).collect();
+    let modes = [
+        "biome-blend",
+        "height-bands",
+        "dominant-biome",
+        "blend-zones",
+        "dominant-75",
+        "purity",
+        "slope",
+    ];
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |v: u64| h = (h ^ v).wrapping_mul(0x0100_0000_01b3);
+    for lod in [0u32, 1, 3] {
+        for mode in modes {
+            for shading in [Shading::Smooth, Shading::Flat] {
+                let options = MeshOptions {
+                    lod,
+                    color_mode: mode.parse::<ColorMode>().unwrap(),
+                    shading,
+                    skirts: lod == 1,
+                    winding: if lod == 3 { Winding::Cw } else { Winding::Ccw },
+                    ..MeshOptions::default()
+                };
+                let m = build_mesh(&grid, &colours, &options).unwrap();
+                for v in m.vertices() {
+                    for f in v.position.iter().chain(&v.normal).chain(&v.uv) {
+                        eat(u64::from(f.to_bits()));
+                    }
+                    for c in v.color {
+                        eat(u64::from(c));
+                    }
+                }
+                for &i in m.indices() {
+                    eat(u64::from(i));
+                }
+            }
+        }
+    }
+    assert_eq!(h, 0xfbba_df02_59b4_2dc5, "mesh bytes changed: {h:016x}");
+}

@@ -157,17 +157,21 @@ fn channel(v: f32) -> u8 {
     (v.clamp(0.0, 255.0) + 0.5) as u8
 }
 
+#[inline]
 fn mix(a: [u8; 3], b: [u8; 3], t: f32) -> [u8; 3] {
     std::array::from_fn(|k| channel(f32::from(a[k]) + (f32::from(b[k]) - f32::from(a[k])) * t))
 }
 
+#[inline]
 fn grey(v: f32) -> [u8; 3] {
     let g = channel(v.clamp(0.0, 1.0) * 255.0);
     [g, g, g]
 }
 
 impl ColorMode {
-    /// The colour of one vertex.
+    /// The colour of one vertex. Inlined into the mesh's vertex loop, where the mode does not
+    /// change from vertex to vertex.
+    #[inline]
     pub(crate) fn colour(
         self,
         f: VertexFacts<'_>,

@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(doc)]
 use crate::grid::Region;
 use crate::grid::{RegionError, WorldGrid};
+use crate::simd::{with_kernel, Kernel};
 use color::VertexFacts;
 
 /// Which side of a triangle is its front.
@@ -193,13 +194,15 @@ pub fn build_mesh(
     // capacity: no zeroed buffer filled after, and no task per vertex.
     let n = cols * rows;
     let mut vertices: Vec<Vertex> = Vec::with_capacity(n);
+    advise_huge_pages(&mut vertices);
     let two_cells = 2.0 * cell as f32;
+    let kernel = Kernel::detect();
     vertices.spare_capacity_mut()[..n]
         .par_chunks_mut(cols)
         .enumerate()
         .for_each_init(
-            || vec![0.0f32; grid.weights().len()],
-            |weights, (j, row)| {
+            || RowScratch::new(grid.weights().len(), cols),
+            |scratch, (j, row)| {
                 let r = j * stride;
                 let ar = r + 1;
                 let (above, here, below) = (
@@ -207,15 +210,24 @@ pub fn build_mesh(
                     &heights[ar * aw..(ar + 1) * aw],
                     &heights[(ar + 1) * aw..(ar + 2) * aw],
                 );
+                // The row's normals first, lanes side by side (sample columns 1 + i * stride).
+                with_kernel(
+                    kernel,
+                    #[inline(always)]
+                    || scratch.normals(above, here, below, stride, two_cells),
+                );
                 let z = (r as f64 * cell) as f32;
                 let v = r as f32 / (h - 1) as f32;
+                let RowScratch {
+                    weights,
+                    nx,
+                    ny,
+                    nz,
+                } = scratch;
                 for (i, slot) in row.iter_mut().enumerate() {
                     let c = i * stride;
                     let ac = c + 1;
-                    let dx = (here[ac + 1] - here[ac - 1]) / two_cells;
-                    let dz = (below[ac] - above[ac]) / two_cells;
-                    let len = (dx * dx + 1.0 + dz * dz).sqrt();
-                    let normal = [-dx / len, 1.0 / len, -dz / len];
+                    let normal = [nx[i], ny[i], nz[i]];
                     for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
                         *wv = plane[ar * aw + ac];
                     }
@@ -255,6 +267,7 @@ pub fn build_mesh(
     let quad_row = 6 * (cols - 1);
     let index_count = quad_row * (rows - 1);
     let mut indices: Vec<u32> = Vec::with_capacity(index_count);
+    advise_huge_pages(&mut indices);
     indices.spare_capacity_mut()[..index_count]
         .par_chunks_mut(quad_row)
         .enumerate()
@@ -289,6 +302,82 @@ pub fn build_mesh(
         mesh = flatten(mesh, options.winding);
     }
     Ok(mesh)
+}
+
+/// A vertex row's working planes: the biome weights of one vertex, and the row's normals.
+struct RowScratch {
+    weights: Vec<f32>,
+    nx: Vec<f32>,
+    ny: Vec<f32>,
+    nz: Vec<f32>,
+}
+
+impl RowScratch {
+    fn new(biomes: usize, cols: usize) -> Self {
+        Self {
+            weights: vec![0.0; biomes],
+            nx: vec![0.0; cols],
+            ny: vec![0.0; cols],
+            nz: vec![0.0; cols],
+        }
+    }
+
+    /// The unit normals, from central differences over `two_cells` metres, of the samples
+    /// `1 + i * stride` of `here` (with the rows `above` and `below` it).
+    #[inline(always)]
+    fn normals(&mut self, above: &[f32], here: &[f32], below: &[f32], stride: usize, two: f32) {
+        let cols = self.nx.len();
+        let (nx, ny, nz) = (&mut self.nx[..], &mut self.ny[..], &mut self.nz[..]);
+        #[inline(always)]
+        fn unit(dx: f32, dz: f32) -> [f32; 3] {
+            let len = (dx * dx + 1.0 + dz * dz).sqrt();
+            [-dx / len, 1.0 / len, -dz / len]
+        }
+        if stride == 1 {
+            // Slices of one length: no bounds checks, and the loop vectorises.
+            let (west, east) = (&here[..cols], &here[2..cols + 2]);
+            let (north, south) = (&above[1..=cols], &below[1..=cols]);
+            for i in 0..cols {
+                let n = unit((east[i] - west[i]) / two, (south[i] - north[i]) / two);
+                (nx[i], ny[i], nz[i]) = (n[0], n[1], n[2]);
+            }
+        } else {
+            for i in 0..cols {
+                let ac = 1 + i * stride;
+                let n = unit(
+                    (here[ac + 1] - here[ac - 1]) / two,
+                    (below[ac] - above[ac]) / two,
+                );
+                (nx[i], ny[i], nz[i]) = (n[0], n[1], n[2]);
+            }
+        }
+    }
+}
+
+/// Asks the kernel to back `v`'s spare capacity with huge pages where it is large: a mesh's
+/// vectors are written once, straight after they are allocated, and faulting them in 4 KiB at
+/// a time cost a quarter of a large mesh's time. Only the aligned 2 MiB extents inside the
+/// buffer are advised; a kernel without transparent huge pages ignores it.
+fn advise_huge_pages<T>(v: &mut Vec<T>) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let bytes = v.capacity() * std::mem::size_of::<T>();
+        let start = v.as_mut_ptr() as usize;
+        let (first, end) = (
+            (start + HUGE - 1) & !(HUGE - 1),
+            (start + bytes) & !(HUGE - 1),
+        );
+        if end > first {
+            // SAFETY: the range lies inside the vector's own allocation; the advice changes
+            // how its pages are backed, never their contents.
+            unsafe {
+                libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = v;
 }
 
 /// The deepest gap any neighbour of level of detail up to [`MAX_SKIRT_LOD`] can leave along an
