@@ -10,6 +10,12 @@ use landform::WorldConfig;
 use landform_cli::args::{Cli, Command, PresetCommand};
 use landform_cli::{analyze, bench, export, generate, tiles, Failure};
 
+/// mimalloc rather than the system's allocator: a chunk, a mesh or a tile allocates planes of
+/// a few hundred kilobytes and frees them, which glibc's allocator hands back to the kernel and
+/// faults in afresh each time (page faults and their zeroing were 40 % of a chunk's time).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),

@@ -18,6 +18,12 @@ use landform_view::renderer::{instance, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
 use landform_view::vegetation::VegetationSettings;
 
+/// mimalloc rather than the system's allocator: a chunk, a mesh or a tile allocates planes of
+/// a few hundred kilobytes and frees them, which glibc's allocator hands back to the kernel and
+/// faults in afresh each time (page faults and their zeroing were 40 % of a chunk's time).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Realtime explorer for Landform worlds.
 #[derive(Debug, Parser)]
 #[command(name = "landform-view", version, about)]
