@@ -236,6 +236,7 @@ pub(crate) fn settle_and_slide(
         offset: 0,
         width: w,
         height: h,
+        last_reach: 0,
     };
     if config.settle_iterations > 0 {
         let default = config.soil_depth as f32;
@@ -249,22 +250,18 @@ pub(crate) fn settle_and_slide(
             .collect();
         let soil = soil.iter().any(|&s| s > 0.0).then_some(soil.as_slice());
         let mut settling = settle::Settling::new(heights, before, soil, config.settle_rate as f32);
-        for k in 0..config.settle_iterations {
-            let reach = if k > 0 { SETTLE_REACH } else { 0 };
-            let n = field.before_step(inset, reach, heights, Some(&mut settling));
+        for _ in 0..config.settle_iterations {
+            let n = field.before_step(inset, heights, Some(&mut settling));
             settling.step(&mut heights[..n], field.width, field.height);
+            field.last_reach = SETTLE_REACH;
         }
     }
     if config.thermal_iterations > 0 {
         let mut sliding = thermal::Sliding::new(cell, config.talus_angle, config.thermal_rate);
-        for k in 0..config.thermal_iterations {
-            let reach = match (k, config.settle_iterations) {
-                (0, 0) => 0,
-                (0, _) => SETTLE_REACH,
-                _ => THERMAL_REACH,
-            };
-            let n = field.before_step(inset, reach, heights, None);
+        for _ in 0..config.thermal_iterations {
+            let n = field.before_step(inset, heights, None);
             sliding.step(&mut heights[..n], field.width, field.height);
+            field.last_reach = THERMAL_REACH;
         }
     }
     field
@@ -301,25 +298,26 @@ pub(crate) enum Inset {
 }
 
 /// The field [`settle_and_slide`] leaves at the start of its buffer: `width x height` cells
-/// from `offset` cells inside the first cell's row and column.
+/// from `offset` cells inside the first cell's row and column; `last_reach`, the reach of the
+/// step last run on it (0 before the first).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Cropped {
     pub(crate) offset: usize,
     pub(crate) width: usize,
     pub(crate) height: usize,
+    pub(crate) last_reach: usize,
 }
 
 impl Cropped {
     /// Before a step, where the field is inset: crops it (and the loose layer of `settling`)
-    /// by `reach`, the last step's. Returns the cells left.
+    /// by the last step's reach. Returns the cells left.
     fn before_step(
         &mut self,
         inset: Inset,
-        reach: usize,
         heights: &mut [f32],
         settling: Option<&mut settle::Settling>,
     ) -> usize {
-        let (w, h) = (self.width, self.height);
+        let (w, h, reach) = (self.width, self.height, self.last_reach);
         if inset == Inset::Shrinking && reach > 0 && w > 2 * reach && h > 2 * reach {
             if let Some(s) = settling {
                 s.crop(w, h, reach);
@@ -880,7 +878,8 @@ mod tests {
             Cropped {
                 offset: m,
                 width: 40 - 2 * m,
-                height: 40 - 2 * m
+                height: 40 - 2 * m,
+                last_reach: THERMAL_REACH,
             }
         );
     }

@@ -116,6 +116,29 @@ impl TileWindow {
 
 type Plane = Arc<Vec<f32>>;
 
+/// A window after its settling and thermal steps: the un-eroded heights over the whole
+/// window, and the eroded heights of the part the steps left (`stepped`, at the start of
+/// `eroded`), of which `exact` is the whole world's.
+struct Settled {
+    window: Window,
+    base: Vec<f32>,
+    exact: Window,
+    stepped: Window,
+    eroded: Vec<f32>,
+}
+
+impl Settled {
+    /// Copies the eroded heights of `region` (in the exact part) into `dst`, a plane laid over
+    /// `to`.
+    fn copy_eroded(&self, to: Window, dst: &mut [f32], region: Region) {
+        debug_assert!(
+            self.exact.holds(&region),
+            "only the exact part is the world's"
+        );
+        self.stepped.copy(&self.eroded, to, dst, region);
+    }
+}
+
 /// The world erosion tiles read: borrowed, or shared with the threads that ask for tiles.
 #[derive(Debug)]
 enum WorldRef<'w> {
@@ -601,15 +624,15 @@ impl<'w> ErosionTiles<'w> {
     }
 
     /// Finish tile `key`'s window: un-eroded, rained, settled and slid.
-    fn finished(&self, key: TileKey) -> Result<TileWindow, JoinError> {
+    fn finished(&self, key: TileKey) -> Result<Settled, JoinError> {
         self.settled(self.finish_window(key), Inset::Shrinking)
     }
 
-    /// `window` un-eroded, rained, settled and slid: its part `exact` inside its edges, which
-    /// is the whole world's to the bit. [`Inset::Shrinking`] runs each step on the part of the
-    /// window a step's reach inside the last one's, so a window's steps cost about what every
-    /// step on a window half its apron wider would.
-    fn settled(&self, window: Window, inset: Inset) -> Result<TileWindow, JoinError> {
+    /// `window` un-eroded, rained, settled and slid; its part `exact` inside its edges is the
+    /// whole world's to the bit. [`Inset::Shrinking`] runs each step on the part of the window
+    /// a step's reach inside the last one's, so a window's steps cost about what every step on
+    /// a window half its apron wider would.
+    fn settled(&self, window: Window, inset: Inset) -> Result<Settled, JoinError> {
         let [base, _, _, soil] = self.ground(window)?;
         let mut heights = base.clone();
         let span = |a: usize| {
@@ -635,20 +658,15 @@ impl<'w> ErosionTiles<'w> {
             &climate,
             inset,
         );
-        let stepped = Window {
-            first: window.first.map(|v| v + left.offset as i64),
-            size: [left.width as i64, left.height as i64],
-        };
-        let exact = window.inset(self.exact);
-        let cut = |from: Window, plane: &[f32]| {
-            let mut part = vec![0.0; (exact.size[0] * exact.size[1]) as usize];
-            from.copy(plane, exact, &mut part, exact.region());
-            part
-        };
-        Ok(TileWindow {
-            window: exact,
-            base: cut(window, &base),
-            eroded: cut(stepped, &heights),
+        Ok(Settled {
+            window,
+            base,
+            exact: window.inset(self.exact),
+            stepped: Window {
+                first: window.first.map(|v| v + left.offset as i64),
+                size: [left.width as i64, left.height as i64],
+            },
+            eroded: heights,
         })
     }
 
@@ -657,10 +675,10 @@ impl<'w> ErosionTiles<'w> {
     fn core(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Finish, key.0, key.1), || {
             // The window's exact part holds the core and ring (its apron is exact + ring).
-            let t = self.finished(key)?;
             let kept = self.kept(key);
             let mut core = vec![0.0; (kept.size[0] * kept.size[1]) as usize];
-            t.window.copy(&t.eroded, kept, &mut core, kept.region());
+            self.finished(key)?
+                .copy_eroded(kept, &mut core, kept.region());
             Ok(Arc::new(core))
         })
     }
@@ -686,7 +704,18 @@ impl<'w> ErosionTiles<'w> {
     /// # Errors
     /// If the tile lies beyond the supported coordinates.
     pub fn tile_window(&self, key: TileKey) -> Result<TileWindow, JoinError> {
-        self.settled(self.finish_window(key), Inset::Whole)
+        let s = self.settled(self.finish_window(key), Inset::Whole)?;
+        let exact = s.exact;
+        let cut = |from: Window, plane: &[f32]| {
+            let mut part = vec![0.0; (exact.size[0] * exact.size[1]) as usize];
+            from.copy(plane, exact, &mut part, exact.region());
+            part
+        };
+        Ok(TileWindow {
+            window: exact,
+            base: cut(s.window, &s.base),
+            eroded: cut(s.stepped, &s.eroded),
+        })
     }
 
     /// The tile whose core holds lattice sample `(i, j)`.
@@ -754,9 +783,11 @@ impl<'w> ErosionTiles<'w> {
                         first: [xs.start - a, zs.start - a],
                         size: [xs.end - xs.start + 2 * a, zs.end - zs.start + 2 * a],
                     };
-                    let part = self.settled(window, Inset::Shrinking)?;
-                    part.window
-                        .copy(&part.eroded, area, heights, region.clone());
+                    self.settled(window, Inset::Shrinking)?.copy_eroded(
+                        area,
+                        heights,
+                        region.clone(),
+                    );
                 }
             }
         }
