@@ -39,9 +39,24 @@ pub fn landform_grid(size: usize, kernel: Kernel) -> f64 {
     let mut sum = 0.0f64;
     for r in 0..size {
         grid.sample_row(0..size, r as f64, &mut row);
-        sum += row.iter().map(|&v| f64::from(v)).sum::<f64>();
+        sum += checksum(&row);
     }
     sum
+}
+
+/// The sum of a row's values, so that no contender's work can be optimised away, in eight
+/// running sums: one running sum is a chain of dependent additions that costs about a
+/// nanosecond a sample, more than a vectorised octave of noise.
+fn checksum(row: &[f32]) -> f64 {
+    let mut lanes = [0.0f64; 8];
+    let chunks = row.chunks_exact(8);
+    let rest: f64 = chunks.remainder().iter().map(|&v| f64::from(v)).sum();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane += f64::from(v);
+        }
+    }
+    lanes.iter().sum::<f64>() + rest
 }
 
 /// [`landform_grid`] row by row through [`Fbm::sample_row`] (each row on its own), the same
@@ -55,7 +70,7 @@ pub fn landform_rows(size: usize, kernel: Kernel) -> f64 {
     let mut sum = 0.0f64;
     for r in 0..size {
         fbm.sample_row(&xs, r as f64, &mut row, &mut scratch);
-        sum += row.iter().map(|&v| f64::from(v)).sum::<f64>();
+        sum += checksum(&row);
     }
     sum
 }

@@ -249,6 +249,45 @@ fn every_kernel_samples_grids_as_points_bit_for_bit() {
     }
 }
 
+/// Rows walked down across hundreds of lattice rows (past the permutation's wrap at 256) by
+/// steps of one row or a few, with octaves of 64 down to 1 sample a lattice cell (runs, spread
+/// rows and the row kernel), over random runs of columns: spread blocks carried from one
+/// lattice row to the next, spread afresh, or left from rows long ago all give the points' bits.
+#[test]
+fn grids_walking_down_many_lattice_rows_match_points() {
+    let settings = NoiseSettings {
+        seed: 3,
+        octaves: 7,
+        persistence: 0.6,
+        lacunarity: 2.0,
+        scale: 64.0,
+        offset: [-3.7, 11.2],
+    };
+    let fbm = Fbm::new(&settings, 9);
+    let xs: Vec<f64> = (0..150).map(|c| 1000.0 + c as f64).collect();
+    for kernel in Kernel::available() {
+        let mut grid = FbmGrid::new(&fbm, &xs, kernel);
+        let mut rng = SplitMix64::new(4);
+        let mut z = -200.0;
+        for _ in 0..500 {
+            z += [1.0, 1.0, 1.0, 0.5, 3.0, 9.0][rng.below(6) as usize];
+            let a = rng.below(150) as usize;
+            let b = a + rng.below((150 - a) as u32 + 1) as usize;
+            let mut row = vec![0.0; b - a];
+            grid.sample_row(a..b, z, &mut row);
+            for (k, v) in row.iter().enumerate() {
+                assert_eq!(
+                    v.to_bits(),
+                    fbm.sample(xs[a + k], z).to_bits(),
+                    "kernel {}, column {}, z {z}",
+                    kernel.name(),
+                    a + k
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn fbm_stays_in_unit_interval() {
     let mut rng = SplitMix64::new(5);

@@ -113,7 +113,7 @@ impl Fbm {
         &self.noise
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn finish(&self, sum: f32) -> f32 {
         ((sum * self.inv_total) * 0.5 + 0.5).clamp(0.0, 1.0)
     }

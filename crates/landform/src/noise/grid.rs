@@ -11,9 +11,13 @@
 //! fused multiply-adds; the ones moved out of the sample loop are the same operations on the
 //! same inputs. So a grid gives the bits of [`Fbm::sample`] at every point.
 //!
-//! A lattice column's run must be long for this to pay: octaves with few samples per lattice
-//! cell go through the row kernel ([`super::row`]), and octaves whose lattice is finer than the
-//! grid are sampled point by point. Which path an octave takes changes its speed, never a bit.
+//! A lattice column's run must be long for this to pay: octaves with a few samples per lattice
+//! cell are spread out instead ([`Spread`]): once per lattice row, every sample's four corner
+//! gradients and `fx` terms are laid out per sample (moving on to the next lattice row, only
+//! the new upper row is hashed and spread), and each row is one plain loop over samples.
+//! Octaves with about one sample per lattice cell go through the row kernel ([`super::row`]),
+//! and octaves whose lattice is finer than the grid are sampled point by point. Which path an
+//! octave takes changes its speed, never a bit.
 
 use std::ops::Range;
 
@@ -22,9 +26,16 @@ use super::improved::{fade32, lerp32, split_coordinate, ImprovedNoise};
 use super::row::{accumulate_on_lattice, Lattice};
 use crate::simd::{self, Kernel};
 
-/// Octaves with fewer samples than this per lattice cell go through the row kernel: the loop
-/// over a lattice column's run costs more to start than a short run repays.
-const MIN_RUN: f64 = 12.0;
+/// Octaves with fewer samples than this per lattice cell are laid out per sample
+/// ([`Spread`]): the loop over a lattice column's run costs more to start than a short run
+/// repays. (On the bench's grid, an AVX2 machine: runs of 32 samples are faster spread, runs
+/// of 64 faster as runs.)
+const MIN_RUN: f64 = 48.0;
+
+/// Octaves with fewer samples than this per lattice cell (but no more than two lattice cells a
+/// sample) go through the row kernel: a lattice row spread out per sample would serve too few
+/// rows to repay spreading it.
+const MIN_SPREAD: f64 = 1.5;
 
 /// An [`Fbm`] prepared for the columns `xs` of a grid: [`FbmGrid::sample_row`] fills any run of
 /// columns on any row with the values of [`Fbm::sample`], bit for bit. Rows are cheapest in
@@ -56,32 +67,68 @@ struct OctaveLattice {
     columns: usize,
     /// The lattice row `lattice` holds, if any.
     yi: Option<usize>,
+    /// Counts the lattice rows hashed into `lattice`, so that what was made from one can tell.
+    generation: u64,
+    /// Whether the lattice row of `generation` follows the one of `generation - 1`.
+    advanced: bool,
     lattice: Lattice,
-    /// For octaves with long runs of samples in each lattice cell; the others go through the
-    /// row kernel.
-    runs: Option<Runs>,
+    path: Path,
+}
+
+/// How an octave on a lattice row evaluates its samples, by how many share a lattice cell.
+#[derive(Debug)]
+enum Path {
+    /// Long runs of samples in each lattice cell.
+    Runs(Runs),
+    /// A few samples in each lattice cell.
+    Spread(Box<Spread>),
+    /// About one sample a lattice cell or fewer: the row kernel.
+    Row,
 }
 
 impl OctaveLattice {
-    fn new(octave: &Octave, xs: &[f64], runs: bool) -> Self {
+    fn new(octave: &Octave, xs: &[f64], per_cell: f64) -> Self {
         let first_cell = octave.x.lattice(xs[0]).floor();
         let last_cell = octave.x.lattice(xs[xs.len() - 1]).floor();
+        let path = if per_cell >= MIN_RUN {
+            Path::Runs(Runs::new(octave, xs, first_cell))
+        } else if per_cell >= MIN_SPREAD {
+            Path::Spread(Box::new(Spread::new(Runs::new(octave, xs, first_cell))))
+        } else {
+            Path::Row
+        };
         Self {
             first_cell,
             columns: (last_cell - first_cell) as usize + 2,
             yi: None,
+            generation: 0,
+            advanced: false,
             lattice: Lattice::default(),
-            runs: runs.then(|| Runs::new(octave, xs, first_cell)),
+            path,
         }
     }
 
-    /// Makes `lattice` hold lattice row `yi`.
+    /// Makes `lattice` hold lattice row `yi`. From the lattice row just before it, only the
+    /// new upper row is hashed (the old upper row becomes the lower one), and a spread octave
+    /// keeps its blocks' lower halves the same way.
     fn hash_row(&mut self, noise: &ImprovedNoise, yi: usize, vbmi: bool) {
-        if self.yi != Some(yi) {
+        if self.yi == Some(yi) {
+            return;
+        }
+        let next = self.yi.is_some_and(|held| (held + 1) % 256 == yi);
+        if next {
+            self.lattice
+                .advance(noise, self.first_cell, self.columns, yi, vbmi);
+            if let Path::Spread(spread) = &mut self.path {
+                spread.advance();
+            }
+        } else {
             self.lattice
                 .fill(noise, self.first_cell, self.columns, yi, vbmi);
-            self.yi = Some(yi);
         }
+        self.yi = Some(yi);
+        self.generation += 1;
+        self.advanced = next;
     }
 }
 
@@ -165,6 +212,198 @@ impl Runs {
     }
 }
 
+/// Samples per block of [`Spread`]: a block is spread out from the lattice row at once.
+const BLOCK: usize = 64;
+
+/// For octaves with a few samples in each lattice cell: the held lattice row's corner terms
+/// that do not depend on `fy`, laid out per sample once per lattice row, so that each row in
+/// the lattice row is a plain loop over samples. A block of samples is spread out when a row
+/// first reads it; moving on to the next lattice row, its upper half becomes the lower half.
+#[derive(Debug)]
+struct Spread {
+    /// The samples' columns and offsets, padded to whole blocks with the last sample's.
+    runs: Runs,
+    /// Per sample, the corners on the lattice row's lower row (`lower`) and upper row
+    /// (`upper`): `GRAD_X` of the sample's lattice column times `fx` and of the next column
+    /// times `fx - 1`, as noise2 forms them, then the two columns' `GRAD_Y`.
+    lower: [Vec<f32>; 4],
+    upper: [Vec<f32>; 4],
+    /// The lattice generation each block was spread from (0: none).
+    stamp: Vec<u64>,
+}
+
+impl Spread {
+    fn new(mut runs: Runs) -> Self {
+        let len = runs.col.len().next_multiple_of(BLOCK);
+        let (col, fx, u) = (
+            *runs.col.last().expect("a sample"),
+            *runs.fx.last().expect("a sample"),
+            *runs.u.last().expect("a sample"),
+        );
+        runs.col.resize(len, col);
+        runs.fx.resize(len, fx);
+        runs.u.resize(len, u);
+        Self {
+            runs,
+            lower: std::array::from_fn(|_| vec![0.0; len]),
+            upper: std::array::from_fn(|_| vec![0.0; len]),
+            stamp: vec![0; len / BLOCK],
+        }
+    }
+
+    /// The lattice moved on by one row: each block's upper half is the next lower half.
+    fn advance(&mut self) {
+        std::mem::swap(&mut self.lower, &mut self.upper);
+    }
+
+    /// Makes every block that `range` touches hold the lattice of `generation`, `l`; blocks
+    /// of generation `generation - 1` keep their lower halves when `advanced`.
+    fn spread(
+        &mut self,
+        l: &Lattice,
+        (generation, advanced): (u64, bool),
+        range: &Range<usize>,
+        kernel: Kernel,
+    ) {
+        for b in range.start / BLOCK..range.end.div_ceil(BLOCK) {
+            let was = std::mem::replace(&mut self.stamp[b], generation);
+            if was == generation {
+                continue;
+            }
+            let block = b * BLOCK..(b + 1) * BLOCK;
+            if !(advanced && was + 1 == generation) {
+                self.spread_row(&l.gx0, &l.gy0, Half::Lower, block.clone(), kernel);
+            }
+            self.spread_row(&l.gx1, &l.gy1, Half::Upper, block, kernel);
+        }
+    }
+
+    /// One half of the samples `samples` from one lattice row's `gx` and `gy`.
+    fn spread_row(
+        &mut self,
+        gx: &[f32],
+        gy: &[f32],
+        half: Half,
+        samples: Range<usize>,
+        kernel: Kernel,
+    ) {
+        let out = match half {
+            Half::Lower => &mut self.lower,
+            Half::Upper => &mut self.upper,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if kernel >= Kernel::Avx2 {
+            // SAFETY: the grid keeps only kernels the CPU reports (`supported`).
+            unsafe { spread_avx2(&self.runs, gx, gy, out, samples) };
+            return;
+        }
+        let _ = kernel;
+        spread_scalar(&self.runs, gx, gy, out, samples);
+    }
+
+    /// Adds `amplitude * noise` at offset `fy` inside the spread lattice row to `acc`, the
+    /// samples `range` (spread already).
+    #[inline(always)]
+    fn accumulate(&self, range: Range<usize>, fy: f32, amplitude: f32, acc: &mut [f32]) {
+        let (fy1, v) = (fy - 1.0, fade32(fy));
+        let [a0, a1, a2, a3] = self.lower.each_ref().map(|t| &t[range.clone()]);
+        let [b0, b1, b2, b3] = self.upper.each_ref().map(|t| &t[range.clone()]);
+        let u = &self.runs.u[range];
+        for i in 0..acc.len() {
+            let g00 = a0[i] + a2[i] * fy;
+            let g10 = a1[i] + a3[i] * fy;
+            let g01 = b0[i] + b2[i] * fy1;
+            let g11 = b1[i] + b3[i] * fy1;
+            let value = lerp32(v, lerp32(u[i], g00, g10), lerp32(u[i], g01, g11));
+            acc[i] += amplitude * value;
+        }
+    }
+}
+
+/// Which row of a lattice row a half of [`Spread`] holds.
+#[derive(Debug, Clone, Copy)]
+enum Half {
+    Lower,
+    Upper,
+}
+
+fn spread_scalar(
+    runs: &Runs,
+    gx: &[f32],
+    gy: &[f32],
+    [t0, t1, t2, t3]: &mut [Vec<f32>; 4],
+    samples: Range<usize>,
+) {
+    for i in samples {
+        let k = runs.col[i] as usize;
+        let (f, f1) = (runs.fx[i], runs.fx[i] - 1.0);
+        t0[i] = gx[k] * f;
+        t1[i] = gx[k + 1] * f1;
+        t2[i] = gy[k];
+        t3[i] = gy[k + 1];
+    }
+}
+
+/// [`spread_scalar`] eight samples at a time: their columns lie in a window of 16 from the
+/// first one's, each lane picking its own with two in-lane permutes and a blend. Eight samples
+/// spanning more columns go through the scalar loop.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn spread_avx2(
+    runs: &Runs,
+    gx: &[f32],
+    gy: &[f32],
+    out: &mut [Vec<f32>; 4],
+    samples: Range<usize>,
+) {
+    use std::arch::x86_64::*;
+    const LANES: usize = 8;
+    let one = _mm256_set1_ps(1.0);
+    let seven = _mm256_set1_epi32(7);
+    let fourteen = _mm256_set1_epi32(14);
+    for i in samples.step_by(LANES) {
+        let base = runs.col[i] as usize;
+        // SAFETY: `i + LANES` lies inside the padded blocks.
+        let col = unsafe { _mm256_loadu_si256(runs.col.as_ptr().add(i).cast()) };
+        let rel = _mm256_sub_epi32(col, _mm256_set1_epi32(base as i32));
+        let too_far = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(rel, fourteen)));
+        if too_far != 0 || base + 2 * LANES > gx.len().min(gy.len()) {
+            spread_scalar(runs, gx, gy, out, i..i + LANES);
+            continue;
+        }
+        let rel1 = _mm256_add_epi32(rel, _mm256_set1_epi32(1));
+        let (hi0, hi1) = (
+            _mm256_castsi256_ps(_mm256_cmpgt_epi32(rel, seven)),
+            _mm256_castsi256_ps(_mm256_cmpgt_epi32(rel1, seven)),
+        );
+        let pick = |table: &[f32], idx: __m256i, hi: __m256| {
+            // SAFETY: base + 16 <= table.len(), checked above.
+            unsafe {
+                let lo_half = _mm256_loadu_ps(table.as_ptr().add(base));
+                let hi_half = _mm256_loadu_ps(table.as_ptr().add(base + LANES));
+                _mm256_blendv_ps(
+                    _mm256_permutevar8x32_ps(lo_half, idx),
+                    _mm256_permutevar8x32_ps(hi_half, idx),
+                    hi,
+                )
+            }
+        };
+        // SAFETY: as the column load.
+        let fx = unsafe { _mm256_loadu_ps(runs.fx.as_ptr().add(i)) };
+        let fx1 = _mm256_sub_ps(fx, one);
+        let values = [
+            _mm256_mul_ps(pick(gx, rel, hi0), fx),
+            _mm256_mul_ps(pick(gx, rel1, hi1), fx1),
+            pick(gy, rel, hi0),
+            pick(gy, rel1, hi1),
+        ];
+        for (t, v) in out.iter_mut().zip(values) {
+            // SAFETY: as the column load.
+            unsafe { _mm256_storeu_ps(t.as_mut_ptr().add(i), v) };
+        }
+    }
+}
+
 impl<'a> FbmGrid<'a> {
     /// `fbm` on the grid columns `xs` (metres, in order), evaluated with `kernel` (one the CPU
     /// lacks falls back to the best it has).
@@ -190,7 +429,7 @@ impl<'a> FbmGrid<'a> {
                 if cells > 2.0 * xs.len() as f64 {
                     OctaveGrid::Points
                 } else {
-                    OctaveGrid::Lattice(Box::new(OctaveLattice::new(o, xs, per_cell >= MIN_RUN)))
+                    OctaveGrid::Lattice(Box::new(OctaveLattice::new(o, xs, per_cell)))
                 }
             })
             .collect();
@@ -227,14 +466,27 @@ impl<'a> FbmGrid<'a> {
                 OctaveGrid::Lattice(ol) => {
                     let (yi, fy) = split_coordinate(y);
                     ol.hash_row(fbm.noise(), yi, vbmi);
-                    let ol = &**ol;
-                    match &ol.runs {
-                        Some(runs) => simd::with_wide_kernel(
+                    let ol = &mut **ol;
+                    match &mut ol.path {
+                        Path::Runs(runs) => simd::with_wide_kernel(
                             kernel,
                             #[inline(always)]
                             || runs.accumulate(&ol.lattice, columns.clone(), fy, o.amplitude, out),
                         ),
-                        None => accumulate_on_lattice(
+                        Path::Spread(spread) => {
+                            spread.spread(
+                                &ol.lattice,
+                                (ol.generation, ol.advanced),
+                                &columns,
+                                kernel,
+                            );
+                            simd::with_wide_kernel(
+                                kernel,
+                                #[inline(always)]
+                                || spread.accumulate(columns.clone(), fy, o.amplitude, out),
+                            );
+                        }
+                        Path::Row => accumulate_on_lattice(
                             &ol.lattice,
                             ol.first_cell,
                             xs,
@@ -248,8 +500,14 @@ impl<'a> FbmGrid<'a> {
                 }
             }
         }
-        for v in out.iter_mut() {
-            *v = fbm.finish(*v);
-        }
+        simd::with_wide_kernel(
+            kernel,
+            #[inline(always)]
+            || {
+                for v in out.iter_mut() {
+                    *v = fbm.finish(*v);
+                }
+            },
+        );
     }
 }

@@ -38,6 +38,10 @@ pub(crate) const GRAD_Y: [f32; 16] = [
 #[derive(Clone)]
 pub struct ImprovedNoise {
     perm: [u8; 256],
+    /// `GRAD_X` and `GRAD_Y` of the corner hash `P[P[a]]`, for each `a = P[xi] + yi` (mod 256):
+    /// the two lookups that end every corner's hash chain, done once for the table.
+    corner_x: [f32; 256],
+    corner_y: [f32; 256],
 }
 
 impl std::fmt::Debug for ImprovedNoise {
@@ -97,8 +101,15 @@ impl ImprovedNoise {
     /// Noise over Ken Perlin's published permutation.
     #[must_use]
     pub fn reference() -> Self {
+        Self::from_permutation(REFERENCE_PERMUTATION)
+    }
+
+    fn from_permutation(perm: [u8; 256]) -> Self {
+        let hash = |a: usize| usize::from(perm[usize::from(perm[a])] & 15);
         Self {
-            perm: REFERENCE_PERMUTATION,
+            perm,
+            corner_x: std::array::from_fn(|a| GRAD_X[hash(a)]),
+            corner_y: std::array::from_fn(|a| GRAD_Y[hash(a)]),
         }
     }
 
@@ -114,7 +125,7 @@ impl ImprovedNoise {
             let j = rng.below(i as u32 + 1) as usize;
             perm.swap(i, j);
         }
-        Self { perm }
+        Self::from_permutation(perm)
     }
 
     /// The permutation, entry `i` being `P[i]` of the reference's doubled table `p[i & 255]`.
@@ -177,12 +188,19 @@ impl ImprovedNoise {
         )
     }
 
-    /// The hashes of lattice column `xi` on rows `yi` and `yi + 1` (both wrapped to 0..256):
-    /// `P[P[P[xi] + yi]]` and `P[P[P[xi] + yi + 1]]`, the reference's `p[AA]` and `p[AB]` at z = 0.
+    /// Where lattice column `xi`'s hash chain on lattice row `yi` goes on from (both wrapped to
+    /// 0..256): `a = P[xi] + yi`, whose corners on rows `yi` and `yi + 1` have the hashes
+    /// `P[P[a]]` and `P[P[a + 1]]`, the reference's `p[AA]` and `p[AB]` at z = 0.
     #[inline]
-    pub(crate) fn column_hashes(&self, xi: usize, yi: usize) -> (u8, u8) {
-        let a = self.p(xi) + yi;
-        (self.perm[self.p(a) & 255], self.perm[self.p(a + 1) & 255])
+    pub(crate) fn column_hash(&self, xi: usize, yi: usize) -> usize {
+        self.p(xi) + yi
+    }
+
+    /// The gradient `(GRAD_X, GRAD_Y)` of the corner whose hash is `P[P[a]]`; see
+    /// [`Self::column_hash`].
+    #[inline]
+    pub(crate) fn corner(&self, a: usize) -> (f32, f32) {
+        (self.corner_x[a & 255], self.corner_y[a & 255])
     }
 
     /// 2D improved noise: the reference's plane z = 0, computed in f32 from f64 coordinates.
@@ -193,16 +211,15 @@ impl ImprovedNoise {
     pub fn noise2(&self, x: f64, y: f64) -> f32 {
         let (xi, fx) = split_coordinate(x);
         let (yi, fy) = split_coordinate(y);
-        let (h00, h01) = self.column_hashes(xi, yi);
-        let (h10, h11) = self.column_hashes(xi + 1, yi);
-        let corner = |h: u8, dx: f32, dy: f32| {
-            let h = usize::from(h & 15);
-            GRAD_X[h] * dx + GRAD_Y[h] * dy
+        let (a0, a1) = (self.column_hash(xi, yi), self.column_hash(xi + 1, yi));
+        let corner = |a: usize, dx: f32, dy: f32| {
+            let (gx, gy) = self.corner(a);
+            gx * dx + gy * dy
         };
-        let g00 = corner(h00, fx, fy);
-        let g10 = corner(h10, fx - 1.0, fy);
-        let g01 = corner(h01, fx, fy - 1.0);
-        let g11 = corner(h11, fx - 1.0, fy - 1.0);
+        let g00 = corner(a0, fx, fy);
+        let g10 = corner(a1, fx - 1.0, fy);
+        let g01 = corner(a0 + 1, fx, fy - 1.0);
+        let g11 = corner(a1 + 1, fx - 1.0, fy - 1.0);
         let u = fade32(fx);
         let v = fade32(fy);
         lerp32(v, lerp32(u, g00, g10), lerp32(u, g01, g11))

@@ -49,22 +49,52 @@ impl Lattice {
                 v.resize(len, 0.0);
             }
         }
+        self.hash(noise, first_cell, columns, yi, true, vbmi);
+    }
+
+    /// [`Self::fill`] for a lattice that holds lattice row `yi - 1` (mod 256) of the same
+    /// columns: its upper row is lattice row `yi`'s lower row, so only the new upper row is
+    /// hashed.
+    pub fn advance(
+        &mut self,
+        noise: &ImprovedNoise,
+        first_cell: f64,
+        columns: usize,
+        yi: usize,
+        vbmi: bool,
+    ) {
+        std::mem::swap(&mut self.gx0, &mut self.gx1);
+        std::mem::swap(&mut self.gy0, &mut self.gy1);
+        self.hash(noise, first_cell, columns, yi, false, vbmi);
+    }
+
+    /// Hashes the upper row of lattice row `yi`, and the lower one if `lower`.
+    fn hash(
+        &mut self,
+        noise: &ImprovedNoise,
+        first_cell: f64,
+        columns: usize,
+        yi: usize,
+        lower: bool,
+        vbmi: bool,
+    ) {
         let first = first_cell.rem_euclid(256.0) as usize;
         #[cfg(target_arch = "x86_64")]
         if vbmi {
             // SAFETY: `vbmi` is only set when the CPU reports AVX-512 F, BW and VBMI.
-            unsafe { self.fill_vbmi(noise, first, columns, yi) };
+            unsafe { self.fill_vbmi(noise, first, columns, yi, lower) };
             return;
         }
         let _ = vbmi;
-        for k in 0..columns {
-            let (h0, h1) = noise.column_hashes(first + k, yi);
-            let (h0, h1) = (usize::from(h0 & 15), usize::from(h1 & 15));
-            self.gx0[k] = GRAD_X[h0];
-            self.gy0[k] = GRAD_Y[h0];
-            self.gx1[k] = GRAD_X[h1];
-            self.gy1[k] = GRAD_Y[h1];
+        let hash_row = |row: usize, gx: &mut [f32], gy: &mut [f32]| {
+            for (k, (x, y)) in gx[..columns].iter_mut().zip(&mut gy[..columns]).enumerate() {
+                (*x, *y) = noise.corner(noise.column_hash(first + k, yi) + row);
+            }
+        };
+        if lower {
+            hash_row(0, &mut self.gx0, &mut self.gy0);
         }
+        hash_row(1, &mut self.gx1, &mut self.gy1);
     }
 
     /// The same table lookups for 64 columns at a time: the 256-byte permutation sits in four
@@ -72,7 +102,14 @@ impl Lattice {
     /// arithmetic wraps modulo 256 exactly as the reference's doubled table does.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512vbmi")]
-    unsafe fn fill_vbmi(&mut self, noise: &ImprovedNoise, first: usize, columns: usize, yi: usize) {
+    unsafe fn fill_vbmi(
+        &mut self,
+        noise: &ImprovedNoise,
+        first: usize,
+        columns: usize,
+        yi: usize,
+        lower: bool,
+    ) {
         use std::arch::x86_64::*;
         let perm = noise.permutation();
         // SAFETY: `perm` has 256 bytes: four loads of 64.
@@ -116,14 +153,16 @@ impl Lattice {
                     let i1 = _mm512_cvtepu8_epi32(_mm_loadu_si128(h1b.as_ptr().add(16 * q).cast()));
                     // permutexvar reads the low 4 bits of each index: `hash & 15`.
                     let at = k + 16 * q;
-                    _mm512_storeu_ps(
-                        self.gx0.as_mut_ptr().add(at),
-                        _mm512_permutexvar_ps(i0, grad_x),
-                    );
-                    _mm512_storeu_ps(
-                        self.gy0.as_mut_ptr().add(at),
-                        _mm512_permutexvar_ps(i0, grad_y),
-                    );
+                    if lower {
+                        _mm512_storeu_ps(
+                            self.gx0.as_mut_ptr().add(at),
+                            _mm512_permutexvar_ps(i0, grad_x),
+                        );
+                        _mm512_storeu_ps(
+                            self.gy0.as_mut_ptr().add(at),
+                            _mm512_permutexvar_ps(i0, grad_y),
+                        );
+                    }
                     _mm512_storeu_ps(
                         self.gx1.as_mut_ptr().add(at),
                         _mm512_permutexvar_ps(i1, grad_x),
