@@ -180,8 +180,8 @@ impl Curve {
     }
 
     /// The curve at `LANES` points: clamp to the keys, pick each lane's segment with compares
-    /// and selects (no data-dependent branch), evaluate the cubic. Fixed-width lane arrays that
-    /// the compiler keeps in vector registers.
+    /// and bitwise selects (no data-dependent branch), evaluate the cubic. Fixed-width lane
+    /// arrays that the compiler keeps in vector registers.
     #[inline(always)]
     fn eval_lanes(&self, x: [f32; LANES]) -> [f32; LANES] {
         let n = self.xs.len();
@@ -193,11 +193,16 @@ impl Curve {
         let mut start = [first; LANES];
         let mut coef = self.segments[0].map(|c| [c; LANES]);
         for (&k, segment) in self.xs[1..n - 1].iter().zip(&self.segments[1..]) {
+            let mut inside = [0u32; LANES];
+            for (m, &v) in inside.iter_mut().zip(&xc) {
+                *m = lane_mask(v >= k);
+            }
             for l in 0..LANES {
-                let inside = xc[l] >= k;
-                start[l] = if inside { k } else { start[l] };
-                for p in 0..4 {
-                    coef[p][l] = if inside { segment[p] } else { coef[p][l] };
+                start[l] = select(inside[l], k, start[l]);
+            }
+            for (c, &s) in coef.iter_mut().zip(segment) {
+                for l in 0..LANES {
+                    c[l] = select(inside[l], s, c[l]);
                 }
             }
         }
@@ -205,10 +210,23 @@ impl Curve {
         for l in 0..LANES {
             let d = xc[l] - start[l];
             let v = coef[0][l] + d * (coef[1][l] + d * (coef[2][l] + d * coef[3][l]));
-            y[l] = if xc[l] >= last { self.end } else { v };
+            y[l] = select(lane_mask(xc[l] >= last), self.end, v);
         }
         y
     }
+}
+
+/// All ones where `b`, else zero: a lane mask for [`select`].
+#[inline(always)]
+fn lane_mask(b: bool) -> u32 {
+    0u32.wrapping_sub(u32::from(b))
+}
+
+/// `a` where `mask` is all ones, `b` where it is zero, bit for bit: written with integer bit
+/// operations so that the compiler keeps it a vector blend rather than a branch per lane.
+#[inline(always)]
+fn select(mask: u32, a: f32, b: f32) -> f32 {
+    f32::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
 }
 
 #[cfg(test)]
