@@ -153,9 +153,11 @@ impl WorldGrid {
             "crop inside the grid"
         );
         let cut = |plane: &[f32]| -> Vec<f32> {
-            (r0..r0 + height)
-                .flat_map(|r| plane[r * w + c0..r * w + c0 + width].iter().copied())
-                .collect()
+            let mut out = Vec::with_capacity(width * height);
+            for r in r0..r0 + height {
+                out.extend_from_slice(&plane[r * w + c0..r * w + c0 + width]);
+            }
+            out
         };
         let region = Region::new(
             [self.region.x_at(c0), self.region.z_at(r0)],
