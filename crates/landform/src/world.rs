@@ -155,22 +155,29 @@ impl World {
     /// `adaptive` its raw or blurred weight, above 0), into `need`.
     fn needs_noise_row(
         &self,
+        kernel: Kernel,
         weights: &[&mut [f32]],
         raw: &[Vec<f32>],
         b: usize,
         need: &mut [bool],
     ) {
         let wb: &[f32] = weights[b];
-        if self.method == BlendMethod::Adaptive {
-            let rb = &raw[b][..need.len()];
-            for ((n, &w), &r) in need.iter_mut().zip(wb).zip(rb) {
-                *n = w > 0.0 || r > 0.0;
-            }
-        } else {
-            for (n, &w) in need.iter_mut().zip(wb) {
-                *n = w > 0.0;
-            }
-        }
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || {
+                if self.method == BlendMethod::Adaptive {
+                    let rb = &raw[b][..need.len()];
+                    for ((n, &w), &r) in need.iter_mut().zip(wb).zip(rb) {
+                        *n = w > 0.0 || r > 0.0;
+                    }
+                } else {
+                    for (n, &w) in need.iter_mut().zip(wb) {
+                        *n = w > 0.0;
+                    }
+                }
+            },
+        );
     }
 
     /// The last stage along a row: heights from the elevation map, the weights and each biome's
@@ -423,7 +430,7 @@ impl World {
         let mut noise = [0.0f32; MAX_BIOMES];
         for (b, shape) in self.shapes.iter().enumerate() {
             let mut need = [false];
-            self.needs_noise_row(&planes, &raw, b, &mut need);
+            self.needs_noise_row(kernel, &planes, &raw, b, &mut need);
             if need[0] {
                 noise[b] = self.noise_at(shape, x, z);
             }
@@ -792,7 +799,7 @@ impl World {
         let mut noise = vec![0.0f32; n_biomes * w];
         let mut need = vec![false; w];
         for (b, nb) in noise.chunks_mut(w).enumerate() {
-            self.needs_noise_row(&row.weights, &raw, b, &mut need);
+            self.needs_noise_row(kernel, &row.weights, &raw, b, &mut need);
             let mut from = 0;
             while let Some(k) = need[from..].iter().position(|&n| n) {
                 let start = from + k;
@@ -1008,8 +1015,8 @@ impl WeightNodes {
         }
         // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0.
         for (o, plane) in out.iter_mut().zip(blurred.chunks(w.max(1))) {
-            for i in 0..w {
-                o[i] = (plane[i] / kept[i]) as f32;
+            for ((o, &p), &k) in o[..w].iter_mut().zip(plane).zip(&kept) {
+                *o = (p / k) as f32;
             }
         }
     }
