@@ -240,6 +240,32 @@ impl ColorMode {
     }
 }
 
+/// [`ColorMode::BiomeBlend`] for a run of vertices at once, bit for bit what
+/// [`ColorMode::colour`] gives each: `weights[b]` holds biome `b`'s weight at each vertex,
+/// `sums` is scratch of one value per vertex and channel, and `out[k][i]` gets channel `k` of
+/// vertex `i`. The same additions in the same order per vertex, in plain loops across vertices
+/// that the compiler vectorises (see [`crate::simd`]).
+#[inline(always)]
+pub(crate) fn blend_row(
+    weights: &[&[f32]],
+    biomes: &[[u8; 3]],
+    sums: &mut [Vec<f32>; 3],
+    out: &mut [Vec<u8>; 3],
+) {
+    for ((channel_sum, channel_out), k) in sums.iter_mut().zip(out.iter_mut()).zip(0..) {
+        channel_sum.fill(0.0);
+        for (plane, c) in weights.iter().zip(biomes) {
+            let c = f32::from(c[k]);
+            for (s, &w) in channel_sum.iter_mut().zip(plane.iter()) {
+                *s += w * c;
+            }
+        }
+        for (o, &s) in channel_out.iter_mut().zip(channel_sum.iter()) {
+            *o = channel(s);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

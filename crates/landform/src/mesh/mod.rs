@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use crate::grid::Region;
 use crate::grid::{RegionError, WorldGrid};
 use crate::simd::{with_kernel, Kernel};
-use color::VertexFacts;
+use color::{blend_row, VertexFacts};
 
 /// Which side of a triangle is its front.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -218,29 +218,49 @@ pub fn build_mesh(
                 );
                 let z = (r as f64 * cell) as f32;
                 let v = r as f32 / (h - 1) as f32;
+                // Biome blends of a full-resolution row at once, in vector lanes.
+                let blended = options.color_mode == ColorMode::BiomeBlend && stride == 1;
+                if blended {
+                    let planes: Vec<&[f32]> = grid
+                        .weights()
+                        .iter()
+                        .map(|p| &p[ar * aw + 1..ar * aw + 1 + cols])
+                        .collect();
+                    with_kernel(
+                        kernel,
+                        #[inline(always)]
+                        || blend_row(&planes, colours, &mut scratch.sums, &mut scratch.rgb),
+                    );
+                }
                 let RowScratch {
                     weights,
                     nx,
                     ny,
                     nz,
+                    rgb: row_rgb,
+                    ..
                 } = scratch;
                 for (i, slot) in row.iter_mut().enumerate() {
                     let c = i * stride;
                     let ac = c + 1;
                     let normal = [nx[i], ny[i], nz[i]];
-                    for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
-                        *wv = plane[ar * aw + ac];
-                    }
                     let height = here[ac];
-                    let rgb = options.color_mode.colour(
-                        VertexFacts {
-                            height,
-                            normal_y: normal[1],
-                            weights,
-                        },
-                        colours,
-                        &options.bands,
-                    );
+                    let rgb = if blended {
+                        [row_rgb[0][i], row_rgb[1][i], row_rgb[2][i]]
+                    } else {
+                        for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
+                            *wv = plane[ar * aw + ac];
+                        }
+                        options.color_mode.colour(
+                            VertexFacts {
+                                height,
+                                normal_y: normal[1],
+                                weights,
+                            },
+                            colours,
+                            &options.bands,
+                        )
+                    };
                     slot.write(Vertex {
                         position: [(c as f64 * cell) as f32, height, z],
                         normal,
@@ -304,12 +324,15 @@ pub fn build_mesh(
     Ok(mesh)
 }
 
-/// A vertex row's working planes: the biome weights of one vertex, and the row's normals.
+/// A vertex row's working planes: the biome weights of one vertex, the row's normals, and its
+/// blended biome colours (channel sums, then channels).
 struct RowScratch {
     weights: Vec<f32>,
     nx: Vec<f32>,
     ny: Vec<f32>,
     nz: Vec<f32>,
+    sums: [Vec<f32>; 3],
+    rgb: [Vec<u8>; 3],
 }
 
 impl RowScratch {
@@ -319,6 +342,8 @@ impl RowScratch {
             nx: vec![0.0; cols],
             ny: vec![0.0; cols],
             nz: vec![0.0; cols],
+            sums: std::array::from_fn(|_| vec![0.0; cols]),
+            rgb: std::array::from_fn(|_| vec![0; cols]),
         }
     }
 
