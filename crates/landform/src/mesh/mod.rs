@@ -193,7 +193,13 @@ pub fn build_mesh(
     // Rows of vertices on the rayon pool, each vertex written once into the vector's spare
     // capacity: no zeroed buffer filled after, and no task per vertex.
     let n = cols * rows;
-    let mut vertices: Vec<Vertex> = Vec::with_capacity(n);
+    // Room for the skirts' vertices and triangles too, so that adding them copies nothing.
+    let (skirt_vertices, skirt_indices) = if options.skirts {
+        (2 * (cols + rows), 6 * 2 * (cols - 1 + rows - 1))
+    } else {
+        (0, 0)
+    };
+    let mut vertices: Vec<Vertex> = Vec::with_capacity(n + skirt_vertices);
     advise_huge_pages(&mut vertices);
     let two_cells = 2.0 * cell as f32;
     let kernel = Kernel::detect();
@@ -286,7 +292,7 @@ pub fn build_mesh(
     // Two triangles a quad, a row of quads a task, written straight into the vector.
     let quad_row = 6 * (cols - 1);
     let index_count = quad_row * (rows - 1);
-    let mut indices: Vec<u32> = Vec::with_capacity(index_count);
+    let mut indices: Vec<u32> = Vec::with_capacity(index_count + skirt_indices);
     advise_huge_pages(&mut indices);
     indices.spare_capacity_mut()[..index_count]
         .par_chunks_mut(quad_row)
@@ -317,6 +323,11 @@ pub fn build_mesh(
     if options.skirts {
         let depth = skirt_depth(grid, w, h);
         add_skirts(&mut mesh, cols, rows, depth, options.winding);
+        debug_assert!(
+            mesh.vertices.len() <= n + skirt_vertices
+                && mesh.indices.len() <= index_count + skirt_indices,
+            "the skirts fit the room kept for them"
+        );
     }
     if options.shading == Shading::Flat {
         mesh = flatten(mesh, options.winding);
