@@ -133,7 +133,10 @@ impl BiomeWeights {
             for r in rules {
                 for (o, &v) in plane.iter_mut().zip(maps[r.map]) {
                     // 1 inside [min, max]; a smoothstep down to 0 across the soft edge.
-                    let outside = (r.min - v).max(v - r.max);
+                    // A plain comparison: `f32::max` also handles one NaN side, which cannot
+                    // occur (both sides come from `v`), at the cost of two more operations.
+                    let (below, above) = (r.min - v, v - r.max);
+                    let outside = if below > above { below } else { above };
                     let t = (outside * r.inv_softness).clamp(0.0, 1.0);
                     let value = 1.0 - t * t * (3.0 - 2.0 * t);
                     *o = match combine {
@@ -142,17 +145,21 @@ impl BiomeWeights {
                     };
                 }
             }
-            for (o, s) in plane.iter_mut().zip(sum.iter_mut()) {
-                let raw = *o;
-                let powered = if self.factor == 1.0 {
-                    raw
-                } else if self.factor == 2.0 {
-                    raw * raw
-                } else {
-                    raw.powf(self.factor)
-                };
-                *o = powered + EPSILON;
-                *s += *o;
+            // One loop per kind of power, so that the common ones stay plain vector loops.
+            #[inline(always)]
+            fn power(plane: &mut [f32], sum: &mut [f32], f: impl Fn(f32) -> f32) {
+                for (o, s) in plane.iter_mut().zip(sum.iter_mut()) {
+                    *o = f(*o) + EPSILON;
+                    *s += *o;
+                }
+            }
+            let factor = self.factor;
+            if factor == 1.0 {
+                power(plane, sum, |raw| raw);
+            } else if factor == 2.0 {
+                power(plane, sum, |raw| raw * raw);
+            } else {
+                power(plane, sum, |raw| raw.powf(factor));
             }
         }
         for s in sum.iter_mut() {
