@@ -195,6 +195,26 @@ fn every_kernel_matches_point_sampling_bit_for_bit() {
     }
 }
 
+/// `grid`'s row `z` over the columns `columns` holds `fbm`'s points, bit for bit.
+fn assert_grid_row_is_points(
+    fbm: &Fbm,
+    grid: &mut FbmGrid<'_>,
+    xs: &[f64],
+    columns: std::ops::Range<usize>,
+    z: f64,
+    context: &str,
+) {
+    let mut row = vec![0.0; columns.len()];
+    grid.sample_row(columns.clone(), z, &mut row);
+    for (v, c) in row.iter().zip(columns) {
+        assert_eq!(
+            v.to_bits(),
+            fbm.sample(xs[c], z).to_bits(),
+            "{context}, column {c}, z {z}"
+        );
+    }
+}
+
 /// A grid's rows, in any order and over any run of its columns, hold the points' bits: rows
 /// walked down in order (each lattice row reused) or jumping about (lattice rows revisited),
 /// columns evenly or unevenly spaced, any run of them.
@@ -232,17 +252,11 @@ fn every_kernel_samples_grids_as_points_bit_for_bit() {
                 for _ in 0..3 {
                     let a = rng.below(width as u32) as usize;
                     let b = a + rng.below((width - a) as u32 + 1) as usize;
-                    let mut row = vec![0.0; b - a];
-                    grid.sample_row(a..b, z, &mut row);
-                    for (k, v) in row.iter().enumerate() {
-                        assert_eq!(
-                            v.to_bits(),
-                            fbm.sample(xs[a + k], z).to_bits(),
-                            "case {case}, kernel {}, column {}, z {z}, settings {settings:?}",
-                            kernel.name(),
-                            a + k
-                        );
-                    }
+                    let context = format!(
+                        "case {case}, kernel {}, settings {settings:?}",
+                        kernel.name()
+                    );
+                    assert_grid_row_is_points(&fbm, &mut grid, &xs, a..b, z, &context);
                 }
             }
         }
@@ -273,17 +287,8 @@ fn grids_walking_down_many_lattice_rows_match_points() {
             z += [1.0, 1.0, 1.0, 0.5, 3.0, 9.0][rng.below(6) as usize];
             let a = rng.below(150) as usize;
             let b = a + rng.below((150 - a) as u32 + 1) as usize;
-            let mut row = vec![0.0; b - a];
-            grid.sample_row(a..b, z, &mut row);
-            for (k, v) in row.iter().enumerate() {
-                assert_eq!(
-                    v.to_bits(),
-                    fbm.sample(xs[a + k], z).to_bits(),
-                    "kernel {}, column {}, z {z}",
-                    kernel.name(),
-                    a + k
-                );
-            }
+            let context = format!("kernel {}", kernel.name());
+            assert_grid_row_is_points(&fbm, &mut grid, &xs, a..b, z, &context);
         }
     }
 }

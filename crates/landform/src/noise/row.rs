@@ -153,24 +153,20 @@ impl Lattice {
                     let i1 = _mm512_cvtepu8_epi32(_mm_loadu_si128(h1b.as_ptr().add(16 * q).cast()));
                     // permutexvar reads the low 4 bits of each index: `hash & 15`.
                     let at = k + 16 * q;
+                    let store = |gx: &mut [f32], gy: &mut [f32], hash: __m512i| {
+                        _mm512_storeu_ps(
+                            gx.as_mut_ptr().add(at),
+                            _mm512_permutexvar_ps(hash, grad_x),
+                        );
+                        _mm512_storeu_ps(
+                            gy.as_mut_ptr().add(at),
+                            _mm512_permutexvar_ps(hash, grad_y),
+                        );
+                    };
                     if lower {
-                        _mm512_storeu_ps(
-                            self.gx0.as_mut_ptr().add(at),
-                            _mm512_permutexvar_ps(i0, grad_x),
-                        );
-                        _mm512_storeu_ps(
-                            self.gy0.as_mut_ptr().add(at),
-                            _mm512_permutexvar_ps(i0, grad_y),
-                        );
+                        store(&mut self.gx0, &mut self.gy0, i0);
                     }
-                    _mm512_storeu_ps(
-                        self.gx1.as_mut_ptr().add(at),
-                        _mm512_permutexvar_ps(i1, grad_x),
-                    );
-                    _mm512_storeu_ps(
-                        self.gy1.as_mut_ptr().add(at),
-                        _mm512_permutexvar_ps(i1, grad_y),
-                    );
+                    store(&mut self.gx1, &mut self.gy1, i1);
                 }
             }
             k += 64;
