@@ -87,13 +87,15 @@ enum Path {
 }
 
 impl OctaveLattice {
-    fn new(octave: &Octave, xs: &[f64], per_cell: f64) -> Self {
+    fn new(octave: &Octave, xs: &[f64], per_cell: f64, kernel: Kernel) -> Self {
         let first_cell = octave.x.lattice(xs[0]).floor();
         let last_cell = octave.x.lattice(xs[xs.len() - 1]).floor();
         let path = if per_cell >= MIN_RUN {
-            Path::Runs(Runs::new(octave, xs, first_cell))
+            Path::Runs(Runs::new(octave, xs, first_cell, kernel))
         } else if per_cell >= MIN_SPREAD {
-            Path::Spread(Box::new(Spread::new(Runs::new(octave, xs, first_cell))))
+            Path::Spread(Box::new(Spread::new(Runs::new(
+                octave, xs, first_cell, kernel,
+            ))))
         } else {
             Path::Row
         };
@@ -146,15 +148,23 @@ struct Runs {
 }
 
 impl Runs {
-    fn new(octave: &Octave, xs: &[f64], first_cell: f64) -> Self {
-        let mut col = Vec::with_capacity(xs.len());
-        let mut fx = Vec::with_capacity(xs.len());
-        for &x in xs {
-            let t = octave.x.lattice(x);
-            let cell = t.floor();
-            col.push((cell - first_cell) as u32);
-            fx.push((t - cell) as f32);
-        }
+    /// The runs of `octave` over the columns `xs`, worked out with `kernel` (the floors are
+    /// a library call in baseline x86-64 code, one instruction with AVX2; the same values).
+    fn new(octave: &Octave, xs: &[f64], first_cell: f64, kernel: Kernel) -> Self {
+        let mut col = vec![0u32; xs.len()];
+        let mut fx = vec![0.0f32; xs.len()];
+        simd::with_kernel(
+            kernel,
+            #[inline(always)]
+            || {
+                for ((&x, c), f) in xs.iter().zip(&mut col).zip(&mut fx) {
+                    let t = octave.x.lattice(x);
+                    let cell = t.floor();
+                    *c = (cell - first_cell) as u32;
+                    *f = (t - cell) as f32;
+                }
+            },
+        );
         let u = fx.iter().map(|&f| fade32(f)).collect();
         let columns = col.last().map_or(0, |&c| c as usize) + 1;
         let mut starts = vec![0u32; columns + 1];
@@ -429,7 +439,7 @@ impl<'a> FbmGrid<'a> {
                 if cells > 2.0 * xs.len() as f64 {
                     OctaveGrid::Points
                 } else {
-                    OctaveGrid::Lattice(Box::new(OctaveLattice::new(o, xs, per_cell)))
+                    OctaveGrid::Lattice(Box::new(OctaveLattice::new(o, xs, per_cell, kernel)))
                 }
             })
             .collect();
