@@ -93,9 +93,7 @@ impl OctaveLattice {
         let path = if per_cell >= MIN_RUN {
             Path::Runs(Runs::new(octave, xs, first_cell, kernel))
         } else if per_cell >= MIN_SPREAD {
-            Path::Spread(Box::new(Spread::new(Runs::new(
-                octave, xs, first_cell, kernel,
-            ))))
+            Path::Spread(Box::new(Spread::new(octave, xs, first_cell, kernel)))
         } else {
             Path::Row
         };
@@ -147,25 +145,38 @@ struct Runs {
     u: Vec<f32>,
 }
 
+/// Where each of the columns `xs` sits in `octave`'s lattice: its lattice column counted from
+/// `first_cell`, its offset `fx` inside the cell and `fade32(fx)`. Worked out with `kernel`
+/// (the floors are a library call in baseline x86-64 code, one instruction with AVX2; the same
+/// values).
+fn lattice_columns(
+    octave: &Octave,
+    xs: &[f64],
+    first_cell: f64,
+    kernel: Kernel,
+) -> (Vec<u32>, Vec<f32>, Vec<f32>) {
+    let mut col = vec![0u32; xs.len()];
+    let mut fx = vec![0.0f32; xs.len()];
+    simd::with_kernel(
+        kernel,
+        #[inline(always)]
+        || {
+            for ((&x, c), f) in xs.iter().zip(&mut col).zip(&mut fx) {
+                let t = octave.x.lattice(x);
+                let cell = t.floor();
+                *c = (cell - first_cell) as u32;
+                *f = (t - cell) as f32;
+            }
+        },
+    );
+    let u = fx.iter().map(|&f| fade32(f)).collect();
+    (col, fx, u)
+}
+
 impl Runs {
-    /// The runs of `octave` over the columns `xs`, worked out with `kernel` (the floors are
-    /// a library call in baseline x86-64 code, one instruction with AVX2; the same values).
+    /// The runs of `octave` over the columns `xs` ([`lattice_columns`]).
     fn new(octave: &Octave, xs: &[f64], first_cell: f64, kernel: Kernel) -> Self {
-        let mut col = vec![0u32; xs.len()];
-        let mut fx = vec![0.0f32; xs.len()];
-        simd::with_kernel(
-            kernel,
-            #[inline(always)]
-            || {
-                for ((&x, c), f) in xs.iter().zip(&mut col).zip(&mut fx) {
-                    let t = octave.x.lattice(x);
-                    let cell = t.floor();
-                    *c = (cell - first_cell) as u32;
-                    *f = (t - cell) as f32;
-                }
-            },
-        );
-        let u = fx.iter().map(|&f| fade32(f)).collect();
+        let (col, fx, u) = lattice_columns(octave, xs, first_cell, kernel);
         let columns = col.last().map_or(0, |&c| c as usize) + 1;
         let mut starts = vec![0u32; columns + 1];
         let mut i = 0;
@@ -231,8 +242,11 @@ const BLOCK: usize = 64;
 /// first reads it; moving on to the next lattice row, its upper half becomes the lower half.
 #[derive(Debug)]
 struct Spread {
-    /// The samples' columns and offsets, padded to whole blocks with the last sample's.
-    runs: Runs,
+    /// Each sample's lattice column, offset and fade ([`lattice_columns`]), padded to whole
+    /// blocks with the last sample's.
+    col: Vec<u32>,
+    fx: Vec<f32>,
+    u: Vec<f32>,
     /// Per sample, the corners on the lattice row's lower row (`lower`) and upper row
     /// (`upper`): `GRAD_X` of the sample's lattice column times `fx` and of the next column
     /// times `fx - 1`, as noise2 forms them, then the two columns' `GRAD_Y`.
@@ -243,18 +257,18 @@ struct Spread {
 }
 
 impl Spread {
-    fn new(mut runs: Runs) -> Self {
-        let len = runs.col.len().next_multiple_of(BLOCK);
-        let (col, fx, u) = (
-            *runs.col.last().expect("a sample"),
-            *runs.fx.last().expect("a sample"),
-            *runs.u.last().expect("a sample"),
-        );
-        runs.col.resize(len, col);
-        runs.fx.resize(len, fx);
-        runs.u.resize(len, u);
+    fn new(octave: &Octave, xs: &[f64], first_cell: f64, kernel: Kernel) -> Self {
+        let (mut col, mut fx, mut u) = lattice_columns(octave, xs, first_cell, kernel);
+        let len = col.len().next_multiple_of(BLOCK);
+        let last = col.len() - 1;
+        let (c, f, v) = (col[last], fx[last], u[last]);
+        col.resize(len, c);
+        fx.resize(len, f);
+        u.resize(len, v);
         Self {
-            runs,
+            col,
+            fx,
+            u,
             lower: std::array::from_fn(|_| vec![0.0; len]),
             upper: std::array::from_fn(|_| vec![0.0; len]),
             stamp: vec![0; len / BLOCK],
@@ -281,34 +295,18 @@ impl Spread {
                 continue;
             }
             let block = b * BLOCK..(b + 1) * BLOCK;
+            let columns = (&self.col[..], &self.fx[..]);
             if !(advanced && was + 1 == generation) {
-                self.spread_row(&l.gx0, &l.gy0, Half::Lower, block.clone(), kernel);
+                spread_half(
+                    kernel,
+                    columns,
+                    (&l.gx0, &l.gy0),
+                    &mut self.lower,
+                    block.clone(),
+                );
             }
-            self.spread_row(&l.gx1, &l.gy1, Half::Upper, block, kernel);
+            spread_half(kernel, columns, (&l.gx1, &l.gy1), &mut self.upper, block);
         }
-    }
-
-    /// One half of the samples `samples` from one lattice row's `gx` and `gy`.
-    fn spread_row(
-        &mut self,
-        gx: &[f32],
-        gy: &[f32],
-        half: Half,
-        samples: Range<usize>,
-        kernel: Kernel,
-    ) {
-        let out = match half {
-            Half::Lower => &mut self.lower,
-            Half::Upper => &mut self.upper,
-        };
-        #[cfg(target_arch = "x86_64")]
-        if kernel >= Kernel::Avx2 {
-            // SAFETY: the grid keeps only kernels the CPU reports (`supported`).
-            unsafe { spread_avx2(&self.runs, gx, gy, out, samples) };
-            return;
-        }
-        let _ = kernel;
-        spread_scalar(&self.runs, gx, gy, out, samples);
     }
 
     /// Adds `amplitude * noise` at offset `fy` inside the spread lattice row to `acc`, the
@@ -318,7 +316,7 @@ impl Spread {
         let (fy1, v) = (fy - 1.0, fade32(fy));
         let [a0, a1, a2, a3] = self.lower.each_ref().map(|t| &t[range.clone()]);
         let [b0, b1, b2, b3] = self.upper.each_ref().map(|t| &t[range.clone()]);
-        let u = &self.runs.u[range];
+        let u = &self.u[range];
         for i in 0..acc.len() {
             let g00 = a0[i] + a2[i] * fy;
             let g10 = a1[i] + a3[i] * fy;
@@ -330,23 +328,36 @@ impl Spread {
     }
 }
 
-/// Which row of a lattice row a half of [`Spread`] holds.
-#[derive(Debug, Clone, Copy)]
-enum Half {
-    Lower,
-    Upper,
+/// One half of a [`Spread`]'s samples `samples` (`out`) from one lattice row's `gx` and `gy`,
+/// the samples sitting at lattice columns `col` with offsets `fx`.
+fn spread_half(
+    kernel: Kernel,
+    (col, fx): (&[u32], &[f32]),
+    (gx, gy): (&[f32], &[f32]),
+    out: &mut [Vec<f32>; 4],
+    samples: Range<usize>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if kernel >= Kernel::Avx2 {
+        // SAFETY: the grid keeps only kernels the CPU reports (`supported`).
+        unsafe { spread_avx2(col, fx, gx, gy, out, samples) };
+        return;
+    }
+    let _ = kernel;
+    spread_scalar(col, fx, gx, gy, out, samples);
 }
 
 fn spread_scalar(
-    runs: &Runs,
+    col: &[u32],
+    fx: &[f32],
     gx: &[f32],
     gy: &[f32],
     [t0, t1, t2, t3]: &mut [Vec<f32>; 4],
     samples: Range<usize>,
 ) {
     for i in samples {
-        let k = runs.col[i] as usize;
-        let (f, f1) = (runs.fx[i], runs.fx[i] - 1.0);
+        let k = col[i] as usize;
+        let (f, f1) = (fx[i], fx[i] - 1.0);
         t0[i] = gx[k] * f;
         t1[i] = gx[k + 1] * f1;
         t2[i] = gy[k];
@@ -360,7 +371,8 @@ fn spread_scalar(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn spread_avx2(
-    runs: &Runs,
+    col: &[u32],
+    fx: &[f32],
     gx: &[f32],
     gy: &[f32],
     out: &mut [Vec<f32>; 4],
@@ -372,13 +384,13 @@ unsafe fn spread_avx2(
     let seven = _mm256_set1_epi32(7);
     let fourteen = _mm256_set1_epi32(14);
     for i in samples.step_by(LANES) {
-        let base = runs.col[i] as usize;
+        let base = col[i] as usize;
         // SAFETY: `i + LANES` lies inside the padded blocks.
-        let col = unsafe { _mm256_loadu_si256(runs.col.as_ptr().add(i).cast()) };
-        let rel = _mm256_sub_epi32(col, _mm256_set1_epi32(base as i32));
+        let cols = unsafe { _mm256_loadu_si256(col.as_ptr().add(i).cast()) };
+        let rel = _mm256_sub_epi32(cols, _mm256_set1_epi32(base as i32));
         let too_far = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(rel, fourteen)));
         if too_far != 0 || base + 2 * LANES > gx.len().min(gy.len()) {
-            spread_scalar(runs, gx, gy, out, i..i + LANES);
+            spread_scalar(col, fx, gx, gy, out, i..i + LANES);
             continue;
         }
         let rel1 = _mm256_add_epi32(rel, _mm256_set1_epi32(1));
@@ -399,11 +411,11 @@ unsafe fn spread_avx2(
             }
         };
         // SAFETY: as the column load.
-        let fx = unsafe { _mm256_loadu_ps(runs.fx.as_ptr().add(i)) };
-        let fx1 = _mm256_sub_ps(fx, one);
+        let f = unsafe { _mm256_loadu_ps(fx.as_ptr().add(i)) };
+        let f1 = _mm256_sub_ps(f, one);
         let values = [
-            _mm256_mul_ps(pick(gx, rel, hi0), fx),
-            _mm256_mul_ps(pick(gx, rel1, hi1), fx1),
+            _mm256_mul_ps(pick(gx, rel, hi0), f),
+            _mm256_mul_ps(pick(gx, rel1, hi1), f1),
             pick(gy, rel, hi0),
             pick(gy, rel1, hi1),
         ];
