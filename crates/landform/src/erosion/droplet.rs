@@ -5,6 +5,9 @@ use crate::config::ErosionConfig;
 use crate::seed::SplitMix64;
 use crate::simd::Kernel;
 
+#[cfg(target_arch = "x86_64")]
+mod lockstep;
+
 /// The erosion brush: cells within `radius` of a node, weighted by `radius - distance` and
 /// normalised to sum to 1. Stored as one contiguous span per row so that eroding is a few short
 /// slice loops the compiler vectorises. Shared by every node away from the patch edge; nodes
@@ -17,8 +20,9 @@ pub(crate) struct Brush {
     /// The same rows padded with zero weights to whole groups of [`LANES`], so that each is a
     /// few full vector operations; a zero weight changes no height and adds nothing to a lane's
     /// sum, so both forms give the same bits (but for a height of exactly -0 under a deposit's
-    /// padding, which comes out +0: the same value).
-    padded: Vec<(i32, i32, Vec<f32>)>,
+    /// padding, which comes out +0: the same value). One entry a group, in the rows' order:
+    /// its `dz`, its first `dx` and its weights, so a brush is one flat loop.
+    groups: Vec<(i32, i32, [f32; LANES])>,
     /// The largest `dx` a padded row reaches.
     padded_right: i32,
 }
@@ -63,12 +67,45 @@ impl Brush {
             .map(|(_, dx0, w)| dx0 + w.len() as i32 - 1)
             .max()
             .unwrap_or(0);
+        let groups = padded
+            .iter()
+            .flat_map(|(dz, dx0, w)| {
+                w.chunks_exact(LANES).enumerate().map(move |(g, ws)| {
+                    let mut lanes = [0.0; LANES];
+                    lanes.copy_from_slice(ws);
+                    (*dz, dx0 + (g * LANES) as i32, lanes)
+                })
+            })
+            .collect();
         Self {
             radius: r,
             rows,
-            padded,
+            groups,
             padded_right,
         }
+    }
+}
+
+impl Brush {
+    /// How far the cells the brush may write lie from its node: rows above and below, columns
+    /// to the left, and columns to the right (the padded rows' zero weights included, which
+    /// write a height back unchanged but for a `-0`).
+    pub(crate) fn reach(&self) -> (i32, i32, i32) {
+        let rows = self
+            .rows
+            .iter()
+            .map(|(dz, _, _)| dz.abs())
+            .max()
+            .unwrap_or(0);
+        let left = self.rows.iter().map(|(_, dx0, _)| -dx0).max().unwrap_or(0);
+        let right = self
+            .rows
+            .iter()
+            .map(|(_, dx0, w)| dx0 + w.len() as i32 - 1)
+            .max()
+            .unwrap_or(0)
+            .max(self.padded_right);
+        (rows, left, right)
     }
 }
 
@@ -298,23 +335,22 @@ impl Patch {
         let zero = _mm256_setzero_ps();
         let magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
         let mut lanes = zero;
-        for (dz, dx0, weights) in &brush.padded {
-            let start = ((ri + dz) as usize) * self.width + (ci + dx0) as usize;
-            let heights = &mut self.heights[start..start + weights.len()];
-            for (hs, ws) in heights
-                .chunks_exact_mut(LANES)
-                .zip(weights.chunks_exact(LANES))
-            {
-                // SAFETY: `hs` and `ws` hold eight f32 each.
-                unsafe {
-                    let h = _mm256_loadu_ps(hs.as_ptr());
-                    let share = _mm256_mul_ps(amount, _mm256_loadu_ps(ws.as_ptr()));
-                    let room =
-                        _mm256_max_ps(_mm256_mul_ps(sign, _mm256_sub_ps(reference, h)), zero);
-                    let d = _mm256_mul_ps(sign, _mm256_min_ps(share, room));
-                    _mm256_storeu_ps(hs.as_mut_ptr(), _mm256_add_ps(h, d));
-                    lanes = _mm256_add_ps(lanes, _mm256_and_ps(d, magnitude));
-                }
+        let width = self.width as isize;
+        let node = self
+            .heights
+            .as_mut_ptr()
+            .wrapping_offset(ri as isize * width + ci as isize);
+        for (dz, dx, weights) in &brush.groups {
+            // SAFETY: the caller checked that every padded row around the node lies on the
+            // patch, so each group's eight cells do; `weights` holds eight f32.
+            unsafe {
+                let cells = node.offset(*dz as isize * width + *dx as isize);
+                let h = _mm256_loadu_ps(cells);
+                let share = _mm256_mul_ps(amount, _mm256_loadu_ps(weights.as_ptr()));
+                let room = _mm256_max_ps(_mm256_mul_ps(sign, _mm256_sub_ps(reference, h)), zero);
+                let d = _mm256_mul_ps(sign, _mm256_min_ps(share, room));
+                _mm256_storeu_ps(cells, _mm256_add_ps(h, d));
+                lanes = _mm256_add_ps(lanes, _mm256_and_ps(d, magnitude));
             }
         }
         let mut sums = [0.0f32; LANES];
@@ -434,16 +470,11 @@ impl Droplet {
         let dh = new_h - h;
         // The drop of this step in height units: the published algorithm's slope term.
         let slope = -dh * p.inv_unit;
-        // (A plain comparison: `f32::max` also handles NaN, which cannot occur here, at a cost.)
-        let least = if slope > p.min_slope {
-            slope
-        } else {
-            p.min_slope
-        };
+        let least = greater(slope, p.min_slope);
         let capacity = least * self.speed * self.water * p.capacity * p.unit;
         if self.sediment > capacity || dh > 0.0 {
             let amount = if dh > 0.0 {
-                dh.min(self.sediment)
+                less(dh, self.sediment)
             } else {
                 (self.sediment - capacity) * p.deposit_speed
             };
@@ -451,15 +482,38 @@ impl Droplet {
             let level = if dh > 0.0 { new_h } else { h };
             self.sediment -= patch.deposit_spread::<WIDE>(brush, c, r, amount, level);
         } else {
-            let amount = ((capacity - self.sediment) * p.erode_speed * patch.hardness[i]).min(-dh);
+            let amount = less(
+                (capacity - self.sediment) * p.erode_speed * patch.hardness[i],
+                -dh,
+            );
             self.sediment += patch.erode::<WIDE>(brush, c, r, amount, new_h);
         }
         // Downhill (slope > 0) speeds the droplet up; the clamp keeps the root real uphill.
-        self.speed = (self.speed * self.speed + slope * p.gravity)
-            .max(0.0)
-            .sqrt();
+        self.speed = greater(self.speed * self.speed + slope * p.gravity, 0.0).sqrt();
         self.water *= 1.0 - p.evaporation;
         true
+    }
+}
+
+/// `a` if it is less than `b`, else `b`: a plain comparison, which `f32::min` is not (it also
+/// handles NaN, which cannot occur here, at a cost, and may return either zero of `-0` and `+0`),
+/// and the very operation of `vminps`, so the lanes of [`lockstep`] give the same bits.
+#[inline(always)]
+fn less(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `a` if it is greater than `b`, else `b` (see [`less`]; `vmaxps`).
+#[inline(always)]
+fn greater(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
     }
 }
 
@@ -485,7 +539,13 @@ pub(crate) fn run_droplets(kernel: Kernel, rain: Rain<'_>) {
         Kernel::Scalar => run_in_turn::<false>(rain),
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `supported` keeps only a kernel the CPU reports; both have AVX2.
-        Kernel::Avx2 | Kernel::Avx512 => unsafe { run_droplets_avx2(rain) },
+        Kernel::Avx2 | Kernel::Avx512 => unsafe {
+            if lockstep::fits(rain.patch) {
+                lockstep::run(rain)
+            } else {
+                run_droplets_avx2(rain)
+            }
+        },
         #[cfg(not(target_arch = "x86_64"))]
         _ => run_in_turn::<false>(rain),
     }

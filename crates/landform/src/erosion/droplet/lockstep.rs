@@ -1,0 +1,523 @@
+//! The droplets in flight stepped in lockstep, one in each lane of AVX2.
+//!
+//! Stepped in turn, each droplet's step is one long chain of dependent operations (the cell's
+//! heights, the gradient, a square root and a division, the next cell's heights, the capacity,
+//! the brush), some 80 ns of latency, and one step is about as many instructions as the
+//! processor keeps in flight, so the [`IN_FLIGHT`] droplets hardly overlap. Here each round
+//! works out every droplet's step at once in the lanes (the heights gathered, the same `f32`
+//! operations in the same order as [`Droplet::step`], so every lane has the scalar step's
+//! bits), and then, in slot order, puts each droplet's sediment through its brush.
+//!
+//! The order of the scalar steps is kept: a droplet's step reads the heights around two cells,
+//! which a brush of an earlier slot in the same round may have changed. Such a droplet, and
+//! any whose step is not the plain erode-or-deposit one (its last, one leaving the field or
+//! reaching the sea, or one on flat ground that draws a random direction), takes the scalar
+//! step instead, at its place in the order, so every slot sees the field and the random
+//! numbers it sees stepped in turn.
+
+use std::arch::x86_64::*;
+
+use super::{Bounds, Droplet, Params, Patch, Rain, IN_FLIGHT};
+
+/// Eight `f32`, one a lane, aligned for vector loads and stores.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(32))]
+struct F8([f32; IN_FLIGHT]);
+
+/// Eight `i32`, one a lane.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(32))]
+struct I8([i32; IN_FLIGHT]);
+
+/// The droplets in flight, a field a lane each; a lane with no droplet stands at `(0, 0)`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Flight {
+    x: F8,
+    z: F8,
+    dx: F8,
+    dz: F8,
+    speed: F8,
+    water: F8,
+    sediment: F8,
+    steps: I8,
+}
+
+impl Flight {
+    fn droplet(&self, k: usize) -> Droplet {
+        Droplet {
+            x: self.x.0[k],
+            z: self.z.0[k],
+            dx: self.dx.0[k],
+            dz: self.dz.0[k],
+            speed: self.speed.0[k],
+            water: self.water.0[k],
+            sediment: self.sediment.0[k],
+            steps: self.steps.0[k] as u32,
+        }
+    }
+
+    fn set(&mut self, k: usize, d: Option<Droplet>) {
+        let d = d.unwrap_or(Droplet {
+            x: 0.0,
+            z: 0.0,
+            dx: 0.0,
+            dz: 0.0,
+            speed: 0.0,
+            water: 0.0,
+            sediment: 0.0,
+            steps: 0,
+        });
+        self.x.0[k] = d.x;
+        self.z.0[k] = d.z;
+        self.dx.0[k] = d.dx;
+        self.dz.0[k] = d.dz;
+        self.speed.0[k] = d.speed;
+        self.water.0[k] = d.water;
+        self.sediment.0[k] = d.sediment;
+        self.steps.0[k] = d.steps as i32;
+    }
+}
+
+/// One round's steps as worked out in the lanes, before any brush.
+#[derive(Debug, Clone, Copy, Default)]
+struct Plan {
+    /// The cell each droplet starts the step in, and the cell it moves to.
+    cell: (I8, I8),
+    next: (I8, I8),
+    /// The start cell's index in the patch.
+    index: I8,
+    /// What goes through the brush: the amount and the floor (eroding) or level (depositing).
+    amount: F8,
+    reference: F8,
+    /// 1 where the droplet deposits, -1 where it erodes ([`Patch::through_brush`]'s sign).
+    sign: F8,
+    /// Lanes that take the scalar step (bit `k`).
+    scalar: u32,
+}
+
+/// Whether a patch's cells can be gathered with `i32` indices.
+pub(super) fn fits(patch: &Patch) -> bool {
+    patch.heights.len() < i32::MAX as usize && patch.width >= 2 && patch.height >= 2
+}
+
+/// [`super::run_in_turn`]'s droplets, in lockstep: the same bits.
+///
+/// # Safety
+/// The CPU must support AVX2, and the patch must [`fits`].
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn run(rain: Rain<'_>) {
+    let Rain {
+        patch,
+        params: p,
+        brush,
+        bounds,
+        droplets,
+        rng,
+    } = rain;
+    let mut next = || {
+        droplets
+            .next()
+            .map(|(start, water)| Droplet::new(p, start, water))
+    };
+    let mut now = Flight::default();
+    let mut live = 0u32;
+    for k in 0..IN_FLIGHT {
+        let d = next();
+        live |= u32::from(d.is_some()) << k;
+        now.set(k, d);
+    }
+    // The rows above and below a brush's node and the columns left and right of it that its
+    // rows (padded or not) may write.
+    let (rows, left, right) = brush.reach();
+    let mut plan = Plan::default();
+    let mut ahead = Flight::default();
+    while live != 0 {
+        // SAFETY: AVX2 (this function's), and the patch fits (the caller's).
+        unsafe { plan_round(patch, p, bounds, &now, &mut ahead, &mut plan) };
+        // The boxes of cells the round's earlier brushes may have changed.
+        let mut written = [(0i32, 0i32, 0i32, 0i32); IN_FLIGHT];
+        let mut count = 0;
+        for k in 0..IN_FLIGHT {
+            if live & (1 << k) == 0 {
+                ahead.set(k, None);
+                continue;
+            }
+            let (c, r) = (plan.cell.0 .0[k], plan.cell.1 .0[k]);
+            let (nc, nr) = (plan.next.0 .0[k], plan.next.1 .0[k]);
+            let read = (c.min(nc), r.min(nr), c.max(nc) + 1, r.max(nr) + 1);
+            let stale = written[..count].iter().any(|&(c0, r0, c1, r1)| {
+                read.0 <= c1 && c0 <= read.2 && read.1 <= r1 && r0 <= read.3
+            });
+            written[count] = (c - left, r - rows, c + right, r + rows);
+            count += 1;
+            let alive = if stale || plan.scalar & (1 << k) != 0 {
+                let mut d = now.droplet(k);
+                let alive = d.step::<true>(patch, p, brush, bounds, rng);
+                ahead.set(k, Some(d));
+                alive
+            } else {
+                let (c, r) = (c as usize, r as usize);
+                patch.flow[plan.index.0[k] as usize] += 1;
+                // One brush either way (no branch on a coin toss): depositing is sign 1 and
+                // takes what it laid off the sediment, eroding is sign -1 and adds it (`s - m`
+                // is `s + -m` to the bit).
+                let sign = plan.sign.0[k];
+                let (amount, reference) = (plan.amount.0[k], plan.reference.0[k]);
+                let moved = patch.through_brush::<true>(brush, c, r, amount, sign, reference);
+                ahead.sediment.0[k] = now.sediment.0[k] + -sign * moved;
+                true
+            };
+            if !alive {
+                let d = next();
+                live &= !(1 << k);
+                live |= u32::from(d.is_some()) << k;
+                ahead.set(k, d);
+            }
+        }
+        std::mem::swap(&mut now, &mut ahead);
+    }
+}
+
+/// Bilinear height and gradient at the cells `i` (indices of their north-west corners, on a
+/// patch `width` wide) plus offsets `(u, v)`: [`Patch::height_gradient`] in eight lanes.
+///
+/// # Safety
+/// Every index with `i + width + 1` must lie in `heights`.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn sample(
+    heights: *const f32,
+    i: __m256i,
+    width: __m256i,
+    u: __m256,
+    v: __m256,
+) -> (__m256, __m256, __m256) {
+    let one = _mm256_set1_ps(1.0);
+    let below = _mm256_add_epi32(i, width);
+    // SAFETY: the caller's.
+    let (nw, ne, sw, se) = unsafe {
+        (
+            _mm256_i32gather_ps::<4>(heights, i),
+            _mm256_i32gather_ps::<4>(heights.add(1), i),
+            _mm256_i32gather_ps::<4>(heights, below),
+            _mm256_i32gather_ps::<4>(heights.add(1), below),
+        )
+    };
+    let (east, west) = (_mm256_sub_ps(ne, nw), _mm256_sub_ps(se, sw));
+    let gx = _mm256_add_ps(
+        _mm256_mul_ps(east, _mm256_sub_ps(one, v)),
+        _mm256_mul_ps(west, v),
+    );
+    let gz = _mm256_add_ps(
+        _mm256_mul_ps(_mm256_sub_ps(sw, nw), _mm256_sub_ps(one, u)),
+        _mm256_mul_ps(_mm256_sub_ps(se, ne), u),
+    );
+    let north = _mm256_add_ps(nw, _mm256_mul_ps(east, u));
+    let south = _mm256_add_ps(sw, _mm256_mul_ps(west, u));
+    let h = _mm256_add_ps(north, _mm256_mul_ps(_mm256_sub_ps(south, north), v));
+    (h, gx, gz)
+}
+
+/// The cells holding positions `(x, z)`, their indices on a patch `width` wide, and the
+/// offsets in them; indices past `last` (or below 0) are set to 0 and flagged in the mask.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn locate(
+    x: __m256,
+    z: __m256,
+    width: __m256i,
+    last: __m256i,
+) -> (__m256i, __m256i, __m256i, __m256, __m256, __m256i) {
+    // Truncation is the floor: positions are never negative (see `cell_of`).
+    let (c, r) = (_mm256_cvttps_epi32(x), _mm256_cvttps_epi32(z));
+    let (u, v) = (
+        _mm256_sub_ps(x, _mm256_cvtepi32_ps(c)),
+        _mm256_sub_ps(z, _mm256_cvtepi32_ps(r)),
+    );
+    let i = _mm256_add_epi32(_mm256_mullo_epi32(r, width), c);
+    let off = _mm256_or_si256(
+        _mm256_cmpgt_epi32(i, last),
+        _mm256_cmpgt_epi32(_mm256_setzero_si256(), i),
+    );
+    (c, r, _mm256_andnot_si256(off, i), u, v, off)
+}
+
+/// Works out one round's steps of the droplets `now` in the lanes: the plan, and their state
+/// after the step in `ahead` (all but the sediment, which the brush decides).
+///
+/// # Safety
+/// The CPU must support AVX2, and the patch must [`fits`].
+#[target_feature(enable = "avx2")]
+unsafe fn plan_round(
+    patch: &Patch,
+    p: &Params,
+    bounds: Bounds,
+    now: &Flight,
+    ahead: &mut Flight,
+    plan: &mut Plan,
+) {
+    let load = |f: &F8| {
+        // SAFETY: `F8` is eight aligned f32.
+        unsafe { _mm256_load_ps(f.0.as_ptr()) }
+    };
+    let store = |f: &mut F8, v: __m256| {
+        // SAFETY: as above.
+        unsafe { _mm256_store_ps(f.0.as_mut_ptr(), v) }
+    };
+    let store_i = |f: &mut I8, v: __m256i| {
+        // SAFETY: `I8` is eight aligned i32.
+        unsafe { _mm256_store_si256(f.0.as_mut_ptr().cast(), v) }
+    };
+    let splat = _mm256_set1_ps;
+    let zero = _mm256_setzero_ps();
+    let width = _mm256_set1_epi32(patch.width as i32);
+    // The last north-west corner whose 2x2 cells lie in the patch.
+    let last = _mm256_set1_epi32((patch.heights.len() - patch.width - 2) as i32);
+    let heights = patch.heights.as_ptr();
+
+    let (x, z) = (load(&now.x), load(&now.z));
+    let (c, r, i, u, v, off) = locate(x, z, width, last);
+    // SAFETY: indices past `last` were set to 0.
+    let (h, gx, gz) = unsafe { sample(heights, i, width, u, v) };
+    let keep = splat(p.inertia);
+    let turn = splat(1.0 - p.inertia);
+    let dx = _mm256_sub_ps(_mm256_mul_ps(load(&now.dx), keep), _mm256_mul_ps(gx, turn));
+    let dz = _mm256_sub_ps(_mm256_mul_ps(load(&now.dz), keep), _mm256_mul_ps(gz, turn));
+    let len = _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dz, dz)));
+    // Flat ground draws a random direction: the scalar step's.
+    let flat = _mm256_cmp_ps::<_CMP_NGT_UQ>(len, splat(1e-20));
+    let (dx, dz) = (_mm256_div_ps(dx, len), _mm256_div_ps(dz, len));
+    let (nx, nz) = (_mm256_add_ps(x, dx), _mm256_add_ps(z, dz));
+    let inside = _mm256_and_ps(
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GE_OQ>(nx, zero),
+            _mm256_cmp_ps::<_CMP_GE_OQ>(nz, zero),
+        ),
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_LT_OQ>(nx, splat(bounds.max_x)),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(nz, splat(bounds.max_z)),
+        ),
+    );
+    // Off the field (or flat, whose direction is not known yet): stand the lane at (0, 0).
+    let (nx_at, nz_at) = (_mm256_and_ps(nx, inside), _mm256_and_ps(nz, inside));
+    let (nc, nr, ni, nu, nv, off_next) = locate(nx_at, nz_at, width, last);
+    // SAFETY: as above.
+    let (new_h, _, _) = unsafe { sample(heights, ni, width, nu, nv) };
+    let sea = _mm256_cmp_ps::<_CMP_LE_OQ>(new_h, splat(p.sea));
+    let dh = _mm256_sub_ps(new_h, h);
+    let slope = _mm256_mul_ps(_mm256_xor_ps(dh, splat(-0.0)), splat(p.inv_unit));
+    let least = _mm256_max_ps(slope, splat(p.min_slope));
+    let (speed, water, sediment) = (load(&now.speed), load(&now.water), load(&now.sediment));
+    let capacity = _mm256_mul_ps(
+        _mm256_mul_ps(
+            _mm256_mul_ps(_mm256_mul_ps(least, speed), water),
+            splat(p.capacity),
+        ),
+        splat(p.unit),
+    );
+    let uphill = _mm256_cmp_ps::<_CMP_GT_OQ>(dh, zero);
+    let deposit = _mm256_or_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(sediment, capacity), uphill);
+    let laid = _mm256_blendv_ps(
+        _mm256_mul_ps(_mm256_sub_ps(sediment, capacity), splat(p.deposit_speed)),
+        _mm256_min_ps(dh, sediment),
+        uphill,
+    );
+    // SAFETY: `i` is 0 or at most `last`.
+    let hardness = unsafe { _mm256_i32gather_ps::<4>(patch.hardness.as_ptr(), i) };
+    let taken = _mm256_min_ps(
+        _mm256_mul_ps(
+            _mm256_mul_ps(_mm256_sub_ps(capacity, sediment), splat(p.erode_speed)),
+            hardness,
+        ),
+        _mm256_xor_ps(dh, splat(-0.0)),
+    );
+    store(&mut plan.amount, _mm256_blendv_ps(taken, laid, deposit));
+    store(
+        &mut plan.reference,
+        _mm256_blendv_ps(new_h, _mm256_blendv_ps(h, new_h, uphill), deposit),
+    );
+    store(
+        &mut plan.sign,
+        _mm256_blendv_ps(splat(-1.0), splat(1.0), deposit),
+    );
+    let last_step = _mm256_cmpeq_epi32(
+        // SAFETY: `I8` is eight aligned i32.
+        unsafe { _mm256_load_si256(now.steps.0.as_ptr().cast()) },
+        _mm256_set1_epi32(p.max_lifetime as i32),
+    );
+    // The scalar step takes the lanes whose last step this is, flat ground, a step off the
+    // field or into the sea, and (never for a droplet in its patch) cells past the patch.
+    let odd = _mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(off, off_next), last_step));
+    let outside = _mm256_xor_ps(inside, _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
+    let scalar = _mm256_or_ps(_mm256_or_ps(odd, flat), _mm256_or_ps(outside, sea));
+    plan.scalar = _mm256_movemask_ps(scalar) as u32;
+    store_i(&mut plan.cell.0, c);
+    store_i(&mut plan.cell.1, r);
+    store_i(&mut plan.next.0, nc);
+    store_i(&mut plan.next.1, nr);
+    store_i(&mut plan.index, i);
+    store(&mut ahead.x, nx);
+    store(&mut ahead.z, nz);
+    store(&mut ahead.dx, dx);
+    store(&mut ahead.dz, dz);
+    let run = _mm256_add_ps(
+        _mm256_mul_ps(speed, speed),
+        _mm256_mul_ps(slope, splat(p.gravity)),
+    );
+    store(&mut ahead.speed, _mm256_sqrt_ps(_mm256_max_ps(run, zero)));
+    store(
+        &mut ahead.water,
+        _mm256_mul_ps(water, splat(1.0 - p.evaporation)),
+    );
+    store_i(
+        &mut ahead.steps,
+        _mm256_add_epi32(
+            // SAFETY: as above.
+            unsafe { _mm256_load_si256(now.steps.0.as_ptr().cast()) },
+            _mm256_set1_epi32(1),
+        ),
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{run_in_turn, Brush, Params, Patch, Rain};
+    use super::*;
+    use crate::config::ErosionConfig;
+    use crate::seed::SplitMix64;
+
+    /// A rough `width x height` patch with a flat plateau (where droplets draw random
+    /// directions), a flat-floored basin below the sea, and hardness varying by cell.
+    fn rough(width: usize, height: usize, seed: u64) -> Patch {
+        let mut rng = SplitMix64::new(seed);
+        let mut heights = Vec::with_capacity(width * height);
+        for r in 0..height {
+            for c in 0..width {
+                let (x, z) = (c as f32 / width as f32, r as f32 / height as f32);
+                let h = if (0.2..0.45).contains(&x) && (0.2..0.45).contains(&z) {
+                    30.0
+                } else if x > 0.7 && z > 0.6 {
+                    -5.0
+                } else {
+                    20.0 * (6.0 * x).sin() * (4.0 * z).cos() + 8.0 * rng.next_f64() as f32
+                };
+                heights.push(h);
+            }
+        }
+        Patch {
+            origin: (0, 0),
+            width,
+            height,
+            heights,
+            hardness: (0..width * height)
+                .map(|_| 0.3 + 0.7 * rng.next_f64() as f32)
+                .collect(),
+            flow: vec![0; width * height],
+            lost: 0.0,
+        }
+    }
+
+    /// Runs `count` droplets (starts crowded into the patch's top-left `spread` of it, so
+    /// that brushes of one round often meet) with `run`, and returns the patch.
+    fn rain(
+        run: impl FnOnce(Rain<'_>),
+        radius: u32,
+        (width, height): (usize, usize),
+        spread: f32,
+        count: usize,
+        seed: u64,
+    ) -> Patch {
+        let config = ErosionConfig {
+            radius,
+            ..ErosionConfig::default()
+        };
+        let params = Params::new(&config, Some(0.0));
+        let brush = Brush::new(radius);
+        let mut patch = rough(width, height, seed);
+        let bounds = Bounds {
+            max_x: (width - 1) as f32,
+            max_z: (height - 1) as f32,
+        };
+        let mut placed = SplitMix64::new(seed ^ 0x5eed);
+        let starts: Vec<((f32, f32), f32)> = (0..count)
+            .map(|_| {
+                let x = (placed.next_f64() as f32 * spread * bounds.max_x)
+                    .min(bounds.max_x.next_down());
+                let z = (placed.next_f64() as f32 * spread * bounds.max_z)
+                    .min(bounds.max_z.next_down());
+                ((x, z), 0.5 + placed.next_f64() as f32)
+            })
+            .collect();
+        let mut droplets = starts.into_iter();
+        run(Rain {
+            patch: &mut patch,
+            params: &params,
+            brush: &brush,
+            bounds,
+            droplets: &mut droplets,
+            rng: &mut SplitMix64::new(seed ^ 0xd1ce),
+        });
+        patch
+    }
+
+    /// Lockstep gives the bits of droplets stepped in turn (portable and padded brushes): the
+    /// heights, the flow and the sediment lost, through brushes of several sizes, crowded
+    /// starts (many steps redone after an earlier brush), flat ground, the sea, the patch's
+    /// edges and droplets running off it, and counts that leave lanes empty.
+    #[test]
+    fn lockstep_droplets_match_droplets_in_turn_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        for (radius, size, spread, count, seed) in [
+            (5, (96, 80), 1.0, 3000, 1),
+            (5, (64, 64), 0.15, 2000, 2),
+            (3, (50, 90), 1.0, 1501, 3),
+            (1, (40, 40), 0.5, 997, 4),
+            (8, (120, 70), 1.0, 2500, 5),
+            (2, (3, 3), 1.0, 13, 6),
+            (5, (70, 70), 0.5, 5, 7),
+        ] {
+            let reference = rain(run_in_turn::<false>, radius, size, spread, count, seed);
+            let wide = rain(
+                // SAFETY: AVX2 is checked above.
+                |r| unsafe { super::super::run_droplets_avx2(r) },
+                radius,
+                size,
+                spread,
+                count,
+                seed,
+            );
+            // SAFETY: as above, and the patches are small enough to fit.
+            let lanes = rain(|r| unsafe { run(r) }, radius, size, spread, count, seed);
+            let case = format!("radius {radius}, {size:?}, spread {spread}, {count} droplets");
+            for other in [&wide, &lanes] {
+                assert!(
+                    reference
+                        .heights
+                        .iter()
+                        .zip(&other.heights)
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{case}: heights differ"
+                );
+                assert_eq!(reference.flow, other.flow, "{case}: flow differs");
+                assert_eq!(
+                    reference.lost.to_bits(),
+                    other.lost.to_bits(),
+                    "{case}: lost"
+                );
+            }
+            assert!(
+                reference.flow.iter().any(|&f| f > 0),
+                "{case}: droplets ran"
+            );
+            if size.0 > 3 {
+                let before = rough(size.0, size.1, seed).heights;
+                assert!(
+                    reference.heights != before,
+                    "{case}: the droplets changed the ground"
+                );
+            }
+        }
+    }
+}
