@@ -91,8 +91,10 @@ struct Plan {
     reference: F8,
     /// 1 where the droplet deposits, -1 where it erodes ([`Patch::through_brush`]'s sign).
     sign: F8,
-    /// Lanes that take the scalar step (bit `k`).
+    /// Lanes that take the scalar step (bit `k`), and lanes whose droplet ends with this step
+    /// (out of life: what it carries settles where it stopped, up to its surface).
     scalar: u32,
+    last: u32,
 }
 
 /// Whether a patch's cells can be gathered with `i32` indices.
@@ -119,7 +121,10 @@ pub(super) unsafe fn run(rain: Rain<'_>) {
             .next()
             .map(|(start, water)| Droplet::new(p, start, water))
     };
-    let mut now = Flight::default();
+    // The state now and after the round: two flights whose roles swap each round (swapping
+    // the references, not the 256 bytes each holds).
+    let (mut first, mut second) = (Flight::default(), Flight::default());
+    let (mut now, mut ahead) = (&mut first, &mut second);
     let mut live = 0u32;
     for k in 0..IN_FLIGHT {
         let d = next();
@@ -130,10 +135,9 @@ pub(super) unsafe fn run(rain: Rain<'_>) {
     // rows (padded or not) may write.
     let (rows, left, right) = brush.reach();
     let mut plan = Plan::default();
-    let mut ahead = Flight::default();
     while live != 0 {
         // SAFETY: AVX2 (this function's), and the patch fits (the caller's).
-        unsafe { plan_round(patch, p, bounds, &now, &mut ahead, &mut plan) };
+        unsafe { plan_round(patch, p, bounds, now, ahead, &mut plan) };
         // The boxes of cells the round's earlier brushes may have changed.
         let mut written = [(0i32, 0i32, 0i32, 0i32); IN_FLIGHT];
         let mut count = 0;
@@ -155,6 +159,12 @@ pub(super) unsafe fn run(rain: Rain<'_>) {
                 let alive = d.step::<true>(patch, p, brush, bounds, rng);
                 ahead.set(k, Some(d));
                 alive
+            } else if plan.last & (1 << k) != 0 {
+                let (sediment, level) = (now.sediment.0[k], plan.reference.0[k]);
+                let (c, r) = (c as usize, r as usize);
+                let laid = patch.deposit_spread::<true>(brush, c, r, sediment, level);
+                patch.lost += f64::from(sediment - laid);
+                false
             } else {
                 let (c, r) = (c as usize, r as usize);
                 patch.flow[plan.index.0[k] as usize] += 1;
@@ -332,24 +342,28 @@ unsafe fn plan_round(
         _mm256_xor_ps(dh, splat(-0.0)),
     );
     store(&mut plan.amount, _mm256_blendv_ps(taken, laid, deposit));
-    store(
-        &mut plan.reference,
-        _mm256_blendv_ps(new_h, _mm256_blendv_ps(h, new_h, uphill), deposit),
-    );
+    let last_step = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+        // SAFETY: `I8` is eight aligned i32.
+        unsafe { _mm256_load_si256(now.steps.0.as_ptr().cast()) },
+        _mm256_set1_epi32(p.max_lifetime as i32),
+    ));
+    // A last step lays the sediment up to the surface where the droplet stands.
+    let level = _mm256_blendv_ps(new_h, _mm256_blendv_ps(h, new_h, uphill), deposit);
+    store(&mut plan.reference, _mm256_blendv_ps(level, h, last_step));
     store(
         &mut plan.sign,
         _mm256_blendv_ps(splat(-1.0), splat(1.0), deposit),
     );
-    let last_step = _mm256_cmpeq_epi32(
-        // SAFETY: `I8` is eight aligned i32.
-        unsafe { _mm256_load_si256(now.steps.0.as_ptr().cast()) },
-        _mm256_set1_epi32(p.max_lifetime as i32),
-    );
-    // The scalar step takes the lanes whose last step this is, flat ground, a step off the
-    // field or into the sea, and (never for a droplet in its patch) cells past the patch.
-    let odd = _mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(off, off_next), last_step));
+    // The scalar step takes a step on flat ground, off the field or into the sea, and (never
+    // for a droplet in its patch) cells past the patch; a last step needs only its own cell.
+    let odd = _mm256_castsi256_ps(off_next);
     let outside = _mm256_xor_ps(inside, _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
-    let scalar = _mm256_or_ps(_mm256_or_ps(odd, flat), _mm256_or_ps(outside, sea));
+    let moving = _mm256_or_ps(_mm256_or_ps(odd, flat), _mm256_or_ps(outside, sea));
+    let scalar = _mm256_or_ps(
+        _mm256_castsi256_ps(off),
+        _mm256_andnot_ps(last_step, moving),
+    );
+    plan.last = _mm256_movemask_ps(last_step) as u32;
     plan.scalar = _mm256_movemask_ps(scalar) as u32;
     store_i(&mut plan.cell.0, c);
     store_i(&mut plan.cell.1, r);
