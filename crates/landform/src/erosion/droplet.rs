@@ -22,9 +22,19 @@ pub(crate) struct Brush {
     /// sum, so both forms give the same bits (but for a height of exactly -0 under a deposit's
     /// padding, which comes out +0: the same value). One entry a group, in the rows' order:
     /// its `dz`, its first `dx` and its weights, so a brush is one flat loop.
-    groups: Vec<(i32, i32, [f32; LANES])>,
+    groups: Vec<Group>,
     /// The largest `dx` a padded row reaches.
     padded_right: i32,
+}
+
+/// Eight cells of a padded brush row: their weights (aligned for one vector load) and where
+/// the first lies from the brush's node.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
+struct Group {
+    weights: [f32; LANES],
+    dz: i32,
+    dx: i32,
 }
 
 /// Running sums a brush keeps (see [`Patch::through_brush`]).
@@ -71,9 +81,13 @@ impl Brush {
             .iter()
             .flat_map(|(dz, dx0, w)| {
                 w.chunks_exact(LANES).enumerate().map(move |(g, ws)| {
-                    let mut lanes = [0.0; LANES];
-                    lanes.copy_from_slice(ws);
-                    (*dz, dx0 + (g * LANES) as i32, lanes)
+                    let mut weights = [0.0; LANES];
+                    weights.copy_from_slice(ws);
+                    Group {
+                        weights,
+                        dz: *dz,
+                        dx: dx0 + (g * LANES) as i32,
+                    }
                 })
             })
             .collect();
@@ -329,28 +343,32 @@ impl Patch {
         reference: f32,
     ) -> f32 {
         use std::arch::x86_64::*;
+        debug_assert!(sign == 1.0 || sign == -1.0, "a brush's sign is 1 or -1");
         let amount = _mm256_set1_ps(amount);
-        let sign = _mm256_set1_ps(sign);
+        // Times a sign of 1 or -1 is its sign bit flipped in: the same bits, and a cheaper
+        // operation than a multiplication.
+        let flip = _mm256_and_ps(_mm256_set1_ps(sign), _mm256_set1_ps(-0.0));
         let reference = _mm256_set1_ps(reference);
         let zero = _mm256_setzero_ps();
-        let magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
         let mut lanes = zero;
         let width = self.width as isize;
         let node = self
             .heights
             .as_mut_ptr()
             .wrapping_offset(ri as isize * width + ci as isize);
-        for (dz, dx, weights) in &brush.groups {
+        for group in &brush.groups {
             // SAFETY: the caller checked that every padded row around the node lies on the
-            // patch, so each group's eight cells do; `weights` holds eight f32.
+            // patch, so each group's eight cells do; `weights` is eight aligned f32.
             unsafe {
-                let cells = node.offset(*dz as isize * width + *dx as isize);
+                let cells = node.offset(group.dz as isize * width + group.dx as isize);
                 let h = _mm256_loadu_ps(cells);
-                let share = _mm256_mul_ps(amount, _mm256_loadu_ps(weights.as_ptr()));
-                let room = _mm256_max_ps(_mm256_mul_ps(sign, _mm256_sub_ps(reference, h)), zero);
-                let d = _mm256_mul_ps(sign, _mm256_min_ps(share, room));
-                _mm256_storeu_ps(cells, _mm256_add_ps(h, d));
-                lanes = _mm256_add_ps(lanes, _mm256_and_ps(d, magnitude));
+                let share = _mm256_mul_ps(amount, _mm256_load_ps(group.weights.as_ptr()));
+                let room = _mm256_max_ps(_mm256_xor_ps(_mm256_sub_ps(reference, h), flip), zero);
+                let size = _mm256_min_ps(share, room);
+                _mm256_storeu_ps(cells, _mm256_add_ps(h, _mm256_xor_ps(size, flip)));
+                // The change's size is `size` itself: it is never below zero, and where it is
+                // -0 (a share of -0) adding it to a lane that is +0 or above changes nothing.
+                lanes = _mm256_add_ps(lanes, size);
             }
         }
         let mut sums = [0.0f32; LANES];
