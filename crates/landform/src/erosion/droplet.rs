@@ -284,26 +284,29 @@ impl Patch {
             }
             moved = lanes.iter().sum();
         } else {
-            let on = |x: i32, z: i32| {
-                x >= 0 && z >= 0 && x < self.width as i32 && z < self.height as i32
-            };
-            let mut kept = 0.0f32;
-            for (dz, dx0, weights) in &brush.rows {
-                for (k, &w) in weights.iter().enumerate() {
-                    if on(ci + dx0 + k as i32, ri + dz) {
-                        kept += w;
-                    }
-                }
-            }
-            for (dz, dx0, weights) in &brush.rows {
-                for (k, &w) in weights.iter().enumerate() {
-                    let (x, z) = (ci + dx0 + k as i32, ri + dz);
-                    if on(x, z) {
-                        let h = &mut self.heights[z as usize * self.width + x as usize];
-                        let d = change(*h, amount * (w / kept));
-                        *h += d;
-                        moved += d.abs();
-                    }
+            // Near the patch's edge: each row clipped to the patch, its weights renormalised
+            // over the cells kept (summed in the rows' order, as the cells are changed).
+            let (width, height) = (self.width as i32, self.height as i32);
+            let clipped = brush.rows.iter().filter_map(|(dz, dx0, weights)| {
+                let z = ri + dz;
+                let first = ci + dx0;
+                let skip = (-first).max(0);
+                let end = (first + weights.len() as i32).min(width);
+                ((0..height).contains(&z) && first + skip < end).then(|| {
+                    let start = (z * width + first + skip) as usize;
+                    let ws = &weights[skip as usize..(end - first) as usize];
+                    (start, ws)
+                })
+            });
+            let kept: f32 = clipped
+                .clone()
+                .fold(0.0, |kept, (_, ws)| ws.iter().fold(kept, |k, &w| k + w));
+            for (start, ws) in clipped {
+                let heights = &mut self.heights[start..start + ws.len()];
+                for (h, &w) in heights.iter_mut().zip(ws) {
+                    let d = change(*h, amount * (w / kept));
+                    *h += d;
+                    moved += d.abs();
                 }
             }
         }
@@ -714,6 +717,73 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Near the patch's edge the brush keeps the cells on the patch and renormalises its
+    /// weights over them: the clipped rows give the bits of checking every cell on its own,
+    /// at every corner and side, eroding and depositing.
+    #[test]
+    fn a_brush_clipped_at_the_edge_matches_cell_by_cell_clipping() {
+        let mut rng = SplitMix64::new(11);
+        let mut moving = 0;
+        for radius in [1, 2, 5, 8] {
+            let brush = Brush::new(radius);
+            let (width, height) = (3 * radius as usize + 2, 2 * radius as usize + 3);
+            let heights: Vec<f32> = (0..width * height)
+                .map(|_| 40.0 * rng.next_f64() as f32)
+                .collect();
+            let on = |x: i32, z: i32| x >= 0 && z >= 0 && x < width as i32 && z < height as i32;
+            let r0 = radius as i32;
+            let cases = (0..height as i32)
+                .flat_map(|r| (0..width as i32).map(move |c| (c, r)))
+                .filter(|&(c, r)| !(on(c - r0, r - r0) && on(c + r0, r + r0)));
+            for (ci, ri) in cases {
+                for (amount, sign, reference) in [(2.5f32, -1.0f32, 12.0f32), (1.5, 1.0, 30.0)] {
+                    let mut patch = Patch {
+                        origin: (0, 0),
+                        width,
+                        height,
+                        heights: heights.clone(),
+                        hardness: vec![1.0; width * height],
+                        flow: vec![0; width * height],
+                        lost: 0.0,
+                    };
+                    let (c, r) = (ci as usize, ri as usize);
+                    let moved = patch.through_brush::<false>(&brush, c, r, amount, sign, reference);
+                    // Cell by cell: what the edge path did before its rows were clipped.
+                    let cells = || {
+                        brush.rows.iter().flat_map(|(dz, dx0, weights)| {
+                            weights
+                                .iter()
+                                .enumerate()
+                                .map(move |(k, &w)| (ci + dx0 + k as i32, ri + dz, w))
+                                .filter(|&(x, z, _)| on(x, z))
+                        })
+                    };
+                    let kept = cells().fold(0.0f32, |kept, (_, _, w)| kept + w);
+                    let mut expected = heights.clone();
+                    let mut total = 0.0f32;
+                    for (x, z, w) in cells() {
+                        let h = &mut expected[z as usize * width + x as usize];
+                        let d = brush_change(*h, amount * (w / kept), sign, reference);
+                        *h += d;
+                        total += d.abs();
+                    }
+                    let case = format!("radius {radius} at {c},{r}, sign {sign}");
+                    assert_eq!(moved.to_bits(), total.to_bits(), "{case}");
+                    assert!(
+                        patch
+                            .heights
+                            .iter()
+                            .zip(&expected)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{case}"
+                    );
+                    moving += usize::from(total > 0.0);
+                }
+            }
+        }
+        assert!(moving > 100, "the brushes moved something ({moving} cases)");
     }
 
     #[test]
