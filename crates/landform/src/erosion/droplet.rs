@@ -25,14 +25,18 @@ pub(crate) struct Brush {
     groups: Vec<Group>,
     /// The largest `dx` a padded row reaches.
     padded_right: i32,
+    /// The patch width the groups' offsets are laid out for ([`Brush::laid_out`]; 0: none).
+    width: usize,
 }
 
 /// Eight cells of a padded brush row: their weights (aligned for one vector load) and where
-/// the first lies from the brush's node.
+/// the first lies from the brush's node, as `(dz, dx)` and as an offset in cells on a patch
+/// [`Brush::width`] wide.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(32))]
 struct Group {
     weights: [f32; LANES],
+    offset: isize,
     dz: i32,
     dx: i32,
 }
@@ -85,6 +89,7 @@ impl Brush {
                     weights.copy_from_slice(ws);
                     Group {
                         weights,
+                        offset: 0,
                         dz: *dz,
                         dx: dx0 + (g * LANES) as i32,
                     }
@@ -96,7 +101,19 @@ impl Brush {
             rows,
             groups,
             padded_right,
+            width: 0,
         }
+    }
+
+    /// The brush with its groups' offsets laid out for a patch `width` cells wide, so that
+    /// the padded rows take no arithmetic per group.
+    pub(crate) fn laid_out(&self, width: usize) -> Self {
+        let mut brush = self.clone();
+        for g in &mut brush.groups {
+            g.offset = g.dz as isize * width as isize + g.dx as isize;
+        }
+        brush.width = width;
+        brush
     }
 }
 
@@ -347,6 +364,13 @@ impl Patch {
     ) -> f32 {
         use std::arch::x86_64::*;
         debug_assert!(sign == 1.0 || sign == -1.0, "a brush's sign is 1 or -1");
+        if brush.width != self.width {
+            // (Only where a caller did not lay the brush out for the patch: tests.)
+            // SAFETY: the caller's.
+            return unsafe {
+                self.padded_avx2(&brush.laid_out(self.width), ci, ri, amount, sign, reference)
+            };
+        }
         let amount = _mm256_set1_ps(amount);
         // Times a sign of 1 or -1 is its sign bit flipped in: the same bits, and a cheaper
         // operation than a multiplication.
@@ -354,16 +378,16 @@ impl Patch {
         let reference = _mm256_set1_ps(reference);
         let zero = _mm256_setzero_ps();
         let mut lanes = zero;
-        let width = self.width as isize;
         let node = self
             .heights
             .as_mut_ptr()
-            .wrapping_offset(ri as isize * width + ci as isize);
+            .wrapping_offset(ri as isize * self.width as isize + ci as isize);
         for group in &brush.groups {
             // SAFETY: the caller checked that every padded row around the node lies on the
-            // patch, so each group's eight cells do; `weights` is eight aligned f32.
+            // patch, so each group's eight cells do (the offsets are this patch width's);
+            // `weights` is eight aligned f32.
             unsafe {
-                let cells = node.offset(group.dz as isize * width + group.dx as isize);
+                let cells = node.offset(group.offset);
                 let h = _mm256_loadu_ps(cells);
                 let share = _mm256_mul_ps(amount, _mm256_load_ps(group.weights.as_ptr()));
                 let room = _mm256_max_ps(_mm256_xor_ps(_mm256_sub_ps(reference, h), flip), zero);

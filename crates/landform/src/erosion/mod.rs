@@ -562,12 +562,13 @@ impl<'a> Shower<'a> {
         count: u64,
     ) {
         let mut droplets = starts(area, bounds, self.humidity, self.water, placed, count);
+        let brush = self.brush.laid_out(patch.width);
         run_droplets(
             self.kernel,
             Rain {
                 patch,
                 params: &self.params,
-                brush: &self.brush,
+                brush: &brush,
                 bounds,
                 droplets: &mut droplets,
                 rng,

@@ -81,9 +81,8 @@ impl Flight {
 /// One round's steps as worked out in the lanes, before any brush.
 #[derive(Debug, Clone, Copy, Default)]
 struct Plan {
-    /// The cell each droplet starts the step in, and the cell it moves to.
+    /// The cell each droplet starts the step in.
     cell: (I8, I8),
-    next: (I8, I8),
     /// The start cell's index in the patch.
     index: I8,
     /// What goes through the brush: the amount and the floor (eroding) or level (depositing).
@@ -91,7 +90,9 @@ struct Plan {
     reference: F8,
     /// 1 where the droplet deposits, -1 where it erodes ([`Patch::through_brush`]'s sign).
     sign: F8,
-    /// Lanes that take the scalar step (bit `k`), and lanes whose droplet ends with this step
+    /// Lanes that take the scalar step (bit `k`: those whose heights an earlier lane's brush
+    /// of the round may change, and those whose step is not a plain erode or deposit), and
+    /// lanes whose droplet ends with this step
     /// (out of life: what it carries settles where it stopped, up to its surface).
     scalar: u32,
     last: u32,
@@ -131,30 +132,18 @@ pub(super) unsafe fn run(rain: Rain<'_>) {
         live |= u32::from(d.is_some()) << k;
         now.set(k, d);
     }
-    // The rows above and below a brush's node and the columns left and right of it that its
-    // rows (padded or not) may write.
-    let (rows, left, right) = brush.reach();
+    let reach = brush.reach();
     let mut plan = Plan::default();
     while live != 0 {
         // SAFETY: AVX2 (this function's), and the patch fits (the caller's).
-        unsafe { plan_round(patch, p, bounds, now, ahead, &mut plan) };
-        // The boxes of cells the round's earlier brushes may have changed.
-        let mut written = [(0i32, 0i32, 0i32, 0i32); IN_FLIGHT];
-        let mut count = 0;
+        unsafe { plan_round(patch, p, bounds, reach, live, now, ahead, &mut plan) };
         for k in 0..IN_FLIGHT {
             if live & (1 << k) == 0 {
                 ahead.set(k, None);
                 continue;
             }
             let (c, r) = (plan.cell.0 .0[k], plan.cell.1 .0[k]);
-            let (nc, nr) = (plan.next.0 .0[k], plan.next.1 .0[k]);
-            let read = (c.min(nc), r.min(nr), c.max(nc) + 1, r.max(nr) + 1);
-            let stale = written[..count].iter().any(|&(c0, r0, c1, r1)| {
-                read.0 <= c1 && c0 <= read.2 && read.1 <= r1 && r0 <= read.3
-            });
-            written[count] = (c - left, r - rows, c + right, r + rows);
-            count += 1;
-            let alive = if stale || plan.scalar & (1 << k) != 0 {
+            let alive = if plan.scalar & (1 << k) != 0 {
                 let mut d = now.droplet(k);
                 let alive = d.step::<true>(patch, p, brush, bounds, rng);
                 ahead.set(k, Some(d));
@@ -252,16 +241,74 @@ fn locate(
     (c, r, _mm256_andnot_si256(off, i), u, v, off)
 }
 
+/// The lanes whose step reads a cell that the brush of an earlier live lane of the round may
+/// change: droplets at cells `(c, r)` moving to `(nc, nr)` read the 2x2 cells from each, and a
+/// brush writes `reach` ([`super::Brush::reach`]) around its droplet's cell. Each lane's box
+/// is held against the boxes of the lanes 1 to 7 before it, moved into its lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn stale(
+    c: __m256i,
+    r: __m256i,
+    nc: __m256i,
+    nr: __m256i,
+    (rows, left, right): (i32, i32, i32),
+    live: u32,
+) -> __m256i {
+    let one = _mm256_set1_epi32(1);
+    let read = (
+        _mm256_min_epi32(c, nc),
+        _mm256_min_epi32(r, nr),
+        _mm256_add_epi32(_mm256_max_epi32(c, nc), one),
+        _mm256_add_epi32(_mm256_max_epi32(r, nr), one),
+    );
+    let write = (
+        _mm256_sub_epi32(c, _mm256_set1_epi32(left)),
+        _mm256_sub_epi32(r, _mm256_set1_epi32(rows)),
+        _mm256_add_epi32(c, _mm256_set1_epi32(right)),
+        _mm256_add_epi32(r, _mm256_set1_epi32(rows)),
+    );
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let bits = _mm256_sllv_epi32(one, lane);
+    let live = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(live as i32), bits), bits);
+    let mut stale = _mm256_setzero_si256();
+    for back in 1..IN_FLIGHT as i32 {
+        // Lane k looks at lane k - back (lanes below `back` at none).
+        let from = _mm256_and_si256(
+            _mm256_sub_epi32(lane, _mm256_set1_epi32(back)),
+            _mm256_set1_epi32(7),
+        );
+        let earlier = _mm256_cmpgt_epi32(lane, _mm256_set1_epi32(back - 1));
+        let moved = |v: __m256i| _mm256_permutevar8x32_epi32(v, from);
+        let apart = _mm256_or_si256(
+            _mm256_or_si256(
+                _mm256_cmpgt_epi32(read.0, moved(write.2)),
+                _mm256_cmpgt_epi32(moved(write.0), read.2),
+            ),
+            _mm256_or_si256(
+                _mm256_cmpgt_epi32(read.1, moved(write.3)),
+                _mm256_cmpgt_epi32(moved(write.1), read.3),
+            ),
+        );
+        let hit = _mm256_andnot_si256(apart, _mm256_and_si256(earlier, moved(live)));
+        stale = _mm256_or_si256(stale, hit);
+    }
+    stale
+}
+
 /// Works out one round's steps of the droplets `now` in the lanes: the plan, and their state
 /// after the step in `ahead` (all but the sediment, which the brush decides).
 ///
 /// # Safety
 /// The CPU must support AVX2, and the patch must [`fits`].
 #[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
 unsafe fn plan_round(
     patch: &Patch,
     p: &Params,
     bounds: Bounds,
+    reach: (i32, i32, i32),
+    live: u32,
     now: &Flight,
     ahead: &mut Flight,
     plan: &mut Plan,
@@ -363,12 +410,14 @@ unsafe fn plan_round(
         _mm256_castsi256_ps(off),
         _mm256_andnot_ps(last_step, moving),
     );
+    let scalar = _mm256_or_ps(
+        scalar,
+        _mm256_castsi256_ps(stale(c, r, nc, nr, reach, live)),
+    );
     plan.last = _mm256_movemask_ps(last_step) as u32;
     plan.scalar = _mm256_movemask_ps(scalar) as u32;
     store_i(&mut plan.cell.0, c);
     store_i(&mut plan.cell.1, r);
-    store_i(&mut plan.next.0, nc);
-    store_i(&mut plan.next.1, nr);
     store_i(&mut plan.index, i);
     store(&mut ahead.x, nx);
     store(&mut ahead.z, nz);
