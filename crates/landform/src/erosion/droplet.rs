@@ -344,9 +344,10 @@ fn brush_change(h: f32, share: f32, sign: f32, reference: f32) -> f32 {
 
 impl Patch {
     /// The padded brush rows around `(ci, ri)` in AVX2, eight cells an operation:
-    /// [`brush_change`]'s operations in the same order (`vmaxps` and `vminps` are its plain
-    /// comparisons, no fused multiply-add), each cell's size added to lane `k % 8` as in the
-    /// plain rows, so both paths give the same bits.
+    /// [`brush_change`] with its sign worked in (each step below is exact: a product with 1 or
+    /// -1 is a sign flip, `a - b` is `-(b - a)` and `a + -b` is `a - b` to the bit, and `vmaxps`
+    /// and `vminps` are its plain comparisons, no fused multiply-add), each cell's size added
+    /// to lane `k % 8` as in the plain rows, so both paths give the same bits.
     ///
     /// # Safety
     /// The CPU must support AVX2.
@@ -372,9 +373,6 @@ impl Patch {
             };
         }
         let amount = _mm256_set1_ps(amount);
-        // Times a sign of 1 or -1 is its sign bit flipped in: the same bits, and a cheaper
-        // operation than a multiplication.
-        let flip = _mm256_and_ps(_mm256_set1_ps(sign), _mm256_set1_ps(-0.0));
         let reference = _mm256_set1_ps(reference);
         let zero = _mm256_setzero_ps();
         let mut lanes = zero;
@@ -382,6 +380,13 @@ impl Patch {
             .heights
             .as_mut_ptr()
             .wrapping_offset(ri as isize * self.width as isize + ci as isize);
+        // One loop for each sign, so a cell takes no sign flips or multiplications: eroding
+        // lowers by up to the height above the floor (`h - reference` is `-(reference - h)`
+        // to the bit, and `h - size` is `h + -size`), depositing raises by up to the room
+        // below the level. The change's size is `size` itself: it is never below zero, and
+        // where it is -0 (a share of -0) adding it to a lane that is +0 or above changes
+        // nothing.
+        let eroding = sign < 0.0;
         for group in &brush.groups {
             // SAFETY: the caller checked that every padded row around the node lies on the
             // patch, so each group's eight cells do (the offsets are this patch width's);
@@ -390,12 +395,17 @@ impl Patch {
                 let cells = node.offset(group.offset);
                 let h = _mm256_loadu_ps(cells);
                 let share = _mm256_mul_ps(amount, _mm256_load_ps(group.weights.as_ptr()));
-                let room = _mm256_max_ps(_mm256_xor_ps(_mm256_sub_ps(reference, h), flip), zero);
-                let size = _mm256_min_ps(share, room);
-                _mm256_storeu_ps(cells, _mm256_add_ps(h, _mm256_xor_ps(size, flip)));
-                // The change's size is `size` itself: it is never below zero, and where it is
-                // -0 (a share of -0) adding it to a lane that is +0 or above changes nothing.
-                lanes = _mm256_add_ps(lanes, size);
+                if eroding {
+                    let size =
+                        _mm256_min_ps(share, _mm256_max_ps(_mm256_sub_ps(h, reference), zero));
+                    _mm256_storeu_ps(cells, _mm256_sub_ps(h, size));
+                    lanes = _mm256_add_ps(lanes, size);
+                } else {
+                    let size =
+                        _mm256_min_ps(share, _mm256_max_ps(_mm256_sub_ps(reference, h), zero));
+                    _mm256_storeu_ps(cells, _mm256_add_ps(h, size));
+                    lanes = _mm256_add_ps(lanes, size);
+                }
             }
         }
         let mut sums = [0.0f32; LANES];
