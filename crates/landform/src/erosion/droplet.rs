@@ -274,11 +274,16 @@ impl Patch {
             && ci + brush.radius < self.width as i32
             && ri + brush.radius < self.height as i32;
         let mut moved = 0.0f32;
-        if WIDE && inside && ci + brush.padded_right < self.width as i32 {
+        // (A brush not laid out for this patch, which only tests make, takes the plain rows.)
+        if WIDE
+            && inside
+            && ci + brush.padded_right < self.width as i32
+            && brush.width == self.width
+        {
             #[cfg(target_arch = "x86_64")]
             {
-                // SAFETY: `WIDE` is only set in `run_droplets_avx2`, which runs only where the
-                // CPU reports AVX2.
+                // SAFETY: `WIDE` is only set in `run_droplets_avx2` and the lockstep droplets,
+                // which run only where the CPU reports AVX2; the brush is laid out for the patch.
                 moved = unsafe { self.padded_avx2(brush, ci, ri, amount, sign, reference) };
             }
             #[cfg(not(target_arch = "x86_64"))]
@@ -365,13 +370,7 @@ impl Patch {
     ) -> f32 {
         use std::arch::x86_64::*;
         debug_assert!(sign == 1.0 || sign == -1.0, "a brush's sign is 1 or -1");
-        if brush.width != self.width {
-            // (Only where a caller did not lay the brush out for the patch: tests.)
-            // SAFETY: the caller's.
-            return unsafe {
-                self.padded_avx2(&brush.laid_out(self.width), ci, ri, amount, sign, reference)
-            };
-        }
+        debug_assert_eq!(brush.width, self.width, "a brush laid out for the patch");
         let amount = _mm256_set1_ps(amount);
         let reference = _mm256_set1_ps(reference);
         let zero = _mm256_setzero_ps();
@@ -711,9 +710,9 @@ mod tests {
         }
         let mut rng = SplitMix64::new(7);
         for radius in [1, 3, 5, 8, 16] {
-            let brush = Brush::new(radius);
             let n = 2 * radius as usize + 3;
             let width = 3 * n;
+            let brush = Brush::new(radius).laid_out(width);
             let heights: Vec<f32> = (0..n * width)
                 .map(|_| 50.0 * rng.next_f64() as f32)
                 .collect();

@@ -495,7 +495,7 @@ mod tests {
             ..ErosionConfig::default()
         };
         let params = Params::new(&config, Some(0.0));
-        let brush = Brush::new(radius);
+        let brush = Brush::new(radius).laid_out(width);
         let mut patch = rough(width, height, seed);
         let bounds = Bounds {
             max_x: (width - 1) as f32,
