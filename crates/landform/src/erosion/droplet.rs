@@ -585,6 +585,16 @@ pub(crate) struct Rain<'a> {
     pub rng: &'a mut SplitMix64,
 }
 
+impl Rain<'_> {
+    /// The next droplet of the rain, if any is left.
+    fn next_droplet(&mut self) -> Option<Droplet> {
+        let p = self.params;
+        self.droplets
+            .next()
+            .map(|(start, water)| Droplet::new(p, start, water))
+    }
+}
+
 /// Runs `rain`'s droplets on its patch, [`IN_FLIGHT`] at a time: each slot steps its droplet,
 /// and a slot whose droplet is gone takes the next one. With `kernel` AVX2 or better the brush
 /// changes eight cells an operation; every kernel gives the same bits.
@@ -616,31 +626,18 @@ unsafe fn run_droplets_avx2(rain: Rain<'_>) {
 }
 
 #[inline(always)]
-fn run_in_turn<const WIDE: bool>(rain: Rain<'_>) {
-    let Rain {
-        patch,
-        params: p,
-        brush,
-        bounds,
-        droplets,
-        rng,
-    } = rain;
+fn run_in_turn<const WIDE: bool>(mut rain: Rain<'_>) {
     let mut slots: [Option<Droplet>; IN_FLIGHT] = [None; IN_FLIGHT];
-    let mut next = || {
-        droplets
-            .next()
-            .map(|(start, water)| Droplet::new(p, start, water))
-    };
     for slot in &mut slots {
-        *slot = next();
+        *slot = rain.next_droplet();
     }
     loop {
         let mut any = false;
         for slot in &mut slots {
             if let Some(d) = slot {
                 any = true;
-                if !d.step::<WIDE>(patch, p, brush, bounds, rng) {
-                    *slot = next();
+                if !d.step::<WIDE>(rain.patch, rain.params, rain.brush, rain.bounds, rain.rng) {
+                    *slot = rain.next_droplet();
                 }
             }
         }

@@ -108,35 +108,23 @@ pub(super) fn fits(patch: &Patch) -> bool {
 /// # Safety
 /// The CPU must support AVX2, and the patch must [`fits`].
 #[target_feature(enable = "avx2")]
-pub(super) unsafe fn run(rain: Rain<'_>) {
-    let Rain {
-        patch,
-        params: p,
-        brush,
-        bounds,
-        droplets,
-        rng,
-    } = rain;
-    let mut next = || {
-        droplets
-            .next()
-            .map(|(start, water)| Droplet::new(p, start, water))
-    };
+pub(super) unsafe fn run(mut rain: Rain<'_>) {
     // The state now and after the round: two flights whose roles swap each round (swapping
     // the references, not the 256 bytes each holds).
     let (mut first, mut second) = (Flight::default(), Flight::default());
     let (mut now, mut ahead) = (&mut first, &mut second);
     let mut live = 0u32;
     for k in 0..IN_FLIGHT {
-        let d = next();
+        let d = rain.next_droplet();
         live |= u32::from(d.is_some()) << k;
         now.set(k, d);
     }
+    let (p, brush, bounds) = (rain.params, rain.brush, rain.bounds);
     let reach = brush.reach();
     let mut plan = Plan::default();
     while live != 0 {
         // SAFETY: AVX2 (this function's), and the patch fits (the caller's).
-        unsafe { plan_round(patch, p, bounds, reach, live, now, ahead, &mut plan) };
+        unsafe { plan_round(rain.patch, p, bounds, reach, live, now, ahead, &mut plan) };
         for k in 0..IN_FLIGHT {
             if live & (1 << k) == 0 {
                 ahead.set(k, None);
@@ -145,29 +133,33 @@ pub(super) unsafe fn run(rain: Rain<'_>) {
             let (c, r) = (plan.cell.0 .0[k], plan.cell.1 .0[k]);
             let alive = if plan.scalar & (1 << k) != 0 {
                 let mut d = now.droplet(k);
-                let alive = d.step::<true>(patch, p, brush, bounds, rng);
+                let alive = d.step::<true>(rain.patch, p, brush, bounds, rain.rng);
                 ahead.set(k, Some(d));
                 alive
             } else if plan.last & (1 << k) != 0 {
                 let (sediment, level) = (now.sediment.0[k], plan.reference.0[k]);
                 let (c, r) = (c as usize, r as usize);
-                let laid = patch.deposit_spread::<true>(brush, c, r, sediment, level);
-                patch.lost += f64::from(sediment - laid);
+                let laid = rain
+                    .patch
+                    .deposit_spread::<true>(brush, c, r, sediment, level);
+                rain.patch.lost += f64::from(sediment - laid);
                 false
             } else {
                 let (c, r) = (c as usize, r as usize);
-                patch.flow[plan.index.0[k] as usize] += 1;
+                rain.patch.flow[plan.index.0[k] as usize] += 1;
                 // One brush either way (no branch on a coin toss): depositing is sign 1 and
                 // takes what it laid off the sediment, eroding is sign -1 and adds it (`s - m`
                 // is `s + -m` to the bit).
                 let sign = plan.sign.0[k];
                 let (amount, reference) = (plan.amount.0[k], plan.reference.0[k]);
-                let moved = patch.through_brush::<true>(brush, c, r, amount, sign, reference);
+                let moved = rain
+                    .patch
+                    .through_brush::<true>(brush, c, r, amount, sign, reference);
                 ahead.sediment.0[k] = now.sediment.0[k] + -sign * moved;
                 true
             };
             if !alive {
-                let d = next();
+                let d = rain.next_droplet();
                 live &= !(1 << k);
                 live |= u32::from(d.is_some()) << k;
                 ahead.set(k, d);
