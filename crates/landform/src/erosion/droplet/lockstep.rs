@@ -90,12 +90,36 @@ struct Plan {
     reference: F8,
     /// 1 where the droplet deposits, -1 where it erodes ([`Patch::through_brush`]'s sign).
     sign: F8,
+    /// Lanes whose brush takes the padded rows (bit `k`: all on the patch).
+    wide: u32,
     /// Lanes that take the scalar step (bit `k`: those whose heights an earlier lane's brush
     /// of the round may change, and those whose step is not a plain erode or deposit), and
     /// lanes whose droplet ends with this step
     /// (out of life: what it carries settles where it stopped, up to its surface).
     scalar: u32,
     last: u32,
+}
+
+/// What the plan needs of the brush on a patch.
+struct Shape {
+    /// The rows above and below a brush's node and the columns left and right of it that its
+    /// rows (padded or not) may write ([`super::Brush::reach`]).
+    reach: (i32, i32, i32),
+    /// The nodes whose padded rows lie on the patch, `[lo, hi.0) x [lo, hi.1)`, where the
+    /// brush is laid out for the patch ([`super::Brush::laid_out`]); else none.
+    wide: Option<(i32, (i32, i32))>,
+}
+
+impl Shape {
+    fn new(brush: &super::Brush, patch: &Patch) -> Self {
+        let (w, h) = (patch.width as i32, patch.height as i32);
+        let r = brush.radius;
+        Self {
+            reach: brush.reach(),
+            wide: (brush.width == patch.width)
+                .then_some((r, (w - r.max(brush.padded_right), h - r))),
+        }
+    }
 }
 
 /// Whether a patch's cells can be gathered with `i32` indices.
@@ -120,11 +144,11 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
         now.set(k, d);
     }
     let (p, brush, bounds) = (rain.params, rain.brush, rain.bounds);
-    let reach = brush.reach();
+    let shape = Shape::new(brush, rain.patch);
     let mut plan = Plan::default();
     while live != 0 {
         // SAFETY: AVX2 (this function's), and the patch fits (the caller's).
-        unsafe { plan_round(rain.patch, p, bounds, reach, live, now, ahead, &mut plan) };
+        unsafe { plan_round(rain.patch, p, bounds, &shape, live, now, ahead, &mut plan) };
         for k in 0..IN_FLIGHT {
             if live & (1 << k) == 0 {
                 ahead.set(k, None);
@@ -152,9 +176,17 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
                 // is `s + -m` to the bit).
                 let sign = plan.sign.0[k];
                 let (amount, reference) = (plan.amount.0[k], plan.reference.0[k]);
-                let moved = rain
-                    .patch
-                    .through_brush::<true>(brush, c, r, amount, sign, reference);
+                let moved = if plan.wide & (1 << k) != 0 {
+                    // Never against the sign (see `Patch::through_brush`).
+                    let amount = amount.max(0.0);
+                    let (c, r) = (c as i32, r as i32);
+                    // SAFETY: AVX2 (this function's); the plan found the padded rows on the
+                    // patch, and `Shape` the brush laid out for it.
+                    unsafe { rain.patch.padded_avx2(brush, c, r, amount, sign, reference) }
+                } else {
+                    rain.patch
+                        .through_brush::<true>(brush, c, r, amount, sign, reference)
+                };
                 ahead.sediment.0[k] = now.sediment.0[k] + -sign * moved;
                 true
             };
@@ -299,7 +331,7 @@ unsafe fn plan_round(
     patch: &Patch,
     p: &Params,
     bounds: Bounds,
-    reach: (i32, i32, i32),
+    shape: &Shape,
     live: u32,
     now: &Flight,
     ahead: &mut Flight,
@@ -404,8 +436,19 @@ unsafe fn plan_round(
     );
     let scalar = _mm256_or_ps(
         scalar,
-        _mm256_castsi256_ps(stale(c, r, nc, nr, reach, live)),
+        _mm256_castsi256_ps(stale(c, r, nc, nr, shape.reach, live)),
     );
+    plan.wide = shape.wide.map_or(0, |(lo, (hc, hr))| {
+        let lo = _mm256_set1_epi32(lo - 1);
+        let on = _mm256_and_si256(
+            _mm256_and_si256(_mm256_cmpgt_epi32(c, lo), _mm256_cmpgt_epi32(r, lo)),
+            _mm256_and_si256(
+                _mm256_cmpgt_epi32(_mm256_set1_epi32(hc), c),
+                _mm256_cmpgt_epi32(_mm256_set1_epi32(hr), r),
+            ),
+        );
+        _mm256_movemask_ps(_mm256_castsi256_ps(on)) as u32
+    });
     plan.last = _mm256_movemask_ps(last_step) as u32;
     plan.scalar = _mm256_movemask_ps(scalar) as u32;
     store_i(&mut plan.cell.0, c);
