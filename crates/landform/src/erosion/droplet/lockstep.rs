@@ -1,16 +1,16 @@
 //! The droplets in flight stepped in lockstep, one in each lane of AVX2.
 //!
-//! Stepped in turn, each droplet's step is one long chain of dependent operations (the cell's
-//! heights, the gradient, a square root and a division, the next cell's heights, the capacity,
-//! the brush), some 80 ns of latency, and one step is about as many instructions as the
-//! processor keeps in flight, so the [`IN_FLIGHT`] droplets hardly overlap. Here each round
-//! works out every droplet's step at once in the lanes (the heights gathered, the same `f32`
-//! operations in the same order as [`Droplet::step`], so every lane has the scalar step's
-//! bits), and then, in slot order, puts each droplet's sediment through its brush.
+//! Stepped in turn, a droplet's step is one long chain of dependent scalar operations (the
+//! cell's heights, the gradient, a square root and a division, the next cell's heights, the
+//! capacity) before its brush: about 80 ns and 750 instructions a step on the build machine.
+//! Here each round works out every droplet's step at once in the lanes (the heights gathered,
+//! the same `f32` operations in the same order as [`Droplet::step`], so every lane has the
+//! scalar step's bits), and then, in slot order, puts each droplet's sediment through its
+//! brush.
 //!
 //! The order of the scalar steps is kept: a droplet's step reads the heights around two cells,
 //! which a brush of an earlier slot in the same round may have changed. Such a droplet, and
-//! any whose step is not the plain erode-or-deposit one (its last, one leaving the field or
+//! any whose step is not a plain erode, deposit or last step (one leaving the field or
 //! reaching the sea, or one on flat ground that draws a random direction), takes the scalar
 //! step instead, at its place in the order, so every slot sees the field and the random
 //! numbers it sees stepped in turn.
