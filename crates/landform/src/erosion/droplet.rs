@@ -115,9 +115,7 @@ impl Brush {
         brush.width = width;
         brush
     }
-}
 
-impl Brush {
     /// How far the cells the brush may write lie from its node: rows above and below, columns
     /// to the left, and columns to the right (the padded rows' zero weights included, which
     /// write a height back unchanged but for a `-0`).
@@ -129,14 +127,8 @@ impl Brush {
             .max()
             .unwrap_or(0);
         let left = self.rows.iter().map(|(_, dx0, _)| -dx0).max().unwrap_or(0);
-        let right = self
-            .rows
-            .iter()
-            .map(|(_, dx0, w)| dx0 + w.len() as i32 - 1)
-            .max()
-            .unwrap_or(0)
-            .max(self.padded_right);
-        (rows, left, right)
+        // The padded rows start where the rows do and reach at least as far.
+        (rows, left, self.padded_right)
     }
 }
 

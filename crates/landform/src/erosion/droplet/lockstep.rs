@@ -171,9 +171,9 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
             } else {
                 let (c, r) = (c as usize, r as usize);
                 rain.patch.flow[plan.index.0[k] as usize] += 1;
-                // One brush either way (no branch on a coin toss): depositing is sign 1 and
-                // takes what it laid off the sediment, eroding is sign -1 and adds it (`s - m`
-                // is `s + -m` to the bit).
+                // One call either way, the sign as a value: depositing is sign 1 and takes
+                // what it laid off the sediment, eroding is sign -1 and adds it (`s - m` is
+                // `s + -m` to the bit).
                 let sign = plan.sign.0[k];
                 let (amount, reference) = (plan.amount.0[k], plan.reference.0[k]);
                 let moved = if plan.wide & (1 << k) != 0 {
