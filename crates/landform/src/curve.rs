@@ -18,10 +18,18 @@ pub struct Curve {
     /// Per segment, the cubic `c0 + d * (c1 + d * (c2 + d * c3))` in `d = x - xs[i]`, computed
     /// in f64 from the keys and stored in f32.
     segments: Vec<[f32; 4]>,
+    /// For curves of at most [`TABLE`] segments: each segment's first key and its four
+    /// coefficients laid across one register each (a lane a segment), so that the SIMD kernels
+    /// pick a value's segment with one permute per table instead of a select per key (AVX2
+    /// for curves of at most [`LANES`] segments, AVX-512 for up to [`TABLE`]).
+    tables: Option<[[f32; TABLE]; 5]>,
 }
 
 /// Values evaluated together by [`Curve::remap_slice`]: one AVX2 register of f32.
 const LANES: usize = 8;
+
+/// Segments an AVX-512 register holds: the most a curve may have for the permuted kernels.
+const TABLE: usize = 16;
 
 /// Why a list of keys is not a curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -111,7 +119,7 @@ impl Curve {
             }
         }
         // The Hermite segment between keys i and i+1, expanded into powers of (x - xs[i]).
-        let segments = (0..n - 1)
+        let segments: Vec<[f32; 4]> = (0..n - 1)
             .map(|i| {
                 let h = xs[i + 1] - xs[i];
                 let (m0, m1, s) = (tangents[i], tangents[i + 1], secants[i]);
@@ -124,10 +132,22 @@ impl Curve {
                 .map(|c| c as f32)
             })
             .collect();
+        let xs: Vec<f32> = xs.iter().map(|&x| x as f32).collect();
+        let tables = (segments.len() <= TABLE).then(|| {
+            let mut t = [[0.0; TABLE]; 5];
+            for (i, seg) in segments.iter().enumerate() {
+                t[0][i] = xs[i];
+                for (j, &c) in seg.iter().enumerate() {
+                    t[j + 1][i] = c;
+                }
+            }
+            t
+        });
         Ok(Self {
-            xs: xs.iter().map(|&x| x as f32).collect(),
+            xs,
             end: ys[n - 1] as f32,
             segments,
+            tables,
         })
     }
 
@@ -152,6 +172,21 @@ impl Curve {
 
     /// [`Self::remap_slice`] compiled for `kernel` (every kernel gives the same bits).
     pub fn remap_slice_with(&self, kernel: Kernel, values: &mut [f32], lo: f32, hi: f32) {
+        assert!(lo <= hi, "a remap's bounds are ordered");
+        #[cfg(target_arch = "x86_64")]
+        if let Some(tables) = &self.tables {
+            if kernel.supported() == Kernel::Avx512 {
+                // SAFETY: `supported` caps the kernel at what the CPU reports (AVX-512 F).
+                unsafe { self.remap_permuted_avx512(tables, values, lo, hi) };
+                return;
+            }
+            if kernel.supported() >= Kernel::Avx2 && self.segments.len() <= LANES {
+                // SAFETY: `supported` caps the kernel at what the CPU reports, so AVX2 is
+                // present.
+                unsafe { self.remap_permuted(tables, values, lo, hi) };
+                return;
+            }
+        }
         simd::with_kernel(
             kernel,
             #[inline(always)]
@@ -175,6 +210,143 @@ impl Curve {
             let y = self.eval_lanes(lanes);
             for (v, y) in rest.iter_mut().zip(y) {
                 *v = y.clamp(lo, hi);
+            }
+        }
+    }
+
+    /// [`Self::remap_slice_body`] with each value's segment picked by its index: the number of
+    /// inner keys at or below it, which is the segment the select cascade of
+    /// [`Self::eval_lanes`] ends on, and each table permuted by it. Selecting is moving bits,
+    /// the clamps are the same comparisons (a NaN passes through both), and the cubic is the
+    /// same operations without fused multiply-adds, so the bits are `eval`'s.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn remap_permuted(
+        &self,
+        tables: &[[f32; TABLE]; 5],
+        values: &mut [f32],
+        lo: f32,
+        hi: f32,
+    ) {
+        use std::arch::x86_64::*;
+        let n = self.xs.len();
+        debug_assert!(n - 1 <= LANES, "at most eight segments in AVX2's tables");
+        let (first, last) = (_mm256_set1_ps(self.xs[0]), _mm256_set1_ps(self.xs[n - 1]));
+        // At most `LANES - 1` inner keys (the tables exist for at most `LANES` segments).
+        let mut keys = [_mm256_setzero_ps(); LANES - 1];
+        for (k, &x) in keys.iter_mut().zip(&self.xs[1..n - 1]) {
+            *k = _mm256_set1_ps(x);
+        }
+        let inner = &keys[..n - 2];
+        let [start, c0, c1, c2, c3] = tables.each_ref().map(|t| {
+            // SAFETY: each table is `TABLE` f32, at least the eight loaded.
+            unsafe { _mm256_loadu_ps(t.as_ptr()) }
+        });
+        let (end, lo, hi) = (
+            _mm256_set1_ps(self.end),
+            _mm256_set1_ps(lo),
+            _mm256_set1_ps(hi),
+        );
+        let eval = |x: __m256| -> __m256 {
+            // `x.clamp(first, last)`: below `first` takes `first`, above `last` takes `last`.
+            let x = _mm256_blendv_ps(x, first, _mm256_cmp_ps::<_CMP_LT_OQ>(x, first));
+            let x = _mm256_blendv_ps(x, last, _mm256_cmp_ps::<_CMP_GT_OQ>(x, last));
+            let mut index = _mm256_setzero_si256();
+            for &k in inner {
+                // A true comparison is all ones, -1: subtracting it counts the key.
+                let at_or_above = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GE_OQ>(x, k));
+                index = _mm256_sub_epi32(index, at_or_above);
+            }
+            let pick = |t: __m256| _mm256_permutevar8x32_ps(t, index);
+            let d = _mm256_sub_ps(x, pick(start));
+            let v = _mm256_add_ps(pick(c2), _mm256_mul_ps(d, pick(c3)));
+            let v = _mm256_add_ps(pick(c1), _mm256_mul_ps(d, v));
+            let v = _mm256_add_ps(pick(c0), _mm256_mul_ps(d, v));
+            let y = _mm256_blendv_ps(v, end, _mm256_cmp_ps::<_CMP_GE_OQ>(x, last));
+            // `y.clamp(lo, hi)`.
+            let y = _mm256_blendv_ps(y, lo, _mm256_cmp_ps::<_CMP_LT_OQ>(y, lo));
+            _mm256_blendv_ps(y, hi, _mm256_cmp_ps::<_CMP_GT_OQ>(y, hi))
+        };
+        let mut chunks = values.chunks_exact_mut(LANES);
+        for chunk in &mut chunks {
+            // SAFETY: `chunk` is `LANES` f32.
+            unsafe { _mm256_storeu_ps(chunk.as_mut_ptr(), eval(_mm256_loadu_ps(chunk.as_ptr()))) };
+        }
+        let rest = chunks.into_remainder();
+        if !rest.is_empty() {
+            let mut lanes = [self.xs[0]; LANES];
+            lanes[..rest.len()].copy_from_slice(rest);
+            // SAFETY: `lanes` is `LANES` f32.
+            unsafe { _mm256_storeu_ps(lanes.as_mut_ptr(), eval(_mm256_loadu_ps(lanes.as_ptr()))) };
+            rest.copy_from_slice(&lanes[..rest.len()]);
+        }
+    }
+
+    /// [`Self::remap_permuted`] in AVX-512: sixteen values an operation, the comparisons as
+    /// masks, and the row's last values through masked loads and stores.
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512 F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn remap_permuted_avx512(
+        &self,
+        tables: &[[f32; TABLE]; 5],
+        values: &mut [f32],
+        lo: f32,
+        hi: f32,
+    ) {
+        use std::arch::x86_64::*;
+        let n = self.xs.len();
+        let (first, last) = (_mm512_set1_ps(self.xs[0]), _mm512_set1_ps(self.xs[n - 1]));
+        let mut keys = [_mm512_setzero_ps(); TABLE - 1];
+        for (k, &x) in keys.iter_mut().zip(&self.xs[1..n - 1]) {
+            *k = _mm512_set1_ps(x);
+        }
+        let inner = &keys[..n - 2];
+        let [start, c0, c1, c2, c3] = tables.each_ref().map(|t| {
+            // SAFETY: each table is `TABLE` f32, at least the sixteen loaded.
+            unsafe { _mm512_loadu_ps(t.as_ptr()) }
+        });
+        let (end, lo, hi) = (
+            _mm512_set1_ps(self.end),
+            _mm512_set1_ps(lo),
+            _mm512_set1_ps(hi),
+        );
+        let one = _mm512_set1_epi32(1);
+        let eval = |x: __m512| -> __m512 {
+            let x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_LT_OQ>(x, first), x, first);
+            let x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_GT_OQ>(x, last), x, last);
+            let mut index = _mm512_setzero_si512();
+            for &k in inner {
+                let at_or_above = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(x, k);
+                index = _mm512_mask_add_epi32(index, at_or_above, index, one);
+            }
+            let pick = |t: __m512| _mm512_permutexvar_ps(index, t);
+            let d = _mm512_sub_ps(x, pick(start));
+            let v = _mm512_add_ps(pick(c2), _mm512_mul_ps(d, pick(c3)));
+            let v = _mm512_add_ps(pick(c1), _mm512_mul_ps(d, v));
+            let v = _mm512_add_ps(pick(c0), _mm512_mul_ps(d, v));
+            let y = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_GE_OQ>(x, last), v, end);
+            let y = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_LT_OQ>(y, lo), y, lo);
+            _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_GT_OQ>(y, hi), y, hi)
+        };
+        let mut chunks = values.chunks_exact_mut(TABLE);
+        for chunk in &mut chunks {
+            // SAFETY: `chunk` is `TABLE` f32.
+            unsafe { _mm512_storeu_ps(chunk.as_mut_ptr(), eval(_mm512_loadu_ps(chunk.as_ptr()))) };
+        }
+        let rest = chunks.into_remainder();
+        if !rest.is_empty() {
+            let live: __mmask16 = (1 << rest.len()) - 1;
+            // SAFETY: the mask covers the `rest.len()` values there are; the lanes past them
+            // are neither read nor written.
+            unsafe {
+                let x = _mm512_maskz_loadu_ps(live, rest.as_ptr());
+                _mm512_mask_storeu_ps(rest.as_mut_ptr(), live, eval(x));
             }
         }
     }
@@ -271,6 +443,52 @@ mod tests {
         let expected: Vec<f32> = values.iter().map(|&v| c.eval(v)).collect();
         c.remap_slice(&mut values, f32::MIN, f32::MAX);
         assert_eq!(values, expected);
+    }
+
+    #[test]
+    fn every_kernel_remaps_with_evals_bits() {
+        // 2 to 20 keys: both permuted kernels' tables (up to 8 and up to 16 segments) and the
+        // select cascade past them; rows of every length up to 40 for the masked and padded
+        // last values; inputs below, at and above every key, -0, NaN and both infinities.
+        let mut rng = crate::seed::SplitMix64::new(7);
+        for keys in 2..=20usize {
+            let mut x = -0.3;
+            let points: Vec<[f64; 2]> = (0..keys)
+                .map(|_| {
+                    x += 0.05 + 0.2 * rng.next_f64();
+                    [x, 2.0 * rng.next_f64() - 0.5]
+                })
+                .collect();
+            let c = Curve::new(&points).unwrap();
+            let mut inputs: Vec<f32> = vec![-0.0, f32::NAN, f32::INFINITY, f32::NEG_INFINITY];
+            for p in &points {
+                let k = p[0] as f32;
+                inputs.extend([k, k.next_down(), k.next_up(), k - 0.01, k + 0.01]);
+            }
+            inputs.extend((0..40).map(|_| (5.0 * rng.next_f64() - 2.0) as f32));
+            for (lo, hi) in [(f32::MIN, f32::MAX), (0.0, 1.0), (0.25, 0.25)] {
+                let expected: Vec<u32> = inputs
+                    .iter()
+                    .map(|&v| c.eval(v).clamp(lo, hi).to_bits())
+                    .collect();
+                for kernel in Kernel::available() {
+                    for len in 0..=inputs.len().min(40) {
+                        let mut got = inputs[..len].to_vec();
+                        c.remap_slice_with(kernel, &mut got, lo, hi);
+                        let bits: Vec<u32> = got.iter().map(|v| v.to_bits()).collect();
+                        assert_eq!(
+                            bits,
+                            expected[..len],
+                            "{keys} keys, {kernel:?}, {len} values"
+                        );
+                    }
+                    let mut got = inputs.clone();
+                    c.remap_slice_with(kernel, &mut got, lo, hi);
+                    let bits: Vec<u32> = got.iter().map(|v| v.to_bits()).collect();
+                    assert_eq!(bits, expected, "{keys} keys, {kernel:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -97,6 +97,38 @@ fn overlapping_regions_agree_where_they_share_points() {
 }
 
 #[test]
+fn a_grid_cropped_in_place_equals_its_copied_crop() {
+    let world = default_world();
+    let grid = world.generate(&Region::new([-512.0, 96.0], 4.0, 37, 23).expect("valid region"));
+    let planes = |g: &landform::WorldGrid| {
+        let mut all = vec![g.heights().to_vec()];
+        all.extend(g.weights().iter().cloned());
+        all.extend(g.layout().iter().cloned());
+        all
+    };
+    for (c0, r0, w, h) in [
+        (0, 0, 37, 23),
+        (1, 1, 35, 21),
+        (5, 2, 3, 20),
+        (36, 22, 1, 1),
+    ] {
+        let copied = grid.crop(c0, r0, w, h);
+        let moved = grid.clone().into_crop(c0, r0, w, h);
+        assert_eq!(moved.region(), copied.region());
+        assert_eq!(
+            planes(&moved),
+            planes(&copied),
+            "window ({c0}, {r0}) {w}x{h}"
+        );
+        // And the window is the grid's own samples.
+        assert_eq!(
+            moved.height(w - 1, h - 1),
+            grid.height(c0 + w - 1, r0 + h - 1)
+        );
+    }
+}
+
+#[test]
 fn one_and_two_threads_give_the_same_bytes() {
     let world = default_world();
     let region = Region::new([1000.0, -3000.0], 4.0, 300, 200).expect("valid region");

@@ -72,7 +72,9 @@ impl WorldGrid {
         Self {
             region,
             heights: vec![0.0; n],
-            weights: vec![vec![0.0; n]; biomes],
+            // Each plane allocated zeroed on its own: `vec![plane; biomes]` would clone one
+            // zeroed plane, copying its zeros.
+            weights: (0..biomes).map(|_| vec![0.0; n]).collect(),
             layout: std::array::from_fn(|_| vec![0.0; n]),
         }
     }
@@ -172,6 +174,41 @@ impl WorldGrid {
             weights: self.weights.iter().map(|p| cut(p)).collect(),
             layout: self.layout.each_ref().map(|p| cut(p)),
         }
+    }
+
+    /// [`WorldGrid::crop`] in place: the window's rows moved to the front of each plane, which
+    /// keeps its allocation (no fresh pages to fault in, no second copy alive at once).
+    ///
+    /// # Panics
+    /// As [`WorldGrid::crop`].
+    #[must_use]
+    pub fn into_crop(mut self, c0: usize, r0: usize, width: usize, height: usize) -> WorldGrid {
+        let w = self.region.width();
+        assert!(
+            width > 0 && height > 0 && c0 + width <= w && r0 + height <= self.region.height(),
+            "crop inside the grid"
+        );
+        let cut = |plane: &mut Vec<f32>| {
+            // Row `r` of the window lands at `r * width`, never after where it is read from
+            // (`(r0 + r) * w + c0`), so moving the rows in order overwrites only rows moved.
+            for r in 0..height {
+                let from = (r0 + r) * w + c0;
+                plane.copy_within(from..from + width, r * width);
+            }
+            plane.truncate(width * height);
+            plane.shrink_to_fit();
+        };
+        cut(&mut self.heights);
+        self.weights.iter_mut().for_each(cut);
+        self.layout.iter_mut().for_each(cut);
+        self.region = Region::new(
+            [self.region.x_at(c0), self.region.z_at(r0)],
+            self.region.cell(),
+            width,
+            height,
+        )
+        .expect("a window of a valid region is valid");
+        self
     }
 
     /// The index of the biome with the largest weight at each sample (the first on ties).

@@ -237,7 +237,7 @@ impl Chunk {
         Ok(Self {
             coord,
             lod: options.lod,
-            grid: apron.crop(1, 1, n + 1, n + 1),
+            grid: apron.into_crop(1, 1, n + 1, n + 1),
             mesh,
             instances: Vec::new(),
         })
