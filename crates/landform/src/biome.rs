@@ -104,7 +104,7 @@ impl BiomeWeights {
         sum: &mut [f32],
         kept: &mut [f32],
     ) {
-        simd::with_kernel(
+        simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || self.weights_row_body(maps, out, sum, kept),

@@ -11,7 +11,7 @@ use crate::biome::BiomeWeights;
 use crate::config::{BiomeConfig, BlendMethod, ConfigError, LayoutMap, WorldConfig, MAX_BIOMES};
 use crate::curve::Curve;
 use crate::erosion::{self, Climate, ErosionError, ErosionMaps};
-use crate::grid::{HeightField, Region, RegionError, WorldGrid};
+use crate::grid::{HeightField, Region, RegionError, Unfilled, UnfilledRow, WorldGrid};
 use crate::layout::{Layout, LayoutValues};
 use crate::mesh::{self, Mesh, MeshError, MeshOptions};
 use crate::noise::{Fbm, FbmGrid};
@@ -162,7 +162,7 @@ impl World {
         need: &mut [bool],
     ) {
         let wb: &[f32] = weights[b];
-        simd::with_kernel(
+        simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || {
@@ -198,7 +198,7 @@ impl World {
         let mut acc = vec![0.0f64; n];
         match self.method {
             BlendMethod::Heights | BlendMethod::Smoothed => {}
-            BlendMethod::Adaptive => simd::with_kernel(
+            BlendMethod::Adaptive => simd::with_wide_kernel(
                 kernel,
                 #[inline(always)]
                 || {
@@ -211,7 +211,7 @@ impl World {
             }
         }
         let weights: Vec<&[f32]> = weights.iter().map(|p| &**p).collect();
-        simd::with_kernel(
+        simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || {
@@ -303,7 +303,7 @@ impl World {
     ) {
         let n = out.len();
         let mut mixed = vec![0.0f32; n];
-        simd::with_kernel(
+        simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || {
@@ -331,7 +331,7 @@ impl World {
             if let Some(c) = &shape.curve {
                 c.remap_slice_with(kernel, &mut remapped, f32::MIN, f32::MAX);
             }
-            simd::with_kernel(
+            simd::with_wide_kernel(
                 kernel,
                 #[inline(always)]
                 || {
@@ -347,7 +347,7 @@ impl World {
             );
         }
         let (b0, height) = (self.config.elevation_base, self.config.elevation_height);
-        simd::with_kernel(
+        simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || {
@@ -710,37 +710,21 @@ impl World {
         kernel: Kernel,
         progress: &(dyn Fn(usize) + Sync),
     ) -> WorldGrid {
-        let w = xs.len();
-        let mut grid = WorldGrid::zeroed(region, self.shapes.len());
-        let (heights, weights, layout) = grid.planes_mut();
-        // Hand each row of every plane to one task. Rows are independent, so any split of the
-        // work over threads gives the same bytes.
-        let mut weight_rows: Vec<_> = weights.iter_mut().map(|p| p.chunks_mut(w)).collect();
-        let mut layout_rows = layout.each_mut().map(|p| p.chunks_mut(w));
-        let rows: Vec<RowTarget<'_>> = heights
-            .chunks_mut(w)
-            .zip(zs)
-            .map(|(heights, &z)| RowTarget {
-                z,
-                heights,
-                weights: weight_rows
-                    .iter_mut()
-                    .map(|it| it.next().expect("row"))
-                    .collect(),
-                layout: layout_rows.each_mut().map(|it| it.next().expect("row")),
-            })
-            .collect();
+        let mut grid = Unfilled::new(region, self.shapes.len());
+        // Hand each row of every plane to one task, which zeroes and fills it. Rows are
+        // independent, so any split of the work over threads gives the same bytes.
+        let rows: Vec<(f64, UnfilledRow<'_>)> = zs.iter().copied().zip(grid.rows()).collect();
         if !self.method.smooths() {
             rows.into_par_iter()
                 .with_min_len(ROWS_PER_TASK)
                 .for_each_init(
                     || RowWork::new(self, kernel),
-                    |work, mut row| {
-                        self.fill_row(xs, &mut row, None, work);
+                    |work, (z, row)| {
+                        self.fill_row(xs, &mut RowTarget::new(z, row), None, work);
                         progress(1);
                     },
                 );
-            return grid;
+            return grid.finish();
         }
         // Bands of rows, each with the lattice it reads (one band unless the grid is far
         // coarser than the lattice).
@@ -750,8 +734,8 @@ impl World {
         while rows.peek().is_some() {
             let mut band = Vec::new();
             let mut node_rows = std::collections::BTreeSet::new();
-            while let Some(row) = rows.peek() {
-                let j = WeightNodes::locate(row.z, self.spacing).0;
+            while let Some(&(z, _)) = rows.peek() {
+                let j = WeightNodes::locate(z, self.spacing).0;
                 let new = (j - 1..=j + 2).filter(|k| !node_rows.contains(k)).count();
                 if !band.is_empty() && node_rows.len() + new > most_rows {
                     break;
@@ -759,20 +743,21 @@ impl World {
                 node_rows.extend(j - 1..=j + 2);
                 band.push(rows.next().expect("peeked"));
             }
-            let band_zs: Vec<f64> = band.iter().map(|r| r.z).collect();
+            let band_zs: Vec<f64> = band.iter().map(|&(z, _)| z).collect();
             let nodes = WeightNodes::new(self, xs, &band_zs);
             let columns = nodes.column_taps(xs);
             band.into_par_iter()
                 .with_min_len(ROWS_PER_TASK)
                 .for_each_init(
                     || RowWork::new(self, kernel),
-                    |work, mut row| {
+                    |work, (z, row)| {
+                        let mut row = RowTarget::new(z, row);
                         self.fill_row(xs, &mut row, Some((&nodes, &columns)), work);
                         progress(1);
                     },
                 );
         }
-        grid
+        grid.finish()
     }
 
     fn fill_row<'a>(
@@ -1037,6 +1022,19 @@ struct RowTarget<'a> {
     heights: &'a mut [f32],
     weights: Vec<&'a mut [f32]>,
     layout: [&'a mut [f32]; 4],
+}
+
+impl<'a> RowTarget<'a> {
+    /// Row `z` of an unfilled grid, zeroed to fill.
+    fn new(z: f64, row: UnfilledRow<'a>) -> Self {
+        let (heights, weights, layout) = row.zeroed();
+        Self {
+            z,
+            heights,
+            weights,
+            layout,
+        }
+    }
 }
 
 /// Points of one area of a world, with what they share prepared ([`World::sampler`]).

@@ -1,5 +1,8 @@
 //! A filled region: heights, biome weights and layout maps.
 
+use std::mem::MaybeUninit;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use super::region::Region;
 
 /// A filled region: heights, weights and layout maps, each row-major `width x height`.
@@ -121,11 +124,6 @@ impl WorldGrid {
         &self.layout
     }
 
-    /// Every plane to fill at once: heights, weights, layout (the world's row writer).
-    pub(crate) fn planes_mut(&mut self) -> (&mut [f32], &mut [Vec<f32>], &mut [Vec<f32>; 4]) {
-        (&mut self.heights, &mut self.weights, &mut self.layout)
-    }
-
     /// The height at column `c`, row `r`.
     #[must_use]
     pub fn height(&self, c: usize, r: usize) -> f32 {
@@ -225,5 +223,161 @@ impl WorldGrid {
                 best as u8
             })
             .collect()
+    }
+}
+
+/// A grid's planes allocated but not yet written, handed out row by row ([`Unfilled::rows`]) so
+/// that each row is zeroed by the worker that fills it: zeroing every plane up front on the
+/// calling thread was a serial pass over fresh pages (the page faults and the zeros of a
+/// 1024x1024 world's nine planes, a third of its time on one thread).
+#[derive(Debug)]
+pub(crate) struct Unfilled {
+    region: Region,
+    heights: Vec<f32>,
+    weights: Vec<Vec<f32>>,
+    layout: [Vec<f32>; 4],
+    /// Rows zeroed so far (see [`UnfilledRow::zeroed`]).
+    zeroed: AtomicUsize,
+}
+
+/// One row of every plane of an [`Unfilled`] grid, not yet written.
+#[derive(Debug)]
+pub(crate) struct UnfilledRow<'a> {
+    heights: &'a mut [MaybeUninit<f32>],
+    weights: Vec<&'a mut [MaybeUninit<f32>]>,
+    layout: [&'a mut [MaybeUninit<f32>]; 4],
+    zeroed: &'a AtomicUsize,
+}
+
+/// A row's planes to write: heights, one weight row per biome, the four layout rows.
+pub(crate) type RowPlanes<'a> = (&'a mut [f32], Vec<&'a mut [f32]>, [&'a mut [f32]; 4]);
+
+impl Unfilled {
+    /// Room for every plane of `region`, for `biomes` biomes.
+    pub(crate) fn new(region: Region, biomes: usize) -> Self {
+        let n = region.len();
+        Self {
+            region,
+            heights: Vec::with_capacity(n),
+            weights: (0..biomes).map(|_| Vec::with_capacity(n)).collect(),
+            layout: std::array::from_fn(|_| Vec::with_capacity(n)),
+            zeroed: AtomicUsize::new(0),
+        }
+    }
+
+    /// The grid's rows, top to bottom.
+    pub(crate) fn rows(&mut self) -> Vec<UnfilledRow<'_>> {
+        let (w, n) = (self.region.width(), self.region.len());
+        fn rows(
+            p: &mut Vec<f32>,
+            n: usize,
+            w: usize,
+        ) -> std::slice::ChunksMut<'_, MaybeUninit<f32>> {
+            p.spare_capacity_mut()[..n].chunks_mut(w)
+        }
+        let mut weights: Vec<_> = self.weights.iter_mut().map(|p| rows(p, n, w)).collect();
+        let mut layout = self.layout.each_mut().map(|p| rows(p, n, w));
+        let zeroed = &self.zeroed;
+        rows(&mut self.heights, n, w)
+            .map(|heights| UnfilledRow {
+                heights,
+                weights: weights
+                    .iter_mut()
+                    .map(|it| it.next().expect("row"))
+                    .collect(),
+                layout: layout.each_mut().map(|it| it.next().expect("row")),
+                zeroed,
+            })
+            .collect()
+    }
+
+    /// The grid, once every row has been zeroed (and filled).
+    ///
+    /// # Panics
+    /// If a row was never zeroed (a programming error).
+    pub(crate) fn finish(mut self) -> WorldGrid {
+        let n = self.region.len();
+        assert_eq!(
+            self.zeroed.load(Ordering::Acquire),
+            self.region.height(),
+            "every row of the grid zeroed"
+        );
+        // SAFETY: each of the region's rows was handed out once by `rows` (disjoint slices of
+        // the spare capacity, which is at least `n` values), and every one was zeroed (the count
+        // above: a row counts itself once, when it is consumed), so the first `n` values of
+        // every plane are initialised.
+        unsafe {
+            self.heights.set_len(n);
+            for p in self.weights.iter_mut().chain(self.layout.iter_mut()) {
+                p.set_len(n);
+            }
+        }
+        WorldGrid {
+            region: self.region,
+            heights: self.heights,
+            weights: self.weights,
+            layout: self.layout,
+        }
+    }
+}
+
+impl<'a> UnfilledRow<'a> {
+    /// The row's planes, zeroed, to write.
+    pub(crate) fn zeroed(self) -> RowPlanes<'a> {
+        let init = |row: &'a mut [MaybeUninit<f32>]| -> &'a mut [f32] {
+            for v in row.iter_mut() {
+                v.write(0.0);
+            }
+            // SAFETY: every value was just written; `MaybeUninit<f32>` has `f32`'s layout.
+            unsafe { std::slice::from_raw_parts_mut(row.as_mut_ptr().cast::<f32>(), row.len()) }
+        };
+        let planes = (
+            init(self.heights),
+            self.weights.into_iter().map(init).collect(),
+            self.layout.map(init),
+        );
+        self.zeroed.fetch_add(1, Ordering::Release);
+        planes
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unfilled() -> Unfilled {
+        Unfilled::new(Region::new([0.0, 0.0], 2.0, 5, 3).expect("valid"), 2)
+    }
+
+    #[test]
+    fn an_unfilled_grid_gives_the_rows_written() {
+        let mut grid = unfilled();
+        for (r, row) in grid.rows().into_iter().enumerate() {
+            let (heights, mut weights, layout) = row.zeroed();
+            assert!(heights
+                .iter()
+                .chain(layout.iter().flat_map(|p| p.iter()))
+                .all(|&v| v == 0.0));
+            heights[4] = r as f32;
+            weights[1][0] = 1.0;
+            layout[3][2] = -1.0;
+        }
+        let grid = grid.finish();
+        assert_eq!(grid.heights().len(), 15);
+        assert_eq!(grid.height(4, 2), 2.0);
+        assert_eq!(grid.weights().len(), 2);
+        assert_eq!(grid.weights()[1][5], 1.0);
+        assert_eq!(grid.weights()[0], vec![0.0; 15]);
+        assert_eq!(grid.layout()[3][12], -1.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "every row of the grid zeroed")]
+    fn an_unfilled_grid_with_a_row_never_zeroed_is_refused() {
+        let mut grid = unfilled();
+        for row in grid.rows().into_iter().skip(1) {
+            let _ = row.zeroed();
+        }
+        let _ = grid.finish();
     }
 }
