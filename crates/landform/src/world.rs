@@ -118,34 +118,33 @@ impl World {
     /// `out[b][i]`, from the layout planes `maps[m][i]` at `(xs[i], z)`. `adaptive` also leaves
     /// the rules' own weights in `raw` (it mixes the two once the heights are known); the other
     /// methods leave `raw` alone. `nodes` holds the blurred-weight lattice around the row for
-    /// the methods that read it.
+    /// the methods that read it; `scratch`, the working rows.
     fn row_weights(
         &self,
         kernel: Kernel,
         maps: [&[f32]; 4],
         (xs, z): (&[f64], f64),
         nodes: Option<(&WeightNodes, &ColumnTaps)>,
-        out: &mut [&mut [f32]],
-        raw: &mut [Vec<f32>],
+        (out, raw): (&mut [&mut [f32]], &mut [&mut [f32]]),
+        scratch: &mut WeightScratch,
     ) {
         let w = xs.len();
-        let (mut sum, mut kept) = (vec![0.0; w], vec![0.0; w]);
+        let sum = cleared(&mut scratch.sum, w, 0.0);
+        let kept = cleared(&mut scratch.kept, w, 0.0);
         match self.method {
             BlendMethod::Heights | BlendMethod::Parameters => {
-                self.weights
-                    .weights_row_with(kernel, maps, out, &mut sum, &mut kept);
+                self.weights.weights_row_with(kernel, maps, out, sum, kept);
             }
             BlendMethod::Smoothed | BlendMethod::Adaptive => {
                 let (nodes, columns) = nodes.expect("a smoothing method has its lattice");
+                let blur = &mut scratch.blur;
                 simd::with_wide_kernel(
                     kernel,
                     #[inline(always)]
-                    || nodes.interpolate_row(columns, z, out),
+                    || nodes.interpolate_row(columns, z, out, blur),
                 );
                 if self.method == BlendMethod::Adaptive {
-                    let mut planes: Vec<&mut [f32]> = raw.iter_mut().map(|p| &mut p[..w]).collect();
-                    self.weights
-                        .weights_row_with(kernel, maps, &mut planes, &mut sum, &mut kept);
+                    self.weights.weights_row_with(kernel, maps, raw, sum, kept);
                 }
             }
         }
@@ -157,7 +156,7 @@ impl World {
         &self,
         kernel: Kernel,
         weights: &[&mut [f32]],
-        raw: &[Vec<f32>],
+        raw: &[&mut [f32]],
         b: usize,
         need: &mut [bool],
     ) {
@@ -167,7 +166,7 @@ impl World {
             #[inline(always)]
             || {
                 if self.method == BlendMethod::Adaptive {
-                    let rb = &raw[b][..need.len()];
+                    let rb: &[f32] = &raw[b][..need.len()];
                     for ((n, &w), &r) in need.iter_mut().zip(wb).zip(rb) {
                         *n = w > 0.0 || r > 0.0;
                     }
@@ -183,39 +182,41 @@ impl World {
     /// The last stage along a row: heights from the elevation map, the weights and each biome's
     /// noise (`noise[b * n + i]`, read only where [`Self::needs_noise_row`]; remapped by its curve
     /// except for `parameters`, which takes the fBm value and applies the curves itself).
-    /// `adaptive` rewrites `weights` to the mix it blends by. The single definition that points
-    /// (rows of one) and grids share.
+    /// `adaptive` rewrites `weights` to the mix it blends by (from them and the rules' own,
+    /// `raw`). The single definition that points (rows of one) and grids share.
     fn finish_row(
         &self,
         kernel: Kernel,
         elevation: &[f32],
-        weights: &mut [&mut [f32]],
-        raw: &[Vec<f32>],
+        (weights, raw): (&mut [&mut [f32]], &[&mut [f32]]),
         noise: &[f32],
         out: &mut [f32],
+        scratch: &mut FinishScratch,
     ) {
         let n = out.len();
-        let mut acc = vec![0.0f64; n];
+        let acc = cleared(&mut scratch.acc, n, 0.0);
         match self.method {
             BlendMethod::Heights | BlendMethod::Smoothed => {}
-            BlendMethod::Adaptive => simd::with_wide_kernel(
-                kernel,
-                #[inline(always)]
-                || {
-                    self.adapt_row_body(weights, raw, noise, &mut acc);
-                },
-            ),
+            BlendMethod::Adaptive => {
+                let spread = cleared(&mut scratch.spread, n, 0.0);
+                simd::with_wide_kernel(
+                    kernel,
+                    #[inline(always)]
+                    || {
+                        self.adapt_row_body(weights, raw, noise, acc, spread);
+                    },
+                );
+            }
             BlendMethod::Parameters => {
-                self.parameters_row(kernel, elevation, weights, noise, &mut acc, out);
+                self.parameters_row(kernel, elevation, weights, noise, acc, out);
                 return;
             }
         }
-        let weights: Vec<&[f32]> = weights.iter().map(|p| &**p).collect();
         simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || {
-                self.blend_row_body(elevation, &weights, noise, &mut acc, out);
+                self.blend_row_body(elevation, weights, noise, acc, out);
             },
         );
     }
@@ -226,7 +227,7 @@ impl World {
     fn blend_row_body(
         &self,
         elevation: &[f32],
-        weights: &[&[f32]],
+        weights: &[&mut [f32]],
         noise: &[f32],
         acc: &mut [f64],
         out: &mut [f32],
@@ -253,9 +254,10 @@ impl World {
     fn adapt_row_body(
         &self,
         weights: &mut [&mut [f32]],
-        raw: &[Vec<f32>],
+        raw: &[&mut [f32]],
         noise: &[f32],
         mean: &mut [f64],
+        spread: &mut [f64],
     ) {
         let n = mean.len();
         let own = |shape: &BiomeShape, v: f32| shape.baseline + shape.multiplier * f64::from(v);
@@ -269,7 +271,7 @@ impl World {
                 };
             }
         }
-        let mut spread = vec![0.0f64; n];
+        spread.fill(0.0);
         for ((shape, wb), nb) in self.shapes.iter().zip(weights.iter()).zip(noise.chunks(n)) {
             for (((s, &m), &w), &v) in spread.iter_mut().zip(mean.iter()).zip(wb.iter()).zip(nb) {
                 *s += if w > 0.0 {
@@ -279,7 +281,7 @@ impl World {
                 };
             }
         }
-        for s in &mut spread {
+        for s in spread.iter_mut() {
             let t = (*s * self.inv_relief).min(1.0);
             *s = t * t * (3.0 - 2.0 * t);
         }
@@ -415,18 +417,24 @@ impl World {
                 own.as_ref()
             }
         };
-        let mut raw = vec![
-            vec![0.0f32; 1];
-            if self.method == BlendMethod::Adaptive {
-                nb
-            } else {
-                0
-            }
-        ];
+        let mut scratch = RowScratch::default();
+        let mut raw = [0.0f32; MAX_BIOMES];
+        let mut raw: Vec<&mut [f32]> = if self.method == BlendMethod::Adaptive {
+            raw.chunks_mut(1).take(nb).collect()
+        } else {
+            Vec::new()
+        };
         let mut planes: Vec<&mut [f32]> = weights.chunks_mut(1).take(nb).collect();
         let columns = nodes.map(|n| n.column_taps(&[x]));
         let nodes = nodes.zip(columns.as_ref());
-        self.row_weights(kernel, maps, (&[x], z), nodes, &mut planes, &mut raw);
+        self.row_weights(
+            kernel,
+            maps,
+            (&[x], z),
+            nodes,
+            (&mut planes, &mut raw),
+            &mut scratch.weights,
+        );
         let mut noise = [0.0f32; MAX_BIOMES];
         for (b, shape) in self.shapes.iter().enumerate() {
             let mut need = [false];
@@ -439,10 +447,10 @@ impl World {
         self.finish_row(
             kernel,
             &[layout.get(LayoutMap::Elevation)],
-            &mut planes,
-            &raw,
+            (&mut planes, &raw),
             &noise[..nb],
             &mut out,
+            &mut scratch.finish,
         );
         out[0]
     }
@@ -778,13 +786,26 @@ impl World {
         }
         let maps = row.layout.each_ref().map(|p| &**p);
         let adaptive = self.method == BlendMethod::Adaptive;
-        let mut raw = vec![vec![0.0f32; w]; if adaptive { n_biomes } else { 0 }];
-        self.row_weights(kernel, maps, (xs, z), nodes, &mut row.weights, &mut raw);
+        let scratch = &mut work.scratch;
+        let raw = cleared(
+            &mut scratch.raw,
+            if adaptive { n_biomes * w } else { 0 },
+            0.0,
+        );
+        let mut raw: Vec<&mut [f32]> = raw.chunks_mut(w.max(1)).collect();
+        self.row_weights(
+            kernel,
+            maps,
+            (xs, z),
+            nodes,
+            (&mut row.weights, &mut raw),
+            &mut scratch.weights,
+        );
         // Each biome's noise only over the runs of samples where it is needed.
-        let mut noise = vec![0.0f32; n_biomes * w];
-        let mut need = vec![false; w];
+        let noise = cleared(&mut scratch.noise, n_biomes * w, 0.0);
+        let need = cleared(&mut scratch.need, w, false);
         for (b, nb) in noise.chunks_mut(w).enumerate() {
-            self.needs_noise_row(kernel, &row.weights, &raw, b, &mut need);
+            self.needs_noise_row(kernel, &row.weights, &raw, b, need);
             let mut from = 0;
             while let Some(k) = need[from..].iter().position(|&n| n) {
                 let start = from + k;
@@ -802,10 +823,10 @@ impl World {
         self.finish_row(
             kernel,
             row.layout[LayoutMap::Elevation.index()],
-            &mut row.weights,
-            &raw,
-            &noise,
+            (&mut row.weights, &raw),
+            noise,
             row.heights,
+            &mut scratch.finish,
         );
     }
 }
@@ -820,6 +841,7 @@ struct RowWork<'a> {
     kernel: Kernel,
     layout: [Option<FbmGrid<'a>>; 4],
     biomes: Vec<Option<FbmGrid<'a>>>,
+    scratch: RowScratch,
 }
 
 impl RowWork<'_> {
@@ -828,8 +850,55 @@ impl RowWork<'_> {
             kernel,
             layout: Default::default(),
             biomes: world.shapes.iter().map(|_| None).collect(),
+            scratch: RowScratch::default(),
         }
     }
+}
+
+/// The working rows a row of the world passes through, kept from row to row by a worker so
+/// that a row takes no allocations (a 129-sample chunk row made about eighteen, a sixth of the
+/// chunk's time).
+#[derive(Debug, Default)]
+struct RowScratch {
+    /// `adaptive`: the rules' own weights, a row per biome.
+    raw: Vec<f32>,
+    /// Each biome's noise, a row per biome.
+    noise: Vec<f32>,
+    /// Where a biome's noise is needed.
+    need: Vec<bool>,
+    weights: WeightScratch,
+    finish: FinishScratch,
+}
+
+/// [`World::row_weights`]' working rows.
+#[derive(Debug, Default)]
+struct WeightScratch {
+    sum: Vec<f32>,
+    kept: Vec<f32>,
+    blur: BlurScratch,
+}
+
+/// [`WeightNodes::interpolate_row`]'s working rows.
+#[derive(Debug, Default)]
+struct BlurScratch {
+    along: Vec<f64>,
+    blurred: Vec<f64>,
+    kept: Vec<f64>,
+}
+
+/// [`World::finish_row`]'s working rows.
+#[derive(Debug, Default)]
+struct FinishScratch {
+    acc: Vec<f64>,
+    spread: Vec<f64>,
+}
+
+/// `v` as `n` copies of `value`, in the room it already has once it has grown to the largest
+/// row: a fresh `vec![value; n]` without the allocation.
+fn cleared<T: Copy>(v: &mut Vec<T>, n: usize, value: T) -> &mut [T] {
+    v.clear();
+    v.resize(n, value);
+    v
 }
 
 /// The most lattice values (nodes times biomes) one band of a grid computes at once: a grid far
@@ -966,10 +1035,16 @@ impl WeightNodes {
     /// between two node columns with their values held; a point (a row of one) does the same
     /// in the same order.
     #[inline(always)]
-    fn interpolate_row(&self, columns: &ColumnTaps, z: f64, out: &mut [&mut [f32]]) {
+    fn interpolate_row(
+        &self,
+        columns: &ColumnTaps,
+        z: f64,
+        out: &mut [&mut [f32]],
+        scratch: &mut BlurScratch,
+    ) {
         let (r0, bz) = Self::taps(&self.rows, z, self.spacing);
         let stride = self.cols.len() * self.biomes;
-        let mut along = vec![0.0f64; stride];
+        let along = cleared(&mut scratch.along, stride, 0.0);
         for (j, &wz) in bz.iter().enumerate() {
             let row = &self.values[(r0 + j) * stride..(r0 + j + 1) * stride];
             for (a, &v) in along.iter_mut().zip(row) {
@@ -977,8 +1052,8 @@ impl WeightNodes {
             }
         }
         let w = columns.bx[0].len();
-        let mut blurred = vec![0.0f64; w * self.biomes];
-        let mut kept = vec![0.0f64; w];
+        let blurred = cleared(&mut scratch.blurred, w * self.biomes, 0.0);
+        let kept = cleared(&mut scratch.kept, w, 0.0);
         for (b, plane) in blurred.chunks_mut(w.max(1)).enumerate() {
             for (c0, run) in &columns.runs {
                 let a: [f64; 4] = std::array::from_fn(|k| along[(c0 + k) * self.biomes + b]);
@@ -1000,7 +1075,7 @@ impl WeightNodes {
         }
         // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0.
         for (o, plane) in out.iter_mut().zip(blurred.chunks(w.max(1))) {
-            for ((o, &p), &k) in o[..w].iter_mut().zip(plane).zip(&kept) {
+            for ((o, &p), &k) in o[..w].iter_mut().zip(plane).zip(kept.iter()) {
                 *o = (p / k) as f32;
             }
         }
