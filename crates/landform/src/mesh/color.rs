@@ -153,8 +153,15 @@ pub(crate) struct VertexFacts<'a> {
 /// baseline x86-64 (no SSE4.1), and this runs per vertex: adding 0.5 and truncating is the same
 /// for values that are not negative.
 #[inline]
+#[allow(clippy::manual_clamp)] // `clamp` keeps a NaN, which the conversion below must not see.
 fn channel(v: f32) -> u8 {
-    (v.clamp(0.0, 255.0) + 0.5) as u8
+    // `max` and `min` take a NaN to 0 (as `(v.clamp(0.0, 255.0) + 0.5) as u8` does) and
+    // clamp the rest as `clamp` does, so the value is a number in [0.5, 255.5] and the plain
+    // truncating conversion is exact: the saturating cast's checks were made per lane, which
+    // kept a row's colours out of vector lanes.
+    let v = v.max(0.0).min(255.0) + 0.5;
+    // SAFETY: `v` is finite and within `i32`'s range (see above).
+    unsafe { v.to_int_unchecked::<i32>() as u8 }
 }
 
 #[inline]
@@ -280,6 +287,30 @@ mod tests {
             &[[0, 0, 0]],
             bands,
         )
+    }
+
+    #[test]
+    fn a_channel_rounds_as_the_saturating_cast_does() {
+        let cast = |v: f32| (v.clamp(0.0, 255.0) + 0.5) as u8;
+        let mut values = vec![
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            f32::MAX,
+            f32::MIN,
+            f32::MIN_POSITIVE,
+        ];
+        // Every quarter from -10 to 270 (the ties at .5 among them), and each one's neighbours.
+        for k in -40..=1080 {
+            let v = k as f32 / 4.0;
+            values.extend([v, v.next_down(), v.next_up()]);
+        }
+        for v in values {
+            assert_eq!(channel(v), cast(v), "{v:?}");
+        }
     }
 
     #[test]

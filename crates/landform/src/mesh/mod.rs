@@ -203,6 +203,14 @@ pub fn build_mesh(
     advise_huge_pages(&mut vertices);
     let two_cells = 2.0 * cell as f32;
     let kernel = Kernel::detect();
+    // Each vertex column's position and texture coordinate, the same in every row: worked out
+    // once, not a conversion and a division per vertex.
+    let columns: Vec<(f32, f32)> = (0..cols)
+        .map(|i| {
+            let c = i * stride;
+            ((c as f64 * cell) as f32, c as f32 / (w - 1) as f32)
+        })
+        .collect();
     vertices.spare_capacity_mut()[..n]
         .par_chunks_mut(cols)
         .enumerate()
@@ -246,9 +254,8 @@ pub fn build_mesh(
                     rgb: row_rgb,
                     ..
                 } = scratch;
-                for (i, slot) in row.iter_mut().enumerate() {
-                    let c = i * stride;
-                    let ac = c + 1;
+                for (i, (slot, &(x, u))) in row.iter_mut().zip(&columns).enumerate() {
+                    let ac = i * stride + 1;
                     let normal = [nx[i], ny[i], nz[i]];
                     let height = here[ac];
                     let rgb = if blended {
@@ -268,9 +275,9 @@ pub fn build_mesh(
                         )
                     };
                     slot.write(Vertex {
-                        position: [(c as f64 * cell) as f32, height, z],
+                        position: [x, height, z],
                         normal,
-                        uv: [c as f32 / (w - 1) as f32, v],
+                        uv: [u, v],
                         color: [rgb[0], rgb[1], rgb[2], 255],
                     });
                 }
