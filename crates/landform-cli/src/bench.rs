@@ -321,7 +321,9 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     let world = World::new(&WorldConfig::preset("default").map_err(Failure::other)?)
         .map_err(Failure::other)?;
     let threads = rayon::current_num_threads();
-    let t = median_seconds(args.repeat, || {
+    // A world takes a few tens of milliseconds: the median of at least 15, as for the chunk
+    // below, so that one slow run on a shared machine does not set the figure.
+    let t = median_seconds(args.repeat.max(5) * 3, || {
         std::hint::black_box(default_world_grid(&world, n));
     });
     let ns = t * 1e9 / samples;
