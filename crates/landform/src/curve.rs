@@ -31,6 +31,20 @@ const LANES: usize = 8;
 /// Segments an AVX-512 register holds: the most a curve may have for the permuted kernels.
 const TABLE: usize = 16;
 
+/// A permuted kernel's constants, each broadcast to a register `V`: the first and last keys,
+/// the inner keys (the first `inner` of `keys`, room for `K`: as many as the kernel takes, so
+/// that the AVX2 kernel keeps its seven), the tables, the end value and the bounds.
+struct Splats<V, const K: usize> {
+    first: V,
+    last: V,
+    keys: [V; K],
+    inner: usize,
+    tables: [V; 5],
+    end: V,
+    lo: V,
+    hi: V,
+}
+
 /// Why a list of keys is not a curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -214,6 +228,34 @@ impl Curve {
         }
     }
 
+    /// What the permuted kernels keep in registers of type `V` (`set1` broadcasts a value,
+    /// `load` loads a table), made once per call.
+    #[inline(always)]
+    fn splats<V: Copy, const K: usize>(
+        &self,
+        tables: &[[f32; TABLE]; 5],
+        (lo, hi): (f32, f32),
+        set1: impl Fn(f32) -> V,
+        load: impl Fn(&[f32; TABLE]) -> V,
+    ) -> Splats<V, K> {
+        let n = self.xs.len();
+        debug_assert!(n - 2 <= K, "room for every inner key");
+        let mut keys = [set1(0.0); K];
+        for (k, &x) in keys.iter_mut().zip(&self.xs[1..n - 1]) {
+            *k = set1(x);
+        }
+        Splats {
+            first: set1(self.xs[0]),
+            last: set1(self.xs[n - 1]),
+            keys,
+            inner: n - 2,
+            tables: tables.each_ref().map(load),
+            end: set1(self.end),
+            lo: set1(lo),
+            hi: set1(hi),
+        }
+    }
+
     /// [`Self::remap_slice_body`] with each value's segment picked by its index: the number of
     /// inner keys at or below it, which is the segment the select cascade of
     /// [`Self::eval_lanes`] ends on, and each table permuted by it. Selecting is moving bits,
@@ -232,24 +274,16 @@ impl Curve {
         hi: f32,
     ) {
         use std::arch::x86_64::*;
-        let n = self.xs.len();
-        debug_assert!(n - 1 <= LANES, "at most eight segments in AVX2's tables");
-        let (first, last) = (_mm256_set1_ps(self.xs[0]), _mm256_set1_ps(self.xs[n - 1]));
-        // At most `LANES - 1` inner keys (the tables exist for at most `LANES` segments).
-        let mut keys = [_mm256_setzero_ps(); LANES - 1];
-        for (k, &x) in keys.iter_mut().zip(&self.xs[1..n - 1]) {
-            *k = _mm256_set1_ps(x);
-        }
-        let inner = &keys[..n - 2];
-        let [start, c0, c1, c2, c3] = tables.each_ref().map(|t| {
-            // SAFETY: each table is `TABLE` f32, at least the eight loaded.
-            unsafe { _mm256_loadu_ps(t.as_ptr()) }
-        });
-        let (end, lo, hi) = (
-            _mm256_set1_ps(self.end),
-            _mm256_set1_ps(lo),
-            _mm256_set1_ps(hi),
+        debug_assert!(
+            self.segments.len() <= LANES,
+            "at most eight segments in AVX2's tables"
         );
+        // SAFETY: each table is `TABLE` f32, at least the eight loaded.
+        let load = |t: &[f32; TABLE]| unsafe { _mm256_loadu_ps(t.as_ptr()) };
+        let s: Splats<_, { LANES - 1 }> =
+            self.splats(tables, (lo, hi), |v| _mm256_set1_ps(v), load);
+        let (inner, [start, c0, c1, c2, c3]) = (&s.keys[..s.inner], s.tables);
+        let (first, last, end, lo, hi) = (s.first, s.last, s.end, s.lo, s.hi);
         let eval = |x: __m256| -> __m256 {
             // `x.clamp(first, last)`: below `first` takes `first`, above `last` takes `last`.
             let x = _mm256_blendv_ps(x, first, _mm256_cmp_ps::<_CMP_LT_OQ>(x, first));
@@ -300,22 +334,12 @@ impl Curve {
         hi: f32,
     ) {
         use std::arch::x86_64::*;
-        let n = self.xs.len();
-        let (first, last) = (_mm512_set1_ps(self.xs[0]), _mm512_set1_ps(self.xs[n - 1]));
-        let mut keys = [_mm512_setzero_ps(); TABLE - 1];
-        for (k, &x) in keys.iter_mut().zip(&self.xs[1..n - 1]) {
-            *k = _mm512_set1_ps(x);
-        }
-        let inner = &keys[..n - 2];
-        let [start, c0, c1, c2, c3] = tables.each_ref().map(|t| {
-            // SAFETY: each table is `TABLE` f32, at least the sixteen loaded.
-            unsafe { _mm512_loadu_ps(t.as_ptr()) }
-        });
-        let (end, lo, hi) = (
-            _mm512_set1_ps(self.end),
-            _mm512_set1_ps(lo),
-            _mm512_set1_ps(hi),
-        );
+        // SAFETY: each table is `TABLE` f32.
+        let load = |t: &[f32; TABLE]| unsafe { _mm512_loadu_ps(t.as_ptr()) };
+        let s: Splats<_, { TABLE - 1 }> =
+            self.splats(tables, (lo, hi), |v| _mm512_set1_ps(v), load);
+        let (inner, [start, c0, c1, c2, c3]) = (&s.keys[..s.inner], s.tables);
+        let (first, last, end, lo, hi) = (s.first, s.last, s.end, s.lo, s.hi);
         let one = _mm512_set1_epi32(1);
         let eval = |x: __m512| -> __m512 {
             let x = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_LT_OQ>(x, first), x, first);
