@@ -254,6 +254,28 @@ pub fn build_mesh(
                     rgb: row_rgb,
                     ..
                 } = scratch;
+                if blended {
+                    // The common case in one loop of zipped rows: no index checks, no branch
+                    // per vertex (the same values as the loop below).
+                    let heights = &here[1..=cols];
+                    let [r, g, b] = row_rgb.each_ref().map(|c| &c[..cols]);
+                    let normals = nx.iter().zip(ny.iter()).zip(nz.iter());
+                    let colours = r.iter().zip(g).zip(b);
+                    for (((slot, &(x, u)), &height), (((&nx, &ny), &nz), ((&r, &g), &b))) in row
+                        .iter_mut()
+                        .zip(&columns)
+                        .zip(heights)
+                        .zip(normals.zip(colours))
+                    {
+                        slot.write(Vertex {
+                            position: [x, height, z],
+                            normal: [nx, ny, nz],
+                            uv: [u, v],
+                            color: [r, g, b, 255],
+                        });
+                    }
+                    return;
+                }
                 for (i, (slot, &(x, u))) in row.iter_mut().zip(&columns).enumerate() {
                     let ac = i * stride + 1;
                     let normal = [nx[i], ny[i], nz[i]];
