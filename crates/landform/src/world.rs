@@ -856,8 +856,8 @@ impl RowWork<'_> {
 }
 
 /// The working rows a row of the world passes through, kept from row to row by a worker so
-/// that a row takes no allocations (a 129-sample chunk row made about eighteen, a sixth of the
-/// chunk's time).
+/// that a row takes no allocations (it made about eighteen; freeing a 1024-wide row's had the
+/// heap trimmed and grown again each row, a quarter of a one-thread world's time).
 #[derive(Debug, Default)]
 struct RowScratch {
     /// `adaptive`: the rules' own weights, a row per biome.

@@ -148,10 +148,7 @@ impl WorldGrid {
     #[must_use]
     pub fn crop(&self, c0: usize, r0: usize, width: usize, height: usize) -> WorldGrid {
         let w = self.region.width();
-        assert!(
-            width > 0 && height > 0 && c0 + width <= w && r0 + height <= self.region.height(),
-            "crop inside the grid"
-        );
+        let region = self.window(c0, r0, width, height);
         let cut = |plane: &[f32]| -> Vec<f32> {
             let mut out = Vec::with_capacity(width * height);
             for r in r0..r0 + height {
@@ -159,13 +156,6 @@ impl WorldGrid {
             }
             out
         };
-        let region = Region::new(
-            [self.region.x_at(c0), self.region.z_at(r0)],
-            self.region.cell(),
-            width,
-            height,
-        )
-        .expect("a window of a valid region is valid");
         WorldGrid {
             region,
             heights: cut(&self.heights),
@@ -182,10 +172,7 @@ impl WorldGrid {
     #[must_use]
     pub fn into_crop(mut self, c0: usize, r0: usize, width: usize, height: usize) -> WorldGrid {
         let w = self.region.width();
-        assert!(
-            width > 0 && height > 0 && c0 + width <= w && r0 + height <= self.region.height(),
-            "crop inside the grid"
-        );
+        let region = self.window(c0, r0, width, height);
         let cut = |plane: &mut Vec<f32>| {
             // Row `r` of the window lands at `r * width`, never after where it is read from
             // (`(r0 + r) * w + c0`), so moving the rows in order overwrites only rows moved.
@@ -199,14 +186,29 @@ impl WorldGrid {
         cut(&mut self.heights);
         self.weights.iter_mut().for_each(cut);
         self.layout.iter_mut().for_each(cut);
-        self.region = Region::new(
+        self.region = region;
+        self
+    }
+
+    /// The region of the `width x height` window at column `c0`, row `r0`, for both crops.
+    ///
+    /// # Panics
+    /// If the window does not lie inside the grid or is empty.
+    fn window(&self, c0: usize, r0: usize, width: usize, height: usize) -> Region {
+        assert!(
+            width > 0
+                && height > 0
+                && c0 + width <= self.region.width()
+                && r0 + height <= self.region.height(),
+            "crop inside the grid"
+        );
+        Region::new(
             [self.region.x_at(c0), self.region.z_at(r0)],
             self.region.cell(),
             width,
             height,
         )
-        .expect("a window of a valid region is valid");
-        self
+        .expect("a window of a valid region is valid")
     }
 
     /// The index of the biome with the largest weight at each sample (the first on ties).

@@ -256,7 +256,7 @@ pub fn build_mesh(
                 } = scratch;
                 if blended {
                     // The common case in one loop of zipped rows: no index checks, no branch
-                    // per vertex (the same values as the loop below).
+                    // per vertex; every other row takes the loop below.
                     let heights = &here[1..=cols];
                     let [r, g, b] = row_rgb.each_ref().map(|c| &c[..cols]);
                     let normals = nx.iter().zip(ny.iter()).zip(nz.iter());
@@ -280,22 +280,19 @@ pub fn build_mesh(
                     let ac = i * stride + 1;
                     let normal = [nx[i], ny[i], nz[i]];
                     let height = here[ac];
-                    let rgb = if blended {
-                        [row_rgb[0][i], row_rgb[1][i], row_rgb[2][i]]
-                    } else {
-                        for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
-                            *wv = plane[ar * aw + ac];
-                        }
-                        options.color_mode.colour(
-                            VertexFacts {
-                                height,
-                                normal_y: normal[1],
-                                weights,
-                            },
-                            colours,
-                            &options.bands,
-                        )
-                    };
+                    // (Blended rows took the loop above.)
+                    for (wv, plane) in weights.iter_mut().zip(grid.weights()) {
+                        *wv = plane[ar * aw + ac];
+                    }
+                    let rgb = options.color_mode.colour(
+                        VertexFacts {
+                            height,
+                            normal_y: normal[1],
+                            weights,
+                        },
+                        colours,
+                        &options.bands,
+                    );
                     slot.write(Vertex {
                         position: [x, height, z],
                         normal,
