@@ -3,7 +3,7 @@
 //! Stepped in turn, a droplet's step is one long chain of dependent scalar operations (the
 //! cell's heights, the gradient, a square root and a division, the next cell's heights, the
 //! capacity) before its brush: about 80 ns and 750 instructions a step on the build machine.
-//! Here each round works out every droplet's step at once in the lanes (the heights gathered,
+//! Here each round works out every droplet's step at once in the lanes (the heights loaded,
 //! the same `f32` operations in the same order as [`Droplet::step`], so every lane has the
 //! scalar step's bits), and then, in slot order, puts each droplet's sediment through its
 //! brush.
@@ -122,9 +122,13 @@ impl Shape {
     }
 }
 
-/// Whether a patch's cells can be gathered with `i32` indices.
+/// Whether a patch's cells can be indexed with `i32` in the lanes, and its hardness read where
+/// its heights are.
 pub(super) fn fits(patch: &Patch) -> bool {
-    patch.heights.len() < i32::MAX as usize && patch.width >= 2 && patch.height >= 2
+    patch.heights.len() < i32::MAX as usize
+        && patch.hardness.len() == patch.heights.len()
+        && patch.width >= 2
+        && patch.height >= 2
 }
 
 /// [`super::run_in_turn`]'s droplets, in lockstep: the same bits.
@@ -201,6 +205,29 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
     }
 }
 
+/// Each lane's two neighbouring cells `heights[i[k]]` and `heights[i[k] + 1]`, as the lanes of
+/// the first and of the second: one 64-bit load a lane and four shuffles, where a gather (two
+/// of them) costs some twenty cycles on the build machine's Xeon.
+///
+/// # Safety
+/// Every `i[k] + 1` must lie in `heights`.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pairs(heights: *const f32, i: &[i32; IN_FLIGHT]) -> (__m256, __m256) {
+    // SAFETY: the caller's (unaligned reads of two f32 as one f64).
+    let pair = |k: usize| unsafe { heights.add(i[k] as usize).cast::<f64>().read_unaligned() };
+    let two = |a: usize, b: usize| _mm_castpd_ps(_mm_set_pd(pair(b), pair(a)));
+    let (lo, hi) = (
+        _mm256_set_m128(two(4, 5), two(0, 1)),
+        _mm256_set_m128(two(6, 7), two(2, 3)),
+    );
+    // Lanes (0 1 4 5) of `lo` and (2 3 6 7) of `hi` hold pairs: the even floats are the first.
+    (
+        _mm256_shuffle_ps::<0b10_00_10_00>(lo, hi),
+        _mm256_shuffle_ps::<0b11_01_11_01>(lo, hi),
+    )
+}
+
 /// Bilinear height and gradient at the cells `i` (indices of their north-west corners, on a
 /// patch `width` wide) plus offsets `(u, v)`: [`Patch::height_gradient`] in eight lanes.
 ///
@@ -216,16 +243,15 @@ unsafe fn sample(
     v: __m256,
 ) -> (__m256, __m256, __m256) {
     let one = _mm256_set1_ps(1.0);
-    let below = _mm256_add_epi32(i, width);
+    let mut at = I8::default();
+    let mut below = I8::default();
+    // SAFETY: `I8` is eight aligned i32.
+    unsafe {
+        _mm256_store_si256(at.0.as_mut_ptr().cast(), i);
+        _mm256_store_si256(below.0.as_mut_ptr().cast(), _mm256_add_epi32(i, width));
+    }
     // SAFETY: the caller's.
-    let (nw, ne, sw, se) = unsafe {
-        (
-            _mm256_i32gather_ps::<4>(heights, i),
-            _mm256_i32gather_ps::<4>(heights.add(1), i),
-            _mm256_i32gather_ps::<4>(heights, below),
-            _mm256_i32gather_ps::<4>(heights.add(1), below),
-        )
-    };
+    let ((nw, ne), (sw, se)) = unsafe { (pairs(heights, &at.0), pairs(heights, &below.0)) };
     let (east, west) = (_mm256_sub_ps(ne, nw), _mm256_sub_ps(se, sw));
     let gx = _mm256_add_ps(
         _mm256_mul_ps(east, _mm256_sub_ps(one, v)),
@@ -403,8 +429,16 @@ unsafe fn plan_round(
         _mm256_min_ps(dh, sediment),
         uphill,
     );
-    // SAFETY: `i` is 0 or at most `last`.
-    let hardness = unsafe { _mm256_i32gather_ps::<4>(patch.hardness.as_ptr(), i) };
+    let mut at = I8::default();
+    // SAFETY: `I8` is eight aligned i32.
+    unsafe { _mm256_store_si256(at.0.as_mut_ptr().cast(), i) };
+    // Eight loads rather than a gather (see `pairs`).
+    let hardness = {
+        let h = patch.hardness.as_ptr();
+        // SAFETY: `i` is 0 or at most `last`, and `hardness` is as long as `heights`.
+        let a = |k: usize| unsafe { *h.add(at.0[k] as usize) };
+        _mm256_setr_ps(a(0), a(1), a(2), a(3), a(4), a(5), a(6), a(7))
+    };
     let taken = _mm256_min_ps(
         _mm256_mul_ps(
             _mm256_mul_ps(_mm256_sub_ps(capacity, sediment), splat(p.erode_speed)),
