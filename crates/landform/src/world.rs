@@ -260,22 +260,25 @@ impl World {
         spread: &mut [f64],
     ) {
         let n = mean.len();
-        let own = |shape: &BiomeShape, v: f32| shape.baseline + shape.multiplier * f64::from(v);
+        // The biome's baseline and multiplier read once a row: read under the weight's test,
+        // they were loaded by a masked gather a vector (some twenty cycles each on this Xeon).
+        let own = |shape: &BiomeShape| {
+            let (baseline, multiplier) = (shape.baseline, shape.multiplier);
+            move |v: f32| baseline + multiplier * f64::from(v)
+        };
         mean.fill(0.0);
         for ((shape, wb), nb) in self.shapes.iter().zip(weights.iter()).zip(noise.chunks(n)) {
+            let own = own(shape);
             for ((m, &w), &v) in mean.iter_mut().zip(wb.iter()).zip(nb.iter()) {
-                *m += if w > 0.0 {
-                    f64::from(w) * own(shape, v)
-                } else {
-                    0.0
-                };
+                *m += if w > 0.0 { f64::from(w) * own(v) } else { 0.0 };
             }
         }
         spread.fill(0.0);
         for ((shape, wb), nb) in self.shapes.iter().zip(weights.iter()).zip(noise.chunks(n)) {
+            let own = own(shape);
             for (((s, &m), &w), &v) in spread.iter_mut().zip(mean.iter()).zip(wb.iter()).zip(nb) {
                 *s += if w > 0.0 {
-                    f64::from(w) * (own(shape, v) - m).abs()
+                    f64::from(w) * (own(v) - m).abs()
                 } else {
                     0.0
                 };
