@@ -94,7 +94,22 @@ pub(crate) fn lerp32(t: f32, a: f32, b: f32) -> f32 {
 #[inline]
 pub(crate) fn split_coordinate(t: f64) -> (usize, f32) {
     let cell = t.floor();
-    (cell.rem_euclid(256.0) as usize, (t - cell) as f32)
+    (wrap_cell(cell), (t - cell) as f32)
+}
+
+/// `cell.rem_euclid(256.0) as usize` for a whole `cell` (a floor), without the library's
+/// `fmod` that `rem_euclid` calls (which showed in a chunk's profile): the low byte of the
+/// integer, the same value wherever the integer is exact in an `i64`, and the library's
+/// beyond (and for NaN or infinities).
+#[inline]
+pub(crate) fn wrap_cell(cell: f64) -> usize {
+    debug_assert!(!cell.is_finite() || cell == cell.floor(), "a whole cell");
+    // 2^52: every whole f64 below it converts to i64 exactly.
+    if cell.abs() < 4_503_599_627_370_496.0 {
+        (cell as i64 & 255) as usize
+    } else {
+        cell.rem_euclid(256.0) as usize
+    }
 }
 
 impl ImprovedNoise {
@@ -229,6 +244,30 @@ impl ImprovedNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The low byte is `rem_euclid`'s value: around zero, around every power of two up to the
+    /// exact integers' end and past it, negative and positive, and at the non-finite values.
+    #[test]
+    fn a_cell_wraps_as_rem_euclid_does() {
+        let mut cells: Vec<f64> = (-1000..=1000).map(f64::from).collect();
+        for p in 8..64 {
+            let v = 2f64.powi(p);
+            for d in [-3.0, -1.0, 0.0, 1.0, 3.0] {
+                cells.extend([v + d, -(v + d)].map(f64::floor));
+            }
+        }
+        cells.extend([
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1e300,
+            -1e300,
+        ]);
+        for c in cells {
+            assert_eq!(wrap_cell(c), c.rem_euclid(256.0) as usize, "cell {c}");
+        }
+    }
 
     #[test]
     fn seeded_permutations_are_permutations_and_differ() {

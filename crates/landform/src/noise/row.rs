@@ -9,7 +9,7 @@
 
 use crate::simd::Kernel;
 
-use super::improved::{fade32, lerp32, split_coordinate, ImprovedNoise, GRAD_X, GRAD_Y};
+use super::improved::{fade32, lerp32, split_coordinate, wrap_cell, ImprovedNoise, GRAD_X, GRAD_Y};
 
 /// Room left after the last lattice column so that a SIMD window load never reads past the end.
 const PAD: usize = 32;
@@ -78,7 +78,7 @@ impl Lattice {
         lower: bool,
         vbmi: bool,
     ) {
-        let first = first_cell.rem_euclid(256.0) as usize;
+        let first = wrap_cell(first_cell);
         #[cfg(target_arch = "x86_64")]
         if vbmi {
             // SAFETY: `vbmi` is only set when the CPU reports AVX-512 F, BW and VBMI.
