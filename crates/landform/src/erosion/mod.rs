@@ -687,8 +687,12 @@ fn hydraulic(
                 })
                 .collect();
             let heights = field.data();
+            // One tile a task: tiles' costs differ (a tile of sea ends its droplets early), and
+            // rayon's halves of the group left one thread idle for 8 % of the colours' time on
+            // two threads (2.6 % with a tile a task, timed per colour).
             let patches: Vec<Patch> = group
                 .par_iter()
+                .with_max_len(1)
                 .map(|tile| {
                     // This round's share of the tile's droplets, continuing its sequence.
                     let first = tile.droplets * round / ROUNDS;

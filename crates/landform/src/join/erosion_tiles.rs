@@ -589,8 +589,10 @@ impl<'w> ErosionTiles<'w> {
                 .filter(|&k| self.ready((Stage::Rain, k.0, k.1)).is_none())
                 .collect();
             group.sort_unstable();
+            // One tile a task, as `erosion::erode`'s colours: tiles differ in cost.
             group
                 .par_iter()
+                .with_max_len(1)
                 .try_for_each(|&k| self.rained(k).map(|_| ()))?;
         }
         Ok(())
