@@ -361,6 +361,31 @@ impl Patch {
         reference: f32,
     ) -> f32 {
         use std::arch::x86_64::*;
+        // SAFETY: the caller's.
+        let lanes = unsafe { self.padded_lanes_avx2(brush, ci, ri, amount, sign, reference) };
+        let mut sums = [0.0f32; LANES];
+        // SAFETY: eight f32.
+        unsafe { _mm256_storeu_ps(sums.as_mut_ptr(), lanes) };
+        sums.iter().sum()
+    }
+
+    /// [`Self::padded_avx2`]'s eight running sums, before they are added up in lane order.
+    ///
+    /// # Safety
+    /// As [`Self::padded_avx2`]'s.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn padded_lanes_avx2(
+        &mut self,
+        brush: &Brush,
+        ci: i32,
+        ri: i32,
+        amount: f32,
+        sign: f32,
+        reference: f32,
+    ) -> std::arch::x86_64::__m256 {
+        use std::arch::x86_64::*;
         debug_assert!(sign == 1.0 || sign == -1.0, "a brush's sign is 1 or -1");
         debug_assert_eq!(brush.width, self.width, "a brush laid out for the patch");
         let amount = _mm256_set1_ps(amount);
@@ -399,10 +424,7 @@ impl Patch {
                 }
             }
         }
-        let mut sums = [0.0f32; LANES];
-        // SAFETY: eight f32.
-        unsafe { _mm256_storeu_ps(sums.as_mut_ptr(), lanes) };
-        sums.iter().sum()
+        lanes
     }
 }
 

@@ -150,10 +150,14 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
     let (p, brush, bounds) = (rain.params, rain.brush, rain.bounds);
     let shape = Shape::new(brush, rain.patch);
     let mut plan = Plan::default();
+    // The padded brushes' running sums, a row a lane, added up for all lanes at once after
+    // the round (`carry`), and the lanes that wrote theirs.
+    let mut sums = [F8::default(); IN_FLIGHT];
     while live != 0 {
         // SAFETY: AVX2 (this function's), and the patch fits (the caller's).
         unsafe { plan_round(rain.patch, p, bounds, &shape, live, now, ahead, &mut plan) };
-        for k in 0..IN_FLIGHT {
+        let mut summed = 0u32;
+        for (k, sum) in sums.iter_mut().enumerate() {
             if live & (1 << k) == 0 {
                 ahead.set(k, None);
                 continue;
@@ -180,18 +184,25 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
                 // `s + -m` to the bit).
                 let sign = plan.sign.0[k];
                 let (amount, reference) = (plan.amount.0[k], plan.reference.0[k]);
-                let moved = if plan.wide & (1 << k) != 0 {
+                if plan.wide & (1 << k) != 0 {
                     // Never against the sign (see `Patch::through_brush`).
                     let amount = amount.max(0.0);
                     let (c, r) = (c as i32, r as i32);
                     // SAFETY: AVX2 (this function's); the plan found the padded rows on the
-                    // patch, and `Shape` the brush laid out for it.
-                    unsafe { rain.patch.padded_avx2(brush, c, r, amount, sign, reference) }
+                    // patch, and `Shape` the brush laid out for it; `F8` is eight aligned f32.
+                    unsafe {
+                        let lanes = rain
+                            .patch
+                            .padded_lanes_avx2(brush, c, r, amount, sign, reference);
+                        _mm256_store_ps(sum.0.as_mut_ptr(), lanes);
+                    }
+                    summed |= 1 << k;
                 } else {
-                    rain.patch
-                        .through_brush::<true>(brush, c, r, amount, sign, reference)
-                };
-                ahead.sediment.0[k] = now.sediment.0[k] + -sign * moved;
+                    let moved = rain
+                        .patch
+                        .through_brush::<true>(brush, c, r, amount, sign, reference);
+                    ahead.sediment.0[k] = now.sediment.0[k] + -sign * moved;
+                }
                 true
             };
             if !alive {
@@ -201,7 +212,86 @@ pub(super) unsafe fn run(mut rain: Rain<'_>) {
                 ahead.set(k, d);
             }
         }
+        if summed != 0 {
+            // SAFETY: AVX2 (this function's).
+            unsafe { carry(&sums, summed, &plan.sign, now, ahead) };
+        }
         std::mem::swap(&mut now, &mut ahead);
+    }
+}
+
+/// The sediment after the round of the lanes `summed`, whose padded brushes left their eight
+/// running sums in `sums`: each lane's sums added up in lane order (the rows transposed, so
+/// the eight additions run for all lanes at once, with the bits of `Patch::padded_avx2`'s sum
+/// of its eight), then `s + -sign * moved` as the other lanes take it.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn carry(sums: &[F8; IN_FLIGHT], summed: u32, sign: &F8, now: &Flight, ahead: &mut Flight) {
+    // SAFETY: `F8` is eight aligned f32.
+    let [r0, r1, r2, r3, r4, r5, r6, r7] =
+        std::array::from_fn(|k| unsafe { _mm256_load_ps(sums[k].0.as_ptr()) });
+    // Pairs of rows interleaved, then quarters, then halves: column j of the rows.
+    let (t0, t1) = (_mm256_unpacklo_ps(r0, r1), _mm256_unpackhi_ps(r0, r1));
+    let (t2, t3) = (_mm256_unpacklo_ps(r2, r3), _mm256_unpackhi_ps(r2, r3));
+    let (t4, t5) = (_mm256_unpacklo_ps(r4, r5), _mm256_unpackhi_ps(r4, r5));
+    let (t6, t7) = (_mm256_unpacklo_ps(r6, r7), _mm256_unpackhi_ps(r6, r7));
+    let (u0, u1) = (
+        _mm256_shuffle_ps::<0x44>(t0, t2),
+        _mm256_shuffle_ps::<0xee>(t0, t2),
+    );
+    let (u2, u3) = (
+        _mm256_shuffle_ps::<0x44>(t1, t3),
+        _mm256_shuffle_ps::<0xee>(t1, t3),
+    );
+    let (u4, u5) = (
+        _mm256_shuffle_ps::<0x44>(t4, t6),
+        _mm256_shuffle_ps::<0xee>(t4, t6),
+    );
+    let (u6, u7) = (
+        _mm256_shuffle_ps::<0x44>(t5, t7),
+        _mm256_shuffle_ps::<0xee>(t5, t7),
+    );
+    let columns = [
+        _mm256_permute2f128_ps::<0x20>(u0, u4),
+        _mm256_permute2f128_ps::<0x20>(u1, u5),
+        _mm256_permute2f128_ps::<0x20>(u2, u6),
+        _mm256_permute2f128_ps::<0x20>(u3, u7),
+        _mm256_permute2f128_ps::<0x31>(u0, u4),
+        _mm256_permute2f128_ps::<0x31>(u1, u5),
+        _mm256_permute2f128_ps::<0x31>(u2, u6),
+        _mm256_permute2f128_ps::<0x31>(u3, u7),
+    ];
+    // Lane sums are never -0 (they start at +0 and add sizes), so starting from column 0 is
+    // the slice sum's start.
+    let moved = columns[1..]
+        .iter()
+        .fold(columns[0], |m, &c| _mm256_add_ps(m, c));
+    // SAFETY: `F8` is eight aligned f32.
+    let (s, sign) = unsafe {
+        (
+            _mm256_load_ps(now.sediment.0.as_ptr()),
+            _mm256_load_ps(sign.0.as_ptr()),
+        )
+    };
+    let carried = _mm256_add_ps(
+        s,
+        _mm256_mul_ps(_mm256_xor_ps(sign, _mm256_set1_ps(-0.0)), moved),
+    );
+    let lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    let mask = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+        _mm256_and_si256(_mm256_set1_epi32(summed as i32), lane),
+        lane,
+    ));
+    // SAFETY: as above.
+    unsafe {
+        let before = _mm256_load_ps(ahead.sediment.0.as_ptr());
+        _mm256_store_ps(
+            ahead.sediment.0.as_mut_ptr(),
+            _mm256_blendv_ps(before, carried, mask),
+        );
     }
 }
 
