@@ -272,11 +272,7 @@ unsafe fn carry(sums: &[F8; IN_FLIGHT], summed: u32, sign: &F8, now: &Flight, ah
         s,
         _mm256_mul_ps(_mm256_xor_ps(sign, _mm256_set1_ps(-0.0)), moved),
     );
-    let lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    let mask = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-        _mm256_and_si256(_mm256_set1_epi32(summed as i32), lane),
-        lane,
-    ));
+    let mask = _mm256_castsi256_ps(lanes_of(summed));
     // SAFETY: as above.
     unsafe {
         let before = _mm256_load_ps(ahead.sediment.0.as_ptr());
@@ -285,6 +281,14 @@ unsafe fn carry(sums: &[F8; IN_FLIGHT], summed: u32, sign: &F8, now: &Flight, ah
             _mm256_blendv_ps(before, carried, mask),
         );
     }
+}
+
+/// The lanes whose bits are set in `mask` (bit `k`, lane `k`): all ones there, zero elsewhere.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lanes_of(mask: u32) -> __m256i {
+    let bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(mask as i32), bits), bits)
 }
 
 /// Each lane's two neighbouring cells `heights[i[k]]` and `heights[i[k] + 1]`, as the lanes of
@@ -401,8 +405,7 @@ fn stale(
         _mm256_add_epi32(r, _mm256_set1_epi32(rows)),
     );
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    let bits = _mm256_sllv_epi32(one, lane);
-    let live = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(live as i32), bits), bits);
+    let live = lanes_of(live);
     let mut stale = _mm256_setzero_si256();
     for back in 1..IN_FLIGHT as i32 {
         // Lane k looks at lane k - back (lanes below `back` at none).
@@ -511,14 +514,12 @@ unsafe fn plan_round(
         _mm256_min_ps(dh, sediment),
         uphill,
     );
-    let mut at = I8::default();
-    // SAFETY: `I8` is eight aligned i32.
-    unsafe { _mm256_store_si256(at.0.as_mut_ptr().cast(), i) };
+    store_i(&mut plan.index, i);
     // Eight loads rather than a gather (see `pairs`).
     let hardness = {
-        let h = patch.hardness.as_ptr();
+        let (h, at) = (patch.hardness.as_ptr(), &plan.index.0);
         // SAFETY: `i` is 0 or at most `last`, and `hardness` is as long as `heights`.
-        let a = |k: usize| unsafe { *h.add(at.0[k] as usize) };
+        let a = |k: usize| unsafe { *h.add(at[k] as usize) };
         _mm256_setr_ps(a(0), a(1), a(2), a(3), a(4), a(5), a(6), a(7))
     };
     let taken = _mm256_min_ps(
@@ -569,7 +570,6 @@ unsafe fn plan_round(
     plan.scalar = _mm256_movemask_ps(scalar) as u32;
     store_i(&mut plan.cell.0, c);
     store_i(&mut plan.cell.1, r);
-    store_i(&mut plan.index, i);
     store(&mut ahead.x, nx);
     store(&mut ahead.z, nz);
     store(&mut ahead.dx, dx);
