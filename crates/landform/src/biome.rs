@@ -12,6 +12,7 @@
 use crate::config::{BiomeConfig, BlendConfig, Combine};
 use crate::layout::LayoutValues;
 use crate::simd::{self, Kernel};
+use crate::slot::{filled, Slot};
 
 /// Keeps the normalisation defined (and continuous) where no biome's rules hold: each weight is
 /// `(p_i + EPSILON) / (sum p + n * EPSILON)`, so a point no rule covers gets equal weights.
@@ -104,11 +105,46 @@ impl BiomeWeights {
         sum: &mut [f32],
         kept: &mut [f32],
     ) {
+        for (plane, &range) in out.iter_mut().zip(&self.ranges) {
+            plane.fill(self.identity(range));
+        }
         simd::with_wide_kernel(
             kernel,
             #[inline(always)]
             || self.weights_row_body(maps, out, sum, kept),
         );
+    }
+
+    /// [`Self::weights_row_with`] into the slots `out`, a row per biome, which need not hold
+    /// values yet (a grid row's room): the weights, as `f32`.
+    pub(crate) fn weights_row_into<'o, S: Slot>(
+        &self,
+        kernel: Kernel,
+        maps: [&[f32]; 4],
+        out: Vec<&'o mut [S]>,
+        sum: &mut [f32],
+        kept: &mut [f32],
+    ) -> Vec<&'o mut [f32]> {
+        let mut planes: Vec<&'o mut [f32]> = out
+            .into_iter()
+            .zip(&self.ranges)
+            .map(|(plane, &range)| filled(plane, self.identity(range)))
+            .collect();
+        simd::with_wide_kernel(
+            kernel,
+            #[inline(always)]
+            || self.weights_row_body(maps, &mut planes, sum, kept),
+        );
+        planes
+    }
+
+    /// What a biome's rules combine from: 1 for a product (or no rules), 0 for a sum.
+    fn identity(&self, (start, end, combine): (usize, usize, Combine)) -> f32 {
+        if start == end || combine == Combine::Multiply {
+            1.0
+        } else {
+            0.0
+        }
     }
 
     #[inline(always)]
@@ -122,15 +158,9 @@ impl BiomeWeights {
         sum.fill(0.0);
         kept.fill(0.0);
         for (plane, &(start, end, combine)) in out.iter_mut().zip(&self.ranges) {
+            // (Filled with the rules' identity by the caller.)
             let plane = &mut **plane;
-            let rules = &self.rules[start..end];
-            let identity = if rules.is_empty() || combine == Combine::Multiply {
-                1.0
-            } else {
-                0.0
-            };
-            plane.fill(identity);
-            for r in rules {
+            for r in &self.rules[start..end] {
                 for (o, &v) in plane.iter_mut().zip(maps[r.map]) {
                     // 1 inside [min, max]; a smoothstep down to 0 across the soft edge.
                     // A plain comparison: `f32::max` also handles one NaN side, which cannot

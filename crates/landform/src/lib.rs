@@ -4,7 +4,7 @@
 //! list (a test, `tests/layers.rs`, holds the rule):
 //!
 //! 1. Foundations: [`limits`] (every range a config or region must lie in), [`seed`] (stable
-//!    seed derivation), [`simd`] (the one SIMD dispatch point), then [`curve`] (monotone remap
+//!    seed derivation), [`simd`] (the one SIMD dispatch point), `slot` (where row functions put values), then [`curve`] (monotone remap
 //!    curves) and [`noise`] (improved Perlin noise and fBm).
 //! 2. [`config`]: every serde struct of a world config and its validation.
 //! 3. [`grid`]: where samples lie ([`Region`]) and what they hold ([`WorldGrid`],
@@ -38,6 +38,7 @@
 pub mod limits;
 pub mod seed;
 pub mod simd;
+mod slot;
 
 pub mod curve;
 pub mod noise;

@@ -11,13 +11,16 @@ use crate::biome::BiomeWeights;
 use crate::config::{BiomeConfig, BlendMethod, ConfigError, LayoutMap, WorldConfig, MAX_BIOMES};
 use crate::curve::Curve;
 use crate::erosion::{self, Climate, ErosionError, ErosionMaps};
-use crate::grid::{HeightField, Region, RegionError, Unfilled, UnfilledRow, WorldGrid};
+use crate::grid::{
+    HeightField, Region, RegionError, Room, RowPlanes, Unfilled, UnfilledRow, WorldGrid,
+};
 use crate::layout::{Layout, LayoutValues};
 use crate::mesh::{self, Mesh, MeshError, MeshOptions};
 use crate::noise::{Fbm, FbmGrid};
 use crate::scatter::{self, Ground, Instance, Species};
 use crate::seed::derive_seed;
 use crate::simd::{self, Kernel};
+use crate::slot::Slot;
 
 /// Everything the world says about one point.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,33 +122,39 @@ impl World {
     /// the rules' own weights in `raw` (it mixes the two once the heights are known); the other
     /// methods leave `raw` alone. `nodes` holds the blurred-weight lattice around the row for
     /// the methods that read it; `scratch`, the working rows.
-    fn row_weights(
+    #[allow(clippy::too_many_arguments)]
+    fn row_weights<'o, S: Slot>(
         &self,
         kernel: Kernel,
         maps: [&[f32]; 4],
         (xs, z): (&[f64], f64),
         nodes: Option<(&WeightNodes, &ColumnTaps)>,
-        (out, raw): (&mut [&mut [f32]], &mut [&mut [f32]]),
+        (out, raw): (Vec<&'o mut [S]>, &mut [&mut [f32]]),
         scratch: &mut WeightScratch,
-    ) {
+    ) -> Vec<&'o mut [f32]> {
         let w = xs.len();
         let sum = cleared(&mut scratch.sum, w, 0.0);
         let kept = cleared(&mut scratch.kept, w, 0.0);
         match self.method {
             BlendMethod::Heights | BlendMethod::Parameters => {
-                self.weights.weights_row_with(kernel, maps, out, sum, kept);
+                self.weights.weights_row_into(kernel, maps, out, sum, kept)
             }
             BlendMethod::Smoothed | BlendMethod::Adaptive => {
                 let (nodes, columns) = nodes.expect("a smoothing method has its lattice");
                 let blur = &mut scratch.blur;
+                let mut out = out;
                 simd::with_wide_kernel(
                     kernel,
                     #[inline(always)]
-                    || nodes.interpolate_row(columns, z, out, blur),
+                    || nodes.interpolate_row(columns, z, &mut out, blur),
                 );
+                // SAFETY: `interpolate_row` puts every slot of every plane (it checks that
+                // there is a plane per biome, each a value per column).
+                let out = out.into_iter().map(|p| unsafe { S::written(p) }).collect();
                 if self.method == BlendMethod::Adaptive {
                     self.weights.weights_row_with(kernel, maps, raw, sum, kept);
                 }
+                out
             }
         }
     }
@@ -184,16 +193,17 @@ impl World {
     /// except for `parameters`, which takes the fBm value and applies the curves itself).
     /// `adaptive` rewrites `weights` to the mix it blends by (from them and the rules' own,
     /// `raw`). The single definition that points (rows of one) and grids share.
-    fn finish_row(
+    fn finish_row<'o, S: Slot>(
         &self,
         kernel: Kernel,
         elevation: &[f32],
         (weights, raw): (&mut [&mut [f32]], &[&mut [f32]]),
         noise: &[f32],
-        out: &mut [f32],
+        out: &'o mut [S],
         scratch: &mut FinishScratch,
-    ) {
+    ) -> &'o mut [f32] {
         let n = out.len();
+        assert_eq!(elevation.len(), n, "an elevation a height");
         let acc = cleared(&mut scratch.acc, n, 0.0);
         match self.method {
             BlendMethod::Heights | BlendMethod::Smoothed => {}
@@ -209,7 +219,8 @@ impl World {
             }
             BlendMethod::Parameters => {
                 self.parameters_row(kernel, elevation, weights, noise, acc, out);
-                return;
+                // SAFETY: `parameters_row` puts every height (one per elevation, checked).
+                return unsafe { S::written(out) };
             }
         }
         simd::with_wide_kernel(
@@ -219,18 +230,20 @@ impl World {
                 self.blend_row_body(elevation, weights, noise, acc, out);
             },
         );
+        // SAFETY: `blend_row_body` puts every height (one per elevation, checked above).
+        unsafe { S::written(out) }
     }
 
     /// `elevation_base + elevation_height * e + Σ_b w_b (baseline_b + multiplier_b * v_b)` along
     /// a row, `v_b` the biome's remapped noise.
     #[inline(always)]
-    fn blend_row_body(
+    fn blend_row_body<S: Slot>(
         &self,
         elevation: &[f32],
         weights: &[&mut [f32]],
         noise: &[f32],
         acc: &mut [f64],
-        out: &mut [f32],
+        out: &mut [S],
     ) {
         let n = out.len();
         acc.fill(0.0);
@@ -242,7 +255,7 @@ impl World {
         }
         let (base, height) = (self.config.elevation_base, self.config.elevation_height);
         for ((o, &e), &a) in out.iter_mut().zip(elevation).zip(acc.iter()) {
-            *o = (base + height * f64::from(e) + a) as f32;
+            o.put((base + height * f64::from(e) + a) as f32);
         }
     }
 
@@ -297,14 +310,14 @@ impl World {
 
     /// `parameters`: `elevation + B + M * C(N)` with `B`, `M`, `N` and `C` the weight blends of
     /// the baselines, multipliers, fBm values (`noise`, before any curve) and curves.
-    fn parameters_row(
+    fn parameters_row<S: Slot>(
         &self,
         kernel: Kernel,
         elevation: &[f32],
         weights: &[&mut [f32]],
         noise: &[f32],
         acc: &mut [f64],
-        out: &mut [f32],
+        out: &mut [S],
     ) {
         let n = out.len();
         let mut mixed = vec![0.0f32; n];
@@ -357,8 +370,10 @@ impl World {
             #[inline(always)]
             || {
                 for i in 0..n {
-                    out[i] = (b0 + height * f64::from(elevation[i]) + base[i] + mult[i] * value[i])
-                        as f32;
+                    out[i].put(
+                        (b0 + height * f64::from(elevation[i]) + base[i] + mult[i] * value[i])
+                            as f32,
+                    );
                 }
             },
         );
@@ -427,15 +442,15 @@ impl World {
         } else {
             Vec::new()
         };
-        let mut planes: Vec<&mut [f32]> = weights.chunks_mut(1).take(nb).collect();
+        let planes: Vec<&mut [f32]> = weights.chunks_mut(1).take(nb).collect();
         let columns = nodes.map(|n| n.column_taps(&[x]));
         let nodes = nodes.zip(columns.as_ref());
-        self.row_weights(
+        let mut planes = self.row_weights(
             kernel,
             maps,
             (&[x], z),
             nodes,
-            (&mut planes, &mut raw),
+            (planes, &mut raw),
             &mut scratch.weights,
         );
         let mut noise = [0.0f32; MAX_BIOMES];
@@ -722,7 +737,7 @@ impl World {
         progress: &(dyn Fn(usize) + Sync),
     ) -> WorldGrid {
         let mut grid = Unfilled::new(region, self.shapes.len());
-        // Hand each row of every plane to one task, which zeroes and fills it. Rows are
+        // Hand each row of every plane to one task, which writes it. Rows are
         // independent, so any split of the work over threads gives the same bytes.
         let rows: Vec<(f64, UnfilledRow<'_>)> = zs.iter().copied().zip(grid.rows()).collect();
         if !self.method.smooths() {
@@ -731,7 +746,7 @@ impl World {
                 .for_each_init(
                     || RowWork::new(self, kernel),
                     |work, (z, row)| {
-                        self.fill_row(xs, &mut RowTarget::new(z, row), None, work);
+                        row.write(|h, w, l| self.fill_row(xs, z, (h, w, l), None, work));
                         progress(1);
                     },
                 );
@@ -762,8 +777,9 @@ impl World {
                 .for_each_init(
                     || RowWork::new(self, kernel),
                     |work, (z, row)| {
-                        let mut row = RowTarget::new(z, row);
-                        self.fill_row(xs, &mut row, Some((&nodes, &columns)), work);
+                        row.write(|h, w, l| {
+                            self.fill_row(xs, z, (h, w, l), Some((&nodes, &columns)), work)
+                        });
                         progress(1);
                     },
                 );
@@ -771,23 +787,30 @@ impl World {
         grid.finish()
     }
 
-    fn fill_row<'a>(
+    /// Writes row `z` of a grid with columns `xs` into the room of its planes (heights, a
+    /// row per biome, the four layout rows), each value put once by the function that makes
+    /// it: the planes, written.
+    fn fill_row<'a, 'r>(
         &'a self,
         xs: &'a [f64],
-        row: &mut RowTarget<'_>,
+        z: f64,
+        (heights, weights, layout): (Room<'r>, Vec<Room<'r>>, [Room<'r>; 4]),
         nodes: Option<(&WeightNodes, &ColumnTaps)>,
         work: &mut RowWork<'a>,
-    ) {
-        let (w, z) = (xs.len(), row.z);
+    ) -> RowPlanes<'r> {
+        let w = xs.len();
         let n_biomes = self.shapes.len();
         let kernel = work.kernel;
-        for (m, out) in LayoutMap::ALL.into_iter().zip(row.layout.iter_mut()) {
-            work.layout[m.index()]
+        let mut rooms = layout.into_iter();
+        let layout = LayoutMap::ALL.map(|m| {
+            let room = rooms.next().expect("a room per layout map");
+            let out = work.layout[m.index()]
                 .get_or_insert_with(|| FbmGrid::new(self.layout.fbm(m), xs, kernel))
-                .sample_row(0..w, z, out);
+                .sample_row_into(0..w, z, room);
             self.layout.remap(m, out);
-        }
-        let maps = row.layout.each_ref().map(|p| &**p);
+            out
+        });
+        let maps = layout.each_ref().map(|p| &**p);
         let adaptive = self.method == BlendMethod::Adaptive;
         let scratch = &mut work.scratch;
         let raw = cleared(
@@ -796,19 +819,19 @@ impl World {
             0.0,
         );
         let mut raw: Vec<&mut [f32]> = raw.chunks_mut(w.max(1)).collect();
-        self.row_weights(
+        let mut weights = self.row_weights(
             kernel,
             maps,
             (xs, z),
             nodes,
-            (&mut row.weights, &mut raw),
+            (weights, &mut raw),
             &mut scratch.weights,
         );
         // Each biome's noise only over the runs of samples where it is needed.
         let noise = cleared(&mut scratch.noise, n_biomes * w, 0.0);
         let need = cleared(&mut scratch.need, w, false);
         for (b, nb) in noise.chunks_mut(w).enumerate() {
-            self.needs_noise_row(kernel, &row.weights, &raw, b, need);
+            self.needs_noise_row(kernel, &weights, &raw, b, need);
             let mut from = 0;
             while let Some(k) = need[from..].iter().position(|&n| n) {
                 let start = from + k;
@@ -823,14 +846,15 @@ impl World {
                 from = end;
             }
         }
-        self.finish_row(
+        let heights = self.finish_row(
             kernel,
-            row.layout[LayoutMap::Elevation.index()],
-            (&mut row.weights, &raw),
+            maps[LayoutMap::Elevation.index()],
+            (&mut weights, &raw),
             noise,
-            row.heights,
+            heights,
             &mut scratch.finish,
         );
+        (heights, weights, layout)
     }
 }
 
@@ -1038,11 +1062,11 @@ impl WeightNodes {
     /// between two node columns with their values held; a point (a row of one) does the same
     /// in the same order.
     #[inline(always)]
-    fn interpolate_row(
+    fn interpolate_row<S: Slot>(
         &self,
         columns: &ColumnTaps,
         z: f64,
-        out: &mut [&mut [f32]],
+        out: &mut [&mut [S]],
         scratch: &mut BlurScratch,
     ) {
         let (r0, bz) = Self::taps(&self.rows, z, self.spacing);
@@ -1076,10 +1100,13 @@ impl WeightNodes {
                 }
             }
         }
-        // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0.
+        // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0. Every
+        // slot of every plane is put (the grid rows' room is written here first).
+        assert_eq!(out.len(), self.biomes, "a plane per biome");
         for (o, plane) in out.iter_mut().zip(blurred.chunks(w.max(1))) {
-            for ((o, &p), &k) in o[..w].iter_mut().zip(plane).zip(kept.iter()) {
-                *o = (p / k) as f32;
+            assert_eq!(o.len(), w, "a weight per column");
+            for ((o, &p), &k) in o.iter_mut().zip(plane).zip(kept.iter()) {
+                o.put((p / k) as f32);
             }
         }
     }
@@ -1092,27 +1119,6 @@ impl WeightNodes {
 struct ColumnTaps {
     runs: Vec<(usize, std::ops::Range<usize>)>,
     bx: [Vec<f64>; 4],
-}
-
-/// One row of every output plane.
-struct RowTarget<'a> {
-    z: f64,
-    heights: &'a mut [f32],
-    weights: Vec<&'a mut [f32]>,
-    layout: [&'a mut [f32]; 4],
-}
-
-impl<'a> RowTarget<'a> {
-    /// Row `z` of an unfilled grid, zeroed to fill.
-    fn new(z: f64, row: UnfilledRow<'a>) -> Self {
-        let (heights, weights, layout) = row.zeroed();
-        Self {
-            z,
-            heights,
-            weights,
-            layout,
-        }
-    }
 }
 
 /// Points of one area of a world, with what they share prepared ([`World::sampler`]).

@@ -12,4 +12,4 @@ mod world_grid;
 pub use height_field::HeightField;
 pub use region::{Region, RegionError};
 pub use world_grid::{PlaneSizeError, WorldGrid};
-pub(crate) use world_grid::{Unfilled, UnfilledRow};
+pub(crate) use world_grid::{Room, RowPlanes, Unfilled, UnfilledRow};

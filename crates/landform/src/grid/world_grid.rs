@@ -229,29 +229,34 @@ impl WorldGrid {
 }
 
 /// A grid's planes allocated but not yet written, handed out row by row ([`Unfilled::rows`]) so
-/// that each row is zeroed by the worker that fills it: zeroing every plane up front on the
-/// calling thread was a serial pass over fresh pages (the page faults and the zeros of a
-/// 1024x1024 world's nine planes, a third of its time on one thread).
+/// that each row is written by the worker that makes its values, once: the functions that make
+/// them put each value in its room ([`Slot`](crate::slot::Slot)), with no pass of zeros before them (zeroing each
+/// row first was a tenth of a 1024x1024 world's time on one thread, the planes' first touch of
+/// memory, measured; zeroing every plane up front on the calling thread, before that, a serial
+/// pass over fresh pages, a third).
 #[derive(Debug)]
 pub(crate) struct Unfilled {
     region: Region,
     heights: Vec<f32>,
     weights: Vec<Vec<f32>>,
     layout: [Vec<f32>; 4],
-    /// Rows zeroed so far (see [`UnfilledRow::zeroed`]).
-    zeroed: AtomicUsize,
+    /// Rows written so far (see [`UnfilledRow::write`]).
+    written: AtomicUsize,
 }
+
+/// Room for one row of a plane, not yet written.
+pub(crate) type Room<'a> = &'a mut [MaybeUninit<f32>];
 
 /// One row of every plane of an [`Unfilled`] grid, not yet written.
 #[derive(Debug)]
 pub(crate) struct UnfilledRow<'a> {
-    heights: &'a mut [MaybeUninit<f32>],
-    weights: Vec<&'a mut [MaybeUninit<f32>]>,
-    layout: [&'a mut [MaybeUninit<f32>]; 4],
-    zeroed: &'a AtomicUsize,
+    heights: Room<'a>,
+    weights: Vec<Room<'a>>,
+    layout: [Room<'a>; 4],
+    written: &'a AtomicUsize,
 }
 
-/// A row's planes to write: heights, one weight row per biome, the four layout rows.
+/// A row's planes, written: heights, one weight row per biome, the four layout rows.
 pub(crate) type RowPlanes<'a> = (&'a mut [f32], Vec<&'a mut [f32]>, [&'a mut [f32]; 4]);
 
 impl Unfilled {
@@ -263,7 +268,7 @@ impl Unfilled {
             heights: Vec::with_capacity(n),
             weights: (0..biomes).map(|_| Vec::with_capacity(n)).collect(),
             layout: std::array::from_fn(|_| Vec::with_capacity(n)),
-            zeroed: AtomicUsize::new(0),
+            written: AtomicUsize::new(0),
         }
     }
 
@@ -279,7 +284,7 @@ impl Unfilled {
         }
         let mut weights: Vec<_> = self.weights.iter_mut().map(|p| rows(p, n, w)).collect();
         let mut layout = self.layout.each_mut().map(|p| rows(p, n, w));
-        let zeroed = &self.zeroed;
+        let written = &self.written;
         rows(&mut self.heights, n, w)
             .map(|heights| UnfilledRow {
                 heights,
@@ -288,26 +293,27 @@ impl Unfilled {
                     .map(|it| it.next().expect("row"))
                     .collect(),
                 layout: layout.each_mut().map(|it| it.next().expect("row")),
-                zeroed,
+                written,
             })
             .collect()
     }
 
-    /// The grid, once every row has been zeroed (and filled).
+    /// The grid, once every row has been written.
     ///
     /// # Panics
-    /// If a row was never zeroed (a programming error).
+    /// If a row was never written (a programming error).
     pub(crate) fn finish(mut self) -> WorldGrid {
         let n = self.region.len();
         assert_eq!(
-            self.zeroed.load(Ordering::Acquire),
+            self.written.load(Ordering::Acquire),
             self.region.height(),
-            "every row of the grid zeroed"
+            "every row of the grid written"
         );
         // SAFETY: each of the region's rows was handed out once by `rows` (disjoint slices of
-        // the spare capacity, which is at least `n` values), and every one was zeroed (the count
-        // above: a row counts itself once, when it is consumed), so the first `n` values of
-        // every plane are initialised.
+        // the spare capacity, which is at least `n` values), and every one was written (the
+        // count above: a row counts itself once, in `UnfilledRow::write`, when its writer has
+        // handed back every plane's room as written values), so the first `n` values of every
+        // plane are initialised.
         unsafe {
             self.heights.set_len(n);
             for p in self.weights.iter_mut().chain(self.layout.iter_mut()) {
@@ -324,28 +330,42 @@ impl Unfilled {
 }
 
 impl<'a> UnfilledRow<'a> {
-    /// The row's planes, zeroed, to write.
-    pub(crate) fn zeroed(self) -> RowPlanes<'a> {
-        let init = |row: &'a mut [MaybeUninit<f32>]| -> &'a mut [f32] {
-            for v in row.iter_mut() {
-                v.write(0.0);
-            }
-            // SAFETY: every value was just written; `MaybeUninit<f32>` has `f32`'s layout.
-            unsafe { std::slice::from_raw_parts_mut(row.as_mut_ptr().cast::<f32>(), row.len()) }
-        };
-        let planes = (
-            init(self.heights),
-            self.weights.into_iter().map(init).collect(),
-            self.layout.map(init),
+    /// Writes the row with `fill`, which gets the room of its planes (heights, one row per
+    /// biome, the four layout rows) and must hand each back written, as [`Slot::written`](crate::slot::Slot::written)
+    /// makes it: the very rooms, checked.
+    ///
+    /// # Panics
+    /// If `fill` hands back other rows than it was given (a programming error).
+    pub(crate) fn write(
+        self,
+        fill: impl FnOnce(Room<'a>, Vec<Room<'a>>, [Room<'a>; 4]) -> RowPlanes<'a>,
+    ) {
+        fn at(row: &[MaybeUninit<f32>]) -> (*const f32, usize) {
+            (row.as_ptr().cast(), row.len())
+        }
+        let given: Vec<(*const f32, usize)> = std::iter::once(&*self.heights)
+            .chain(self.weights.iter().map(|r| &**r))
+            .chain(self.layout.iter().map(|r| &**r))
+            .map(at)
+            .collect();
+        let written = self.written;
+        let (heights, weights, layout) = fill(self.heights, self.weights, self.layout);
+        let back = std::iter::once(&*heights)
+            .chain(weights.iter().map(|r| &**r))
+            .chain(layout.iter().map(|r| &**r))
+            .map(|r| (r.as_ptr(), r.len()));
+        assert!(
+            back.eq(given.iter().copied()),
+            "a row's writer hands back the rows it was given"
         );
-        self.zeroed.fetch_add(1, Ordering::Release);
-        planes
+        written.fetch_add(1, Ordering::Release);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::slot::filled;
 
     fn unfilled() -> Unfilled {
         Unfilled::new(Region::new([0.0, 0.0], 2.0, 5, 3).expect("valid"), 2)
@@ -355,14 +375,16 @@ mod tests {
     fn an_unfilled_grid_gives_the_rows_written() {
         let mut grid = unfilled();
         for (r, row) in grid.rows().into_iter().enumerate() {
-            let (heights, mut weights, layout) = row.zeroed();
-            assert!(heights
-                .iter()
-                .chain(layout.iter().flat_map(|p| p.iter()))
-                .all(|&v| v == 0.0));
-            heights[4] = r as f32;
-            weights[1][0] = 1.0;
-            layout[3][2] = -1.0;
+            row.write(|heights, weights, layout| {
+                let heights = filled(heights, 0.0);
+                let mut weights: Vec<&mut [f32]> =
+                    weights.into_iter().map(|w| filled(w, 0.0)).collect();
+                let layout = layout.map(|l| filled(l, 0.0));
+                heights[4] = r as f32;
+                weights[1][0] = 1.0;
+                layout[3][2] = -1.0;
+                (heights, weights, layout)
+            });
         }
         let grid = grid.finish();
         assert_eq!(grid.heights().len(), 15);
@@ -374,12 +396,28 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "every row of the grid zeroed")]
-    fn an_unfilled_grid_with_a_row_never_zeroed_is_refused() {
+    #[should_panic(expected = "every row of the grid written")]
+    fn an_unfilled_grid_with_a_row_never_written_is_refused() {
         let mut grid = unfilled();
         for row in grid.rows().into_iter().skip(1) {
-            let _ = row.zeroed();
+            row.write(|h, w, l| {
+                let w = w.into_iter().map(|w| filled(w, 0.0)).collect();
+                (filled(h, 0.0), w, l.map(|l| filled(l, 0.0)))
+            });
         }
         let _ = grid.finish();
+    }
+
+    #[test]
+    #[should_panic(expected = "hands back the rows it was given")]
+    fn a_row_writer_handing_back_other_rows_is_refused() {
+        let mut grid = unfilled();
+        let mut other = [0.0f32; 5];
+        let row = grid.rows().into_iter().next().expect("a row");
+        row.write(|h, w, l| {
+            let w = w.into_iter().map(|w| filled(w, 0.0)).collect();
+            let _ = filled(h, 0.0);
+            (&mut other[..], w, l.map(|l| filled(l, 0.0)))
+        });
     }
 }

@@ -25,6 +25,7 @@ use super::fbm::{Fbm, Octave};
 use super::improved::{fade32, lerp32, split_coordinate, ImprovedNoise};
 use super::row::{accumulate_on_lattice, Lattice};
 use crate::simd::{self, Kernel};
+use crate::slot::{filled, Slot};
 
 /// Octaves with fewer samples than this per lattice cell are laid out per sample
 /// ([`Spread`]): the loop over a lattice column's run costs more to start than a short run
@@ -470,8 +471,28 @@ impl<'a> FbmGrid<'a> {
     /// # Panics
     /// If `columns` reaches past the grid or `out` has another length.
     pub fn sample_row(&mut self, columns: Range<usize>, z: f64, out: &mut [f32]) {
+        self.sample_row_into(columns, z, out);
+    }
+
+    /// [`Self::sample_row`] into the slots `out`, which need not hold values yet (a grid row's
+    /// room): the values, as `f32`.
+    ///
+    /// # Panics
+    /// As [`Self::sample_row`].
+    pub(crate) fn sample_row_into<'o, S: Slot>(
+        &mut self,
+        columns: Range<usize>,
+        z: f64,
+        out: &'o mut [S],
+    ) -> &'o mut [f32] {
         assert_eq!(out.len(), columns.len(), "one output per column");
-        out.fill(0.0);
+        let out = filled(out, 0.0);
+        self.accumulate_row(columns, z, out);
+        out
+    }
+
+    /// Adds each octave along the row to `out` (zeros), then finishes the sums.
+    fn accumulate_row(&mut self, columns: Range<usize>, z: f64, out: &mut [f32]) {
         if columns.is_empty() {
             return;
         }
