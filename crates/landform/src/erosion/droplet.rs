@@ -19,8 +19,8 @@ pub(crate) struct Brush {
     rows: Vec<(i32, i32, Vec<f32>)>,
     /// The same rows padded with zero weights to whole groups of [`LANES`], so that each is a
     /// few full vector operations; a zero weight changes no height and adds nothing to a lane's
-    /// sum, so both forms give the same bits (but for a height of exactly -0 under a deposit's
-    /// padding, which comes out +0: the same value). One entry a group, in the rows' order:
+    /// sum, so both forms give the same bits (`h + 0` and `h - 0` are `h` to the bit but for a
+    /// height of -0, which [`run_droplets`] clears first). One entry a group, in the rows' order:
     /// its `dz`, its first `dx` and its weights, so a brush is one flat loop.
     groups: Vec<Group>,
     /// The largest `dx` a padded row reaches.
@@ -116,9 +116,10 @@ impl Brush {
         brush
     }
 
-    /// How far the cells the brush may write lie from its node: rows above and below, columns
-    /// to the left, and columns to the right (the padded rows' zero weights included, which
-    /// write a height back unchanged but for a `-0`).
+    /// How far the cells whose heights the brush may change lie from its node: rows above and
+    /// below, columns to the left, and columns to the right. The padded rows' zero weights
+    /// reach further, but write those cells back to the bit: the heights droplets run on hold
+    /// no -0 ([`run_droplets`]).
     pub(crate) fn reach(&self) -> (i32, i32, i32) {
         let rows = self
             .rows
@@ -127,8 +128,13 @@ impl Brush {
             .max()
             .unwrap_or(0);
         let left = self.rows.iter().map(|(_, dx0, _)| -dx0).max().unwrap_or(0);
-        // The padded rows start where the rows do and reach at least as far.
-        (rows, left, self.padded_right)
+        let right = self
+            .rows
+            .iter()
+            .map(|(_, dx0, w)| dx0 + w.len() as i32 - 1)
+            .max()
+            .unwrap_or(0);
+        (rows, left, right)
     }
 }
 
@@ -612,7 +618,15 @@ impl Rain<'_> {
 /// Runs `rain`'s droplets on its patch, [`IN_FLIGHT`] at a time: each slot steps its droplet,
 /// and a slot whose droplet is gone takes the next one. With `kernel` AVX2 or better the brush
 /// changes eight cells an operation; every kernel gives the same bits.
+///
+/// A height of -0 is made +0 first (the same value): the padded brush rows then leave every
+/// cell past the plain rows as it was to the bit (`h + 0` is `h` but for -0, and no sum or
+/// difference of heights without a -0 is -0), so a droplet reading such a cell after another
+/// droplet's brush reads what it would have read before ([`Brush::reach`]).
 pub(crate) fn run_droplets(kernel: Kernel, rain: Rain<'_>) {
+    for h in rain.patch.heights.iter_mut() {
+        *h += 0.0;
+    }
     match kernel.supported() {
         Kernel::Scalar => run_in_turn::<false>(rain),
         #[cfg(target_arch = "x86_64")]

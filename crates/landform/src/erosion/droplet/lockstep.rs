@@ -102,8 +102,9 @@ struct Plan {
 
 /// What the plan needs of the brush on a patch.
 struct Shape {
-    /// The rows above and below a brush's node and the columns left and right of it that its
-    /// rows (padded or not) may write ([`super::Brush::reach`]).
+    /// The rows above and below a brush's node and the columns left and right of it whose
+    /// heights it may change ([`super::Brush::reach`]; its padded rows write further, but
+    /// leave those cells' bits as they were).
     reach: (i32, i32, i32),
     /// The nodes whose padded rows lie on the patch, `[lo, hi.0) x [lo, hi.1)`, where the
     /// brush is laid out for the patch ([`super::Brush::laid_out`]); else none.
@@ -379,7 +380,7 @@ fn locate(
 
 /// The lanes whose step reads a cell that the brush of an earlier live lane of the round may
 /// change: droplets at cells `(c, r)` moving to `(nc, nr)` read the 2x2 cells from each, and a
-/// brush writes `reach` ([`super::Brush::reach`]) around its droplet's cell. Each lane's box
+/// brush changes `reach` ([`super::Brush::reach`]) around its droplet's cell. Each lane's box
 /// is held against the boxes of the lanes 1 to 7 before it, moved into its lane.
 #[target_feature(enable = "avx2")]
 #[inline]
