@@ -133,8 +133,9 @@ impl World {
         scratch: &mut WeightScratch,
     ) -> Vec<&'o mut [f32]> {
         let w = xs.len();
-        let sum = cleared(&mut scratch.sum, w, 0.0);
-        let kept = cleared(&mut scratch.kept, w, 0.0);
+        // (Both zeroed where they are summed into, `weights_row_body`.)
+        let sum = sized(&mut scratch.sum, w, 0.0);
+        let kept = sized(&mut scratch.kept, w, 0.0);
         match self.method {
             BlendMethod::Heights | BlendMethod::Parameters => {
                 self.weights.weights_row_into(kernel, maps, out, sum, kept)
@@ -204,11 +205,12 @@ impl World {
     ) -> &'o mut [f32] {
         let n = out.len();
         assert_eq!(elevation.len(), n, "an elevation a height");
-        let acc = cleared(&mut scratch.acc, n, 0.0);
+        // (Zeroed by the body that sums into it.)
+        let acc = sized(&mut scratch.acc, n, 0.0);
         match self.method {
             BlendMethod::Heights | BlendMethod::Smoothed => {}
             BlendMethod::Adaptive => {
-                let spread = cleared(&mut scratch.spread, n, 0.0);
+                let spread = sized(&mut scratch.spread, n, 0.0);
                 simd::with_wide_kernel(
                     kernel,
                     #[inline(always)]
@@ -813,7 +815,8 @@ impl World {
         let maps = layout.each_ref().map(|p| &**p);
         let adaptive = self.method == BlendMethod::Adaptive;
         let scratch = &mut work.scratch;
-        let raw = cleared(
+        // (Each plane filled with its rules' identity by `weights_row_with`.)
+        let raw = sized(
             &mut scratch.raw,
             if adaptive { n_biomes * w } else { 0 },
             0.0,
@@ -828,8 +831,12 @@ impl World {
             &mut scratch.weights,
         );
         // Each biome's noise only over the runs of samples where it is needed.
-        let noise = cleared(&mut scratch.noise, n_biomes * w, 0.0);
-        let need = cleared(&mut scratch.need, w, false);
+        // Each biome's noise is written where it is needed and read only there (the blends
+        // take a term only where its weight is above 0, where the noise was needed): what an
+        // earlier row left elsewhere is never used, so the rows are not cleared. `need` is
+        // written whole.
+        let noise = sized(&mut scratch.noise, n_biomes * w, 0.0);
+        let need = sized(&mut scratch.need, w, false);
         for (b, nb) in noise.chunks_mut(w).enumerate() {
             self.needs_noise_row(kernel, &weights, &raw, b, need);
             let mut from = 0;
@@ -924,6 +931,13 @@ struct FinishScratch {
 /// row: a fresh `vec![value; n]` without the allocation.
 fn cleared<T: Copy>(v: &mut Vec<T>, n: usize, value: T) -> &mut [T] {
     v.clear();
+    v.resize(n, value);
+    v
+}
+
+/// `v` as `n` values, in the room it already has: what an earlier row left, and `value` past
+/// it, for a row its user writes before it reads (no pass of `value` over it each row).
+fn sized<T: Copy>(v: &mut Vec<T>, n: usize, value: T) -> &mut [T] {
     v.resize(n, value);
     v
 }
@@ -1079,7 +1093,8 @@ impl WeightNodes {
             }
         }
         let w = columns.bx[0].len();
-        let blurred = cleared(&mut scratch.blurred, w * self.biomes, 0.0);
+        // (Written whole: the runs cover every column.)
+        let blurred = sized(&mut scratch.blurred, w * self.biomes, 0.0);
         let kept = cleared(&mut scratch.kept, w, 0.0);
         for (b, plane) in blurred.chunks_mut(w.max(1)).enumerate() {
             for (c0, run) in &columns.runs {
