@@ -744,7 +744,7 @@ impl World {
         let rows: Vec<(f64, UnfilledRow<'_>)> = zs.iter().copied().zip(grid.rows()).collect();
         if !self.method.smooths() {
             rows.into_par_iter()
-                .with_min_len(ROWS_PER_TASK)
+                .with_min_len(rows_per_task(zs.len()))
                 .for_each_init(
                     || RowWork::new(self, kernel),
                     |work, (z, row)| {
@@ -775,7 +775,7 @@ impl World {
             let nodes = WeightNodes::new(self, xs, &band_zs);
             let columns = nodes.column_taps(xs);
             band.into_par_iter()
-                .with_min_len(ROWS_PER_TASK)
+                .with_min_len(rows_per_task(zs.len()))
                 .for_each_init(
                     || RowWork::new(self, kernel),
                     |work, (z, row)| {
@@ -868,6 +868,22 @@ impl World {
 /// Rows of a grid one task fills in order at least: its noises' columns are prepared once for
 /// them, and neighbouring rows share lattice rows.
 const ROWS_PER_TASK: usize = 16;
+
+/// Grids of at most this many rows (a chunk's, a tile's) go in one task per thread.
+const FEW_ROWS: usize = 256;
+
+/// Rows of a grid of `rows` that one task fills at least: [`ROWS_PER_TASK`], or for a grid of
+/// [`FEW_ROWS`] or fewer an equal share per thread, so that each thread prepares the noises
+/// for its columns once (a chunk on one thread did it twice, in two tasks). Larger grids keep
+/// the small tasks, which balance rows of unequal cost (sea, mountains) over the threads.
+fn rows_per_task(rows: usize) -> usize {
+    if rows <= FEW_ROWS {
+        rows.div_ceil(rayon::current_num_threads())
+            .max(ROWS_PER_TASK)
+    } else {
+        ROWS_PER_TASK
+    }
+}
 
 /// What one worker keeps from row to row of a grid: each noise prepared for the grid's columns
 /// (made when a row first needs it), so that rows share their columns' and lattice rows' work.
