@@ -320,21 +320,26 @@ pub fn build_mesh(
     let index_count = quad_row * (rows - 1);
     let mut indices: Vec<u32> = Vec::with_capacity(index_count + skirt_indices);
     advise_huge_pages(&mut indices);
+    // The first row of quads once; every other row is it plus the row's first vertex, one
+    // plain loop the compiler vectorises.
+    let first_row: Vec<u32> = (0..cols - 1)
+        .flat_map(|i| {
+            let i0 = i as u32;
+            let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
+            // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
+            match options.winding {
+                Winding::Ccw => [i0, i2, i1, i1, i2, i3],
+                Winding::Cw => [i0, i1, i2, i1, i3, i2],
+            }
+        })
+        .collect();
     indices.spare_capacity_mut()[..index_count]
         .par_chunks_mut(quad_row)
         .enumerate()
         .for_each(|(j, row)| {
-            for (i, quad) in row.chunks_exact_mut(6).enumerate() {
-                let i0 = (j * cols + i) as u32;
-                let (i1, i2, i3) = (i0 + 1, i0 + cols as u32, i0 + cols as u32 + 1);
-                // Seen from above (+Y): (i0, i2, i1) and (i1, i2, i3) turn counter-clockwise.
-                let corners = match options.winding {
-                    Winding::Ccw => [i0, i2, i1, i1, i2, i3],
-                    Winding::Cw => [i0, i1, i2, i1, i3, i2],
-                };
-                for (slot, index) in quad.iter_mut().zip(corners) {
-                    slot.write(index);
-                }
+            let offset = (j * cols) as u32;
+            for (slot, &index) in row.iter_mut().zip(&first_row) {
+                slot.write(index + offset);
             }
         });
     // SAFETY: the rows above wrote every one of the first `index_count` slots.
