@@ -122,7 +122,6 @@ impl World {
     /// the rules' own weights in `raw` (it mixes the two once the heights are known); the other
     /// methods leave `raw` alone. `nodes` holds the blurred-weight lattice around the row for
     /// the methods that read it; `scratch`, the working rows.
-    #[allow(clippy::too_many_arguments)]
     fn row_weights<'o, S: Slot>(
         &self,
         kernel: Kernel,
