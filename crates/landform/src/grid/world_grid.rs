@@ -230,10 +230,10 @@ impl WorldGrid {
 
 /// A grid's planes allocated but not yet written, handed out row by row ([`Unfilled::rows`]) so
 /// that each row is written by the worker that makes its values, once: the functions that make
-/// them put each value in its room ([`Slot`](crate::slot::Slot)), with no pass of zeros before them (zeroing each
-/// row first was a tenth of a 1024x1024 world's time on one thread, the planes' first touch of
-/// memory, measured; zeroing every plane up front on the calling thread, before that, a serial
-/// pass over fresh pages, a third).
+/// them put each value in its room ([`Slot`](crate::slot::Slot)), with no pass of zeros before
+/// them. Zeroing each row first, the planes' first touch of memory, cost a one-thread 1024x1024
+/// world about 4 % (measured); zeroing every plane up front on the calling thread, before that,
+/// was a serial pass over fresh pages, a third of its time.
 #[derive(Debug)]
 pub(crate) struct Unfilled {
     region: Region,
