@@ -404,9 +404,19 @@ impl RowScratch {
             // Slices of one length: no bounds checks, and the loop vectorises.
             let (west, east) = (&here[..cols], &here[2..cols + 2]);
             let (north, south) = (&above[1..=cols], &below[1..=cols]);
-            for i in 0..cols {
-                let n = unit((east[i] - west[i]) / two, (south[i] - north[i]) / two);
-                (nx[i], ny[i], nz[i]) = (n[0], n[1], n[2]);
+            let inv = 1.0 / two;
+            if two.is_normal() && inv.is_normal() && two.to_bits() & 0x007f_ffff == 0 {
+                // A power of two (two cells of 4 m, the presets'): dividing by it and
+                // multiplying by its inverse give the same bits, and the product is cheaper.
+                for i in 0..cols {
+                    let n = unit((east[i] - west[i]) * inv, (south[i] - north[i]) * inv);
+                    (nx[i], ny[i], nz[i]) = (n[0], n[1], n[2]);
+                }
+            } else {
+                for i in 0..cols {
+                    let n = unit((east[i] - west[i]) / two, (south[i] - north[i]) / two);
+                    (nx[i], ny[i], nz[i]) = (n[0], n[1], n[2]);
+                }
             }
         } else {
             for i in 0..cols {
