@@ -105,14 +105,8 @@ impl BiomeWeights {
         sum: &mut [f32],
         kept: &mut [f32],
     ) {
-        for (plane, &range) in out.iter_mut().zip(&self.ranges) {
-            plane.fill(self.identity(range));
-        }
-        simd::with_wide_kernel(
-            kernel,
-            #[inline(always)]
-            || self.weights_row_body(maps, out, sum, kept),
-        );
+        let planes = out.iter_mut().map(|plane| &mut **plane).collect();
+        self.weights_row_into(kernel, maps, planes, sum, kept);
     }
 
     /// [`Self::weights_row_with`] into the slots `out`, a row per biome, which need not hold

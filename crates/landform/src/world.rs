@@ -829,11 +829,10 @@ impl World {
             (weights, &mut raw),
             &mut scratch.weights,
         );
-        // Each biome's noise only over the runs of samples where it is needed.
-        // Each biome's noise is written where it is needed and read only there (the blends
-        // take a term only where its weight is above 0, where the noise was needed): what an
-        // earlier row left elsewhere is never used, so the rows are not cleared. `need` is
-        // written whole.
+        // Each biome's noise only over the runs of samples where it is needed, and read only
+        // there (the blends take a term only where its weight is above 0, where the noise was
+        // needed): what an earlier row left elsewhere is never used, so the rows are not
+        // cleared. `need` is written whole.
         let noise = sized(&mut scratch.noise, n_biomes * w, 0.0);
         let need = sized(&mut scratch.need, w, false);
         for (b, nb) in noise.chunks_mut(w).enumerate() {
