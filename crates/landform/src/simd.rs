@@ -3,8 +3,10 @@
 //! Every kernel with a SIMD path asks this module which [`Kernel`] to use and runs through
 //! `with_kernel` (plain loops the compiler vectorises, compiled once more with AVX2) or matches
 //! on the kernel for hand-written intrinsics (the noise rows). All paths perform the same IEEE
-//! operations in the same order, without fused multiply-adds, so every path gives the same bits;
-//! the tests compare each available path with the portable one.
+//! operations in the same order, so every path gives the same bits: nothing is contracted into
+//! a fused multiply-add, and the few written as `mul_add` are fused on every path (an FMA
+//! instruction with AVX2 and above, the C library's `fma` in portable code). The tests compare
+//! each available path with the portable one.
 //!
 //! The environment variable `LANDFORM_SIMD` caps the choice for the whole process: `portable`
 //! (or `scalar`) forces the portable path, `avx2` stops below AVX-512. CI runs the library tests
@@ -18,7 +20,7 @@ use std::sync::OnceLock;
 pub enum Kernel {
     /// Portable Rust, one sample at a time.
     Scalar,
-    /// 8 lanes of AVX2 (x86-64).
+    /// 8 lanes of AVX2 with FMA (x86-64).
     Avx2,
     /// 16 lanes of AVX-512F with DQ (x86-64).
     Avx512,
@@ -48,7 +50,9 @@ impl Kernel {
             {
                 return Self::Avx512;
             }
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
                 return Self::Avx2;
             }
         }
@@ -109,10 +113,10 @@ impl Kernel {
     }
 }
 
-/// Runs `body` compiled for `kernel`: with AVX2 enabled when `kernel` is AVX2 or above and the
-/// CPU has it, else as portable code. `body` should be plain element-wise loops over slices
-/// (marked `#[inline(always)]` where it calls helpers) so that the compiler can vectorise them
-/// in the AVX2 copy; the result is the same either way.
+/// Runs `body` compiled for `kernel`: with AVX2 and FMA enabled when `kernel` is AVX2 or above
+/// and the CPU has them, else as portable code. `body` should be plain element-wise loops over
+/// slices (marked `#[inline(always)]` where it calls helpers) so that the compiler can vectorise
+/// them in the AVX2 copy; the result is the same either way.
 #[inline(always)]
 pub(crate) fn with_kernel<R>(kernel: Kernel, body: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
@@ -127,7 +131,7 @@ pub(crate) fn with_kernel<R>(kernel: Kernel, body: impl FnOnce() -> R) -> R {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 #[inline]
 unsafe fn run_avx2<R>(body: impl FnOnce() -> R) -> R {
     body()

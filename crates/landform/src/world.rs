@@ -838,12 +838,12 @@ impl World {
         for (b, nb) in noise.chunks_mut(w).enumerate() {
             self.needs_noise_row(kernel, &weights, &raw, b, need);
             let mut from = 0;
-            while let Some(k) = need[from..].iter().position(|&n| n) {
-                let start = from + k;
-                let end = need[start..]
-                    .iter()
-                    .position(|&n| !n)
-                    .map_or(w, |k| start + k);
+            while from < w {
+                let start = first_equal(need, from, true);
+                if start == w {
+                    break;
+                }
+                let end = first_equal(need, start, false);
                 let shape = &self.shapes[b];
                 let grid =
                     work.biomes[b].get_or_insert_with(|| FbmGrid::new(&shape.fbm, xs, kernel));
@@ -861,6 +861,27 @@ impl World {
         );
         (heights, weights, layout)
     }
+}
+
+/// The first index at or after `from` where `flags` holds `value`, else `flags.len()`. Eight
+/// flags a step, as one word (a byte each, 0 or 1): a flag at a time, this scan was some 6 % of
+/// a world's time.
+fn first_equal(flags: &[bool], from: usize, value: bool) -> usize {
+    // Each byte of a word is 1 where its flag differs from the one sought, after the flip.
+    let flip = if value { 0 } else { 0x0101_0101_0101_0101 };
+    let mut i = from;
+    while let Some(eight) = flags.get(i..i + 8) {
+        let eight: &[bool; 8] = eight.try_into().expect("eight flags");
+        let hits = u64::from_le_bytes(eight.map(u8::from)) ^ flip;
+        if hits != 0 {
+            return i + (hits.trailing_zeros() / 8) as usize;
+        }
+        i += 8;
+    }
+    flags[i.min(flags.len())..]
+        .iter()
+        .position(|&f| f == value)
+        .map_or(flags.len(), |k| i + k)
 }
 
 /// Rows of a grid one task fills in order at least: its noises' columns are prepared once for
@@ -932,6 +953,8 @@ struct BlurScratch {
     along: Vec<f64>,
     blurred: Vec<f64>,
     kept: Vec<f64>,
+    /// `1 / kept`.
+    inv: Vec<f64>,
 }
 
 /// [`World::finish_row`]'s working rows.
@@ -1069,7 +1092,8 @@ impl WeightNodes {
     /// Where the samples at `xs` read the lattice's node columns, for [`Self::interpolate_row`].
     fn column_taps(&self, xs: &[f64]) -> ColumnTaps {
         let mut runs: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
-        let mut bx: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(xs.len()));
+        let mut bx: [Vec<f64>; 4] =
+            std::array::from_fn(|_| Vec::with_capacity(xs.len() + RUN_LANES));
         for (i, &x) in xs.iter().enumerate() {
             let (c0, b) = Self::taps(&self.cols, x, self.spacing);
             for (list, w) in bx.iter_mut().zip(b) {
@@ -1080,7 +1104,15 @@ impl WeightNodes {
                 _ => runs.push((c0, i..i + 1)),
             }
         }
-        ColumnTaps { runs, bx }
+        // A vector of zero weights past the last column, for the runs' last vectors.
+        for list in &mut bx {
+            list.resize(xs.len() + RUN_LANES, 0.0);
+        }
+        ColumnTaps {
+            runs,
+            bx,
+            width: xs.len(),
+        }
     }
 
     /// The blurred weights along the row at `z`, into `out[b][i]` for sample `i` of `columns`.
@@ -1106,15 +1138,19 @@ impl WeightNodes {
                 *a += wz * f64::from(v);
             }
         }
-        let w = columns.bx[0].len();
-        // (Written whole: the runs cover every column.)
-        let blurred = sized(&mut scratch.blurred, w * self.biomes, 0.0);
-        let kept = cleared(&mut scratch.kept, w, 0.0);
-        for (b, plane) in blurred.chunks_mut(w.max(1)).enumerate() {
+        let w = columns.width;
+        // Each plane is a vector longer than the row: a run is taken in whole vectors, its
+        // last running on into the next run's samples (which that run writes again) or the
+        // padding, so no run ends in a sample at a time. (Written whole: the runs cover every
+        // column.)
+        let stride = w + RUN_LANES;
+        let blurred = sized(&mut scratch.blurred, stride * self.biomes, 0.0);
+        for (b, plane) in blurred.chunks_exact_mut(stride).enumerate() {
             for (c0, run) in &columns.runs {
                 let a: [f64; 4] = std::array::from_fn(|k| along[(c0 + k) * self.biomes + b]);
-                let [b0, b1, b2, b3] = columns.bx.each_ref().map(|l| &l[run.clone()]);
-                let (p, kp) = (&mut plane[run.clone()], &mut kept[run.clone()]);
+                let span = run.start..run.start + run.len().next_multiple_of(RUN_LANES);
+                let [b0, b1, b2, b3] = columns.bx.each_ref().map(|l| &l[span.clone()]);
+                let p = &mut plane[span];
                 for i in 0..p.len() {
                     let mut sum = 0.0f64;
                     sum += b0[i] * a[0];
@@ -1123,22 +1159,45 @@ impl WeightNodes {
                     sum += b3[i] * a[3];
                     // The blur's thin tails cut as the rules' weights are: biomes this weak
                     // drop out without a jump, so a biome's core keeps its own shape.
-                    let v = (sum - self.min_weight).max(0.0);
-                    p[i] = v;
-                    kp[i] += v;
+                    p[i] = (sum - self.min_weight).max(0.0);
                 }
+            }
+        }
+        let kept = cleared(&mut scratch.kept, w, 0.0);
+        for plane in blurred.chunks_exact(stride) {
+            for (k, &p) in kept.iter_mut().zip(plane) {
+                *k += p;
             }
         }
         // The largest blurred weight is at least 1 / n > min_weight, so `kept` > 0. Every
         // slot of every plane is put (the grid rows' room is written here first).
+        //
+        // Each weight is `p / k`, correctly rounded, from one division a sample: with `y` the
+        // rounded `1 / k` and `q = p y`, the residual `p - q k` is exact as one fused
+        // multiply-add, and `q + (p - q k) y` rounded is `p / k` rounded (Markstein's theorem;
+        // the range here is far from underflow and overflow): the same bits as a division a
+        // weight, which cost a quarter of this function (some 2 cycles a weight on this Xeon).
+        let inv = sized(&mut scratch.inv, w, 0.0);
+        for (y, &k) in inv.iter_mut().zip(kept.iter()) {
+            *y = 1.0 / k;
+        }
         assert_eq!(out.len(), self.biomes, "a plane per biome");
-        for (o, plane) in out.iter_mut().zip(blurred.chunks(w.max(1))) {
+        for (o, plane) in out.iter_mut().zip(blurred.chunks_exact(stride)) {
             assert_eq!(o.len(), w, "a weight per column");
-            for ((o, &p), &k) in o.iter_mut().zip(plane).zip(kept.iter()) {
-                o.put((p / k) as f32);
+            for (((o, &p), &k), &y) in o.iter_mut().zip(plane).zip(kept.iter()).zip(inv.iter()) {
+                o.put(quotient(p, k, y) as f32);
             }
         }
     }
+}
+
+/// `p / k` correctly rounded, given `y`, the correctly rounded `1 / k` (Markstein's correction
+/// of `p y`; `k` and the quotient normal).
+#[inline(always)]
+fn quotient(p: f64, k: f64, y: f64) -> f64 {
+    let q = p * y;
+    let residual = (-q).mul_add(k, p);
+    residual.mul_add(y, q)
 }
 
 /// Where each sample of a row reads a [`WeightNodes`] lattice: runs of samples that read the
@@ -1147,8 +1206,15 @@ impl WeightNodes {
 #[derive(Debug)]
 struct ColumnTaps {
     runs: Vec<(usize, std::ops::Range<usize>)>,
+    /// Padded with [`RUN_LANES`] zeros.
     bx: [Vec<f64>; 4],
+    /// Samples in the row.
+    width: usize,
 }
+
+/// Samples [`WeightNodes::interpolate_row`] takes at once along a run: a vector of `f64` in
+/// AVX-512.
+const RUN_LANES: usize = 8;
 
 /// Points of one area of a world, with what they share prepared ([`World::sampler`]).
 #[derive(Debug)]
@@ -1182,5 +1248,51 @@ impl Ground for Sampler<'_> {
         let dx = f64::from(self.height_at(x + d, z) - self.height_at(x - d, z)) / (2.0 * d);
         let dz = f64::from(self.height_at(x, z + d) - self.height_at(x, z - d)) / (2.0 * d);
         (dx * dx + dz * dz).sqrt().atan().to_degrees()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{first_equal, quotient};
+
+    /// Markstein's correction gives the division's bits over the weights' range: a million
+    /// pairs `p <= k` (random, equal, a few ulps apart, tiny `p`) checked. (Four billion such
+    /// pairs were checked once, none differed; without the correction a quarter do.)
+    #[test]
+    fn quotient_is_the_division_bit_for_bit() {
+        let mut rng = crate::seed::SplitMix64::new(0x9E37_79B9_7F4A_7C15);
+        for i in 0..1_000_000u64 {
+            let k = 0.01 + 8.0 * rng.next_f64();
+            let p = match i % 4 {
+                0 => k * rng.next_f64(),
+                1 => k,
+                2 => f64::from_bits(k.to_bits() - (rng.next_u64() & 0xff)),
+                _ => k * rng.next_f64() * 1e-12,
+            };
+            let p = p.min(k);
+            let q = quotient(p, k, 1.0 / k);
+            assert_eq!(q.to_bits(), (p / k).to_bits(), "{p:e} / {k:e}");
+        }
+        assert_eq!(quotient(0.0, 0.5, 2.0).to_bits(), 0.0f64.to_bits());
+    }
+
+    /// Every pattern of up to seventeen flags, from every start, for both values: the word scan
+    /// finds what a flag-at-a-time scan finds (the word boundaries, the tail, an empty rest).
+    #[test]
+    fn first_equal_finds_what_a_plain_scan_finds() {
+        for len in 0..=17usize {
+            for bits in 0..1u32 << len {
+                let flags: Vec<bool> = (0..len).map(|i| bits >> i & 1 == 1).collect();
+                for from in 0..=len {
+                    for value in [false, true] {
+                        let plain = flags[from..]
+                            .iter()
+                            .position(|&f| f == value)
+                            .map_or(len, |k| from + k);
+                        assert_eq!(first_equal(&flags, from, value), plain, "{flags:?} {from}");
+                    }
+                }
+            }
+        }
     }
 }

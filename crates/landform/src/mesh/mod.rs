@@ -338,9 +338,15 @@ pub fn build_mesh(
         .enumerate()
         .for_each(|(j, row)| {
             let offset = (j * cols) as u32;
-            for (slot, &index) in row.iter_mut().zip(&first_row) {
-                slot.write(index + offset);
-            }
+            with_kernel(
+                kernel,
+                #[inline(always)]
+                || {
+                    for (slot, &index) in row.iter_mut().zip(&first_row) {
+                        slot.write(index + offset);
+                    }
+                },
+            );
         });
     // SAFETY: the rows above wrote every one of the first `index_count` slots.
     unsafe { indices.set_len(index_count) };
@@ -478,7 +484,9 @@ fn skirt_depth(grid: &WorldGrid, w: usize, h: usize) -> f32 {
                 break;
             }
             for (k, &v) in edge.iter().enumerate() {
-                let a = (k / s) * s;
+                // (A shift: `k / s` was an integer division a sample, `s` unknown to the
+                // compiler.)
+                let a = k >> l << l;
                 let b = (a + s).min(edge.len() - 1);
                 let t = if b > a {
                     (k - a) as f32 / (b - a) as f32

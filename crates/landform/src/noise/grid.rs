@@ -221,17 +221,50 @@ impl Runs {
             );
             let (fx, u) = (&self.fx[lo..hi], &self.u[lo..hi]);
             let out = &mut acc[lo - range.start..hi - range.start];
-            for i in 0..out.len() {
-                let (f, f1) = (fx[i], fx[i] - 1.0);
-                let g00 = x00 * f + y00;
-                let g10 = x10 * f1 + y10;
-                let g01 = x01 * f + y01;
-                let g11 = x11 * f1 + y11;
-                let value = lerp32(v, lerp32(u[i], g00, g10), lerp32(u[i], g01, g11));
-                out[i] += amplitude * value;
-            }
+            add_in_vectors(
+                out,
+                #[inline(always)]
+                |out: &mut [f32], at: usize| {
+                    let (fx, u) = (&fx[at..at + out.len()], &u[at..at + out.len()]);
+                    for i in 0..out.len() {
+                        let (f, f1) = (fx[i], fx[i] - 1.0);
+                        let g00 = x00 * f + y00;
+                        let g10 = x10 * f1 + y10;
+                        let g01 = x01 * f + y01;
+                        let g11 = x11 * f1 + y11;
+                        let value = lerp32(v, lerp32(u[i], g00, g10), lerp32(u[i], g01, g11));
+                        out[i] += amplitude * value;
+                    }
+                },
+            );
         }
     }
+}
+
+/// Samples a vector of [`add_in_vectors`] holds: sixteen `f32` in AVX-512.
+const ADD_LANES: usize = 16;
+
+/// `add(part, at)` (which adds each sample's term to `part`, the samples from `at` on) over all
+/// of `out`, in whole vectors: a row (or a run of one lattice column) of at least
+/// [`ADD_LANES`] samples adds its last vector's terms first, to a copy of the values before
+/// any are added, then every whole vector from the start, then puts the copy back over the
+/// samples both wrote (the same sums: each sample's is its own). So no run ends in a sample
+/// at a time: a chunk's 131-sample rows spent a good part of each octave in those ends.
+/// Shorter rows go a sample at a time.
+#[inline(always)]
+fn add_in_vectors(out: &mut [f32], add: impl Fn(&mut [f32], usize)) {
+    let n = out.len();
+    if n < ADD_LANES {
+        add(out, 0);
+        return;
+    }
+    let last = n - ADD_LANES;
+    let mut end = [0.0f32; ADD_LANES];
+    end.copy_from_slice(&out[last..]);
+    add(&mut end, last);
+    let whole = n - n % ADD_LANES;
+    add(&mut out[..whole], 0);
+    out[last..].copy_from_slice(&end);
 }
 
 /// Samples per block of [`Spread`]: a block is spread out from the lattice row at once.
@@ -318,14 +351,24 @@ impl Spread {
         let [a0, a1, a2, a3] = self.lower.each_ref().map(|t| &t[range.clone()]);
         let [b0, b1, b2, b3] = self.upper.each_ref().map(|t| &t[range.clone()]);
         let u = &self.u[range];
-        for i in 0..acc.len() {
-            let g00 = a0[i] + a2[i] * fy;
-            let g10 = a1[i] + a3[i] * fy;
-            let g01 = b0[i] + b2[i] * fy1;
-            let g11 = b1[i] + b3[i] * fy1;
-            let value = lerp32(v, lerp32(u[i], g00, g10), lerp32(u[i], g01, g11));
-            acc[i] += amplitude * value;
-        }
+        add_in_vectors(
+            acc,
+            #[inline(always)]
+            |acc: &mut [f32], at: usize| {
+                let n = acc.len();
+                let [a0, a1, a2, a3] = [a0, a1, a2, a3].map(|t| &t[at..at + n]);
+                let [b0, b1, b2, b3] = [b0, b1, b2, b3].map(|t| &t[at..at + n]);
+                let u = &u[at..at + n];
+                for i in 0..n {
+                    let g00 = a0[i] + a2[i] * fy;
+                    let g10 = a1[i] + a3[i] * fy;
+                    let g01 = b0[i] + b2[i] * fy1;
+                    let g11 = b1[i] + b3[i] * fy1;
+                    let value = lerp32(v, lerp32(u[i], g00, g10), lerp32(u[i], g01, g11));
+                    acc[i] += amplitude * value;
+                }
+            },
+        );
     }
 }
 
