@@ -128,6 +128,102 @@ pub fn find_biome(world: &landform::World, b: usize, (x0, z0): (f64, f64)) -> Op
     None
 }
 
+/// Something a walk should not start inside: a plant's base `(x, z)` and how far it reaches
+/// across the ground from there, metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obstacle {
+    /// Where it stands, metres.
+    pub x: f64,
+    /// Where it stands, metres.
+    pub z: f64,
+    /// How far it reaches from there, metres.
+    pub reach: f64,
+}
+
+/// Metres a walk's start keeps beyond the reach of every plant: a trunk or a crown closer than
+/// this fills much of the view at eye height.
+pub const START_CLEARANCE: f64 = 4.0;
+
+/// How far [`clear_spot`] looks from its start, metres.
+pub const CLEAR_SEARCH: f64 = 48.0;
+
+/// The nearest point to `start` where `allowed` holds and no obstacle reaches within
+/// [`START_CLEARANCE`], searched on rings 1 m apart out to [`CLEAR_SEARCH`] (the start itself
+/// first); `None` where there is none.
+#[must_use]
+pub fn clear_spot(
+    (x0, z0): (f64, f64),
+    obstacles: &[Obstacle],
+    allowed: impl Fn(f64, f64) -> bool,
+) -> Option<(f64, f64)> {
+    let clear = |x: f64, z: f64| {
+        obstacles.iter().all(|o| {
+            let room = o.reach + START_CLEARANCE;
+            (o.x - x).powi(2) + (o.z - z).powi(2) > room * room
+        })
+    };
+    for ring in 0..=CLEAR_SEARCH as i32 {
+        let r = f64::from(ring);
+        // About a metre apart along the ring.
+        let points = ((r * std::f64::consts::TAU).ceil() as i32).max(1);
+        for k in 0..points {
+            let a = f64::from(k) / f64::from(points) * std::f64::consts::TAU;
+            let (x, z) = (x0 + r * a.cos(), z0 + r * a.sin());
+            if clear(x, z) && allowed(x, z) {
+                return Some((x, z));
+            }
+        }
+    }
+    None
+}
+
+/// The nearest point to `start` where `allowed` holds and no plant of the view but grass
+/// stands within its reach and [`START_CLEARANCE`]: the instances of the chunks
+/// around, made as the streamer makes them (eroded where `eroded`), each reaching its model's
+/// footprint at its scale. `start` itself where no such point lies within [`CLEAR_SEARCH`] (a forest
+/// too dense to stand clear in).
+///
+/// # Errors
+/// If a chunk around `start` cannot be made.
+pub fn clear_of_plants(
+    world: &landform::World,
+    eroded: bool,
+    species_draws: &[crate::vegetation::SpeciesDraw],
+    start: (f64, f64),
+    allowed: impl Fn(f64, f64) -> bool,
+) -> Result<(f64, f64), landform::join::JoinError> {
+    use landform::join::{Chunk, ChunkCoord, ErosionTiles};
+    // Grass is walked through: only the other species stand in the way.
+    let reach: Vec<Option<f64>> = species_draws
+        .iter()
+        .map(|s| (!s.grass).then(|| f64::from(s.model.footprint())))
+        .collect();
+    let widest = reach.iter().flatten().copied().fold(0.0, f64::max);
+    let margin = CLEAR_SEARCH + widest + START_CLEARANCE;
+    let (n, cell) = (world.chunk_size(), world.config().cell);
+    let lo = ChunkCoord::containing(start.0 - margin, start.1 - margin, n, cell);
+    let hi = ChunkCoord::containing(start.0 + margin, start.1 + margin, n, cell);
+    let tiles = eroded.then(|| ErosionTiles::new(world, crate::streaming::EROSION_TILE, 16));
+    let species = world.species();
+    let options = landform::mesh::MeshOptions::default();
+    let mut obstacles = Vec::new();
+    for cz in lo.z..=hi.z {
+        for cx in lo.x..=hi.x {
+            let coord = ChunkCoord::new(cx, cz);
+            let chunk = Chunk::with_instances(world, coord, &options, tiles.as_ref(), &species)?;
+            obstacles.extend(chunk.instances().iter().filter_map(|i| {
+                let reach = reach.get(usize::from(i.species)).copied().flatten()?;
+                Some(Obstacle {
+                    x: i.position[0],
+                    z: i.position[2],
+                    reach: reach * f64::from(i.scale),
+                })
+            }));
+        }
+    }
+    Ok(clear_spot(start, &obstacles, allowed).unwrap_or(start))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -140,6 +236,48 @@ mod tests {
         assert!((c.pitch - MAX_PITCH).abs() < 1e-6);
         let east = Camera::new([0.0; 3], 90.0, 0.0);
         assert!((east.forward() - Vec3::X).length() < 1e-6);
+    }
+
+    /// The start itself where it is clear; else the nearest clear point, which keeps its room
+    /// from every obstacle and satisfies `allowed`; none where obstacles cover the search.
+    #[test]
+    fn clear_spot_steps_out_of_plants_to_the_nearest_room() {
+        let tree = Obstacle {
+            x: 1.0,
+            z: 0.0,
+            reach: 3.0,
+        };
+        let room = tree.reach + START_CLEARANCE;
+        let far = (-room - 10.0, 0.0);
+        assert_eq!(clear_spot(far, &[tree], |_, _| true), Some(far));
+        let (x, z) = clear_spot((0.0, 0.0), &[tree], |_, _| true).expect("room nearby");
+        let d = ((x - 1.0).powi(2) + z * z).sqrt();
+        assert!(
+            d > room && d < room + 1.5,
+            "just out of the tree's room: {d}"
+        );
+        // The nearest clear ground lies `room - 1` m from the start (straight away from the
+        // tree); the rings are a metre apart.
+        let from_start = (x * x + z * z).sqrt();
+        assert!(
+            from_start <= room - 1.0 + 1.0 + 1e-9,
+            "the nearest: {from_start}"
+        );
+        // Only the east is allowed: the point found is there, and clear.
+        let (x, z) = clear_spot((0.0, 0.0), &[tree], |x, _| x > 2.0).expect("room east");
+        assert!(
+            x > 2.0 && ((x - 1.0).powi(2) + z * z).sqrt() > room,
+            "{x} {z}"
+        );
+        let wall: Vec<Obstacle> = (-30..=30)
+            .flat_map(|i| (-30..=30).map(move |j| (i, j)))
+            .map(|(i, j)| Obstacle {
+                x: f64::from(i) * 2.0,
+                z: f64::from(j) * 2.0,
+                reach: 1.0,
+            })
+            .collect();
+        assert_eq!(clear_spot((0.0, 0.0), &wall, |_, _| true), None);
     }
 
     #[test]

@@ -13,7 +13,7 @@ use landform::mesh::ColorMode;
 use landform::World;
 use landform_io::options::{self, WorldSource};
 use landform_view::app::Assets;
-use landform_view::camera::Camera;
+use landform_view::camera::{self, Camera};
 use landform_view::renderer::{instance, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
 use landform_view::vegetation::VegetationSettings;
@@ -179,11 +179,17 @@ fn vegetation(args: &Args) -> VegetationSettings {
     }
 }
 
-/// Turns `--walk-in` into the camera it asks for.
+/// Turns `--walk-in` into the camera it asks for: well inside the biome, and with plants on,
+/// clear of the plants the view will show there ([`camera::clear_of_plants`]).
 ///
 /// # Errors
 /// If the world has no biome of that name, or none of its ground within 20 km.
-fn resolve_walk_in(args: &mut Args, world: &World) -> anyhow::Result<()> {
+fn resolve_walk_in(
+    args: &mut Args,
+    world: &World,
+    declared: bool,
+    assets: &Assets,
+) -> anyhow::Result<()> {
     let Some(biome) = &args.walk_in else {
         return Ok(());
     };
@@ -197,6 +203,15 @@ fn resolve_walk_in(args: &mut Args, world: &World) -> anyhow::Result<()> {
     let [x, _, z, yaw, pitch] = args.camera.unwrap_or([0.0; 5]);
     let (x, z) = landform_view::camera::find_biome(world, b, (x, z))
         .ok_or_else(|| anyhow!("--walk-in {biome}: none of its ground within 20 km"))?;
+    let (x, z) = if args.vegetation == "on" {
+        let eroded = stream_settings(args, declared).erosion;
+        camera::clear_of_plants(world, eroded, &assets.species, (x, z), |x, z| {
+            world.sample(x, z).weights[b] >= 0.98
+        })
+        .map_err(|e| anyhow!("--walk-in {biome}: {e}"))?
+    } else {
+        (x, z)
+    };
     let y = f64::from(world.height_at(x, z)) + 1.8;
     args.camera = Some([x, y, z, yaw, pitch]);
     Ok(())
@@ -249,13 +264,13 @@ fn stream_settings(args: &Args, declared: bool) -> StreamSettings {
 fn screenshot(
     args: &Args,
     world: World,
+    assets: Assets,
     declared: bool,
     path: &std::path::Path,
 ) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let mut camera = start_camera(args, &world, -12.0);
     let look = look(args, &world);
-    let assets = assets(args, &world);
     let renderer = renderer_with(args, &assets)?;
     let settings = StreamSettings {
         uploads_per_frame: usize::MAX,
@@ -409,10 +424,15 @@ fn fly(
 
 /// Loads the view around the start camera completely, then flies the path with and without
 /// plants (each from a warm view), then times a cold view until it is fully eroded.
-fn bench_frames(args: &Args, world: World, declared: bool, frames: u32) -> anyhow::Result<()> {
+fn bench_frames(
+    args: &Args,
+    world: World,
+    assets: &Assets,
+    declared: bool,
+    frames: u32,
+) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let assets = assets(args, &world);
-    let renderer = renderer_with(args, &assets)?;
+    let renderer = renderer_with(args, assets)?;
     let threads =
         std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
     let settings = stream_settings(args, declared);
@@ -524,10 +544,9 @@ fn wait_for(
 }
 
 /// `--bench-edit`: edit-to-first-new-chunk and edit-to-complete-view latencies.
-fn bench_edit(args: &Args, world: World, edits: u32) -> anyhow::Result<()> {
+fn bench_edit(args: &Args, world: World, assets: &Assets, edits: u32) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let assets = assets(args, &world);
-    let renderer = renderer_with(args, &assets)?;
+    let renderer = renderer_with(args, assets)?;
     let threads =
         std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
     let camera = start_camera(args, &world, -8.0);
@@ -579,12 +598,11 @@ fn bench_edit(args: &Args, world: World, edits: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn explore(args: &Args, world: World, declared: bool) -> anyhow::Result<()> {
+fn explore(args: &Args, world: World, assets: Assets, declared: bool) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let camera = start_camera(args, &world, -12.0);
     let look = look(args, &world);
     let settings = stream_settings(args, declared);
-    let assets = assets(args, &world);
     landform_view::app::App::new(world, camera, look, settings)
         .with_skybox(args.skybox.clone())
         .with_assets(assets)
@@ -597,18 +615,21 @@ fn main() -> ExitCode {
     let mut args = Args::parse();
     // A bad config is the user's input (exit code 2); a failing GPU or window is not (1).
     let loaded = load_world(&args).and_then(|(world, declared)| {
-        resolve_walk_in(&mut args, &world)?;
-        Ok((world, declared))
+        let assets = assets(&args, &world);
+        resolve_walk_in(&mut args, &world, declared, &assets)?;
+        Ok((world, declared, assets))
     });
     let result = match loaded {
         Err(e) => Err((2, e)),
-        Ok((world, declared)) => match (&args.screenshot, args.bench_frames, args.bench_edit) {
-            (_, _, Some(edits)) => bench_edit(&args, world, edits),
-            (_, Some(frames), None) => bench_frames(&args, world, declared, frames),
-            (Some(path), None, None) => screenshot(&args, world, declared, path),
-            (None, None, None) => explore(&args, world, declared),
+        Ok((world, declared, assets)) => {
+            match (&args.screenshot, args.bench_frames, args.bench_edit) {
+                (_, _, Some(edits)) => bench_edit(&args, world, &assets, edits),
+                (_, Some(frames), None) => bench_frames(&args, world, &assets, declared, frames),
+                (Some(path), None, None) => screenshot(&args, world, assets, declared, path),
+                (None, None, None) => explore(&args, world, assets, declared),
+            }
+            .map_err(|e| (1, e))
         }
-        .map_err(|e| (1, e)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -54,6 +54,20 @@ pub struct Model {
     pub height: f32,
 }
 
+impl Model {
+    /// How far the model reaches across the ground from its origin (where it stands), metres:
+    /// its finest level's widest vertex.
+    #[must_use]
+    pub fn footprint(&self) -> f32 {
+        self.lods.first().map_or(0.0, |lod| {
+            lod.vertices
+                .iter()
+                .map(|v| v.position[0].hypot(v.position[2]))
+                .fold(0.0, f32::max)
+        })
+    }
+}
+
 /// The kinds of procedural default.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {

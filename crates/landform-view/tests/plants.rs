@@ -428,3 +428,61 @@ fn the_queue_holds_only_what_the_view_wants_now() {
         again.len()
     );
 }
+
+/// A walk in the plains starts clear of the oaks: the default world's plains spot nearest the
+/// origin stands inside an oak's crown, and the start moves to ground where no plant but grass
+/// reaches within [`START_CLEARANCE`] of it, among the instances of the eroded chunks around
+/// it (made here as the streamer makes them), still well inside the plains.
+#[test]
+fn a_walk_starts_clear_of_the_trees() {
+    use landform::join::{Chunk, ChunkCoord, ErosionTiles};
+    use landform_view::camera::{clear_of_plants, CLEAR_SEARCH, START_CLEARANCE};
+    let world = world();
+    let b = world
+        .biomes()
+        .iter()
+        .position(|x| x.name == "plains")
+        .unwrap();
+    let inside = |x: f64, z: f64| world.sample(x, z).weights[b] >= 0.98;
+    let draws = species_draws(&world.species(), None).0;
+    let start = find_biome(&world, b, (0.0, 0.0)).expect("plains near the origin");
+    let spot = clear_of_plants(&world, true, &draws, start, inside).expect("chunks");
+    assert!(inside(spot.0, spot.1), "{spot:?} is in the plains");
+    let moved = (spot.0 - start.0).hypot(spot.1 - start.1);
+    assert!(moved <= CLEAR_SEARCH + 1e-9, "moved {moved} m");
+    // The plants within the clearance's reach of a point, as the streamer's chunks hold them.
+    let tiles = ErosionTiles::new(&world, landform_view::streaming::EROSION_TILE, 16);
+    let (n, cell) = (world.chunk_size(), world.config().cell);
+    let species = world.species();
+    let near = |(x, z): (f64, f64)| -> Vec<String> {
+        let c = ChunkCoord::containing(x, z, n, cell);
+        let mut found = Vec::new();
+        for dz in -1..=1 {
+            for dx in -1..=1 {
+                let coord = ChunkCoord::new(c.x + dx, c.z + dz);
+                let options = landform::mesh::MeshOptions::default();
+                let chunk =
+                    Chunk::with_instances(&world, coord, &options, Some(&tiles), &species).unwrap();
+                for i in chunk.instances() {
+                    let draw = &draws[usize::from(i.species)];
+                    let room = f64::from(draw.model.footprint() * i.scale) + START_CLEARANCE;
+                    let d = (i.position[0] - x).hypot(i.position[2] - z);
+                    if !draw.grass && d <= room {
+                        found.push(format!("{} at {d:.1} m", draw.name));
+                    }
+                }
+            }
+        }
+        found
+    };
+    assert!(
+        !near(start).is_empty(),
+        "the plains spot nearest the origin stood in the open already: this test no longer \
+         shows the start moving (pick a spot among trees)"
+    );
+    let blocking = near(spot);
+    assert!(
+        blocking.is_empty(),
+        "the start {spot:?} is among {blocking:?}"
+    );
+}
