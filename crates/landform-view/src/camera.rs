@@ -177,53 +177,6 @@ pub fn clear_spot(
     None
 }
 
-/// The nearest point to `start` where `allowed` holds and no plant of the view but grass
-/// stands within its reach and [`START_CLEARANCE`]: the instances of the chunks
-/// around, made as the streamer makes them (eroded where `eroded`), each reaching its model's
-/// footprint at its scale. `start` itself where no such point lies within [`CLEAR_SEARCH`] (a forest
-/// too dense to stand clear in).
-///
-/// # Errors
-/// If a chunk around `start` cannot be made.
-pub fn clear_of_plants(
-    world: &landform::World,
-    eroded: bool,
-    species_draws: &[crate::vegetation::SpeciesDraw],
-    start: (f64, f64),
-    allowed: impl Fn(f64, f64) -> bool,
-) -> Result<(f64, f64), landform::join::JoinError> {
-    use landform::join::{Chunk, ChunkCoord, ErosionTiles};
-    // Grass is walked through: only the other species stand in the way.
-    let reach: Vec<Option<f64>> = species_draws
-        .iter()
-        .map(|s| (!s.grass).then(|| f64::from(s.model.footprint())))
-        .collect();
-    let widest = reach.iter().flatten().copied().fold(0.0, f64::max);
-    let margin = CLEAR_SEARCH + widest + START_CLEARANCE;
-    let (n, cell) = (world.chunk_size(), world.config().cell);
-    let lo = ChunkCoord::containing(start.0 - margin, start.1 - margin, n, cell);
-    let hi = ChunkCoord::containing(start.0 + margin, start.1 + margin, n, cell);
-    let tiles = eroded.then(|| ErosionTiles::new(world, crate::streaming::EROSION_TILE, 16));
-    let species = world.species();
-    let options = landform::mesh::MeshOptions::default();
-    let mut obstacles = Vec::new();
-    for cz in lo.z..=hi.z {
-        for cx in lo.x..=hi.x {
-            let coord = ChunkCoord::new(cx, cz);
-            let chunk = Chunk::with_instances(world, coord, &options, tiles.as_ref(), &species)?;
-            obstacles.extend(chunk.instances().iter().filter_map(|i| {
-                let reach = reach.get(usize::from(i.species)).copied().flatten()?;
-                Some(Obstacle {
-                    x: i.position[0],
-                    z: i.position[2],
-                    reach: reach * f64::from(i.scale),
-                })
-            }));
-        }
-    }
-    Ok(clear_spot(start, &obstacles, allowed).unwrap_or(start))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

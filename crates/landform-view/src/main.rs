@@ -13,7 +13,7 @@ use landform::mesh::ColorMode;
 use landform::World;
 use landform_io::options::{self, WorldSource};
 use landform_view::app::Assets;
-use landform_view::camera::{self, Camera};
+use landform_view::camera::Camera;
 use landform_view::renderer::{instance, Look, Renderer};
 use landform_view::streaming::{StreamSettings, Streamer};
 use landform_view::vegetation::VegetationSettings;
@@ -180,7 +180,7 @@ fn vegetation(args: &Args) -> VegetationSettings {
 }
 
 /// Turns `--walk-in` into the camera it asks for: well inside the biome, and with plants on,
-/// clear of the plants the view will show there ([`camera::clear_of_plants`]).
+/// clear of the plants the view will show there ([`landform_view::streaming::clear_of_plants`]).
 ///
 /// # Errors
 /// If the world has no biome of that name, or none of its ground within 20 km.
@@ -205,7 +205,7 @@ fn resolve_walk_in(
         .ok_or_else(|| anyhow!("--walk-in {biome}: none of its ground within 20 km"))?;
     let (x, z) = if args.vegetation == "on" {
         let eroded = stream_settings(args, declared).erosion;
-        camera::clear_of_plants(world, eroded, &assets.species, (x, z), |x, z| {
+        landform_view::streaming::clear_of_plants(world, eroded, &assets.species, (x, z), |x, z| {
             world.sample(x, z).weights[b] >= 0.98
         })
         .map_err(|e| anyhow!("--walk-in {biome}: {e}"))?

@@ -19,10 +19,10 @@ use landform::mesh::{ColorMode, HeightBands, MeshOptions, Shading};
 use landform::scatter::Species;
 use landform::{Chunk, ChunkCoord, World};
 
-use crate::camera::Camera;
+use crate::camera::{self, Camera};
 use crate::ground::GroundLayers;
 use crate::renderer::{Geometry, GpuMesh, Renderer, Scene};
-use crate::vegetation::{ChunkPlants, VegetationSettings};
+use crate::vegetation::{ChunkPlants, SpeciesDraw, VegetationSettings};
 
 /// Erosion tile side, cells (the CLI's `tiles` uses the same, so both erode alike).
 pub const EROSION_TILE: usize = 256;
@@ -650,4 +650,52 @@ impl Drop for Streamer {
             let _ = w.join();
         }
     }
+}
+
+/// Where a walk starts near `start`: the nearest point where `allowed` holds and no plant of
+/// the view but grass stands within its reach and [`camera::START_CLEARANCE`] (the instances
+/// of the chunks around, made as the streamer makes them, eroded where `eroded`, each reaching
+/// its model's footprint at its scale; `species_draws` in the world's species order). `start`
+/// itself where no such point lies within [`camera::CLEAR_SEARCH`] (a forest too dense to
+/// stand clear in).
+///
+/// # Errors
+/// If a chunk around `start` cannot be made.
+pub fn clear_of_plants(
+    world: &landform::World,
+    eroded: bool,
+    species_draws: &[SpeciesDraw],
+    start: (f64, f64),
+    allowed: impl Fn(f64, f64) -> bool,
+) -> Result<(f64, f64), landform::join::JoinError> {
+    use landform::join::{Chunk, ChunkCoord, ErosionTiles};
+    // Grass is walked through: only the other species stand in the way.
+    let reach: Vec<Option<f64>> = species_draws
+        .iter()
+        .map(|s| (!s.grass).then(|| f64::from(s.model.footprint())))
+        .collect();
+    let widest = reach.iter().flatten().copied().fold(0.0, f64::max);
+    let margin = camera::CLEAR_SEARCH + widest + camera::START_CLEARANCE;
+    let (n, cell) = (world.chunk_size(), world.config().cell);
+    let lo = ChunkCoord::containing(start.0 - margin, start.1 - margin, n, cell);
+    let hi = ChunkCoord::containing(start.0 + margin, start.1 + margin, n, cell);
+    let tiles = eroded.then(|| ErosionTiles::new(world, EROSION_TILE, 16));
+    let species = world.species();
+    let options = landform::mesh::MeshOptions::default();
+    let mut obstacles = Vec::new();
+    for cz in lo.z..=hi.z {
+        for cx in lo.x..=hi.x {
+            let coord = ChunkCoord::new(cx, cz);
+            let chunk = Chunk::with_instances(world, coord, &options, tiles.as_ref(), &species)?;
+            obstacles.extend(chunk.instances().iter().filter_map(|i| {
+                let reach = reach.get(usize::from(i.species)).copied().flatten()?;
+                Some(camera::Obstacle {
+                    x: i.position[0],
+                    z: i.position[2],
+                    reach: reach * f64::from(i.scale),
+                })
+            }));
+        }
+    }
+    Ok(camera::clear_spot(start, &obstacles, allowed).unwrap_or(start))
 }

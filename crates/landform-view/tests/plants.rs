@@ -436,7 +436,8 @@ fn the_queue_holds_only_what_the_view_wants_now() {
 #[test]
 fn a_walk_starts_clear_of_the_trees() {
     use landform::join::{Chunk, ChunkCoord, ErosionTiles};
-    use landform_view::camera::{clear_of_plants, CLEAR_SEARCH, START_CLEARANCE};
+    use landform_view::camera::{CLEAR_SEARCH, START_CLEARANCE};
+    use landform_view::streaming::clear_of_plants;
     let world = world();
     let b = world
         .biomes()
