@@ -662,13 +662,12 @@ impl Drop for Streamer {
 /// # Errors
 /// If a chunk around `start` cannot be made.
 pub fn clear_of_plants(
-    world: &landform::World,
+    world: &World,
     eroded: bool,
     species_draws: &[SpeciesDraw],
     start: (f64, f64),
     allowed: impl Fn(f64, f64) -> bool,
 ) -> Result<(f64, f64), landform::join::JoinError> {
-    use landform::join::{Chunk, ChunkCoord, ErosionTiles};
     // Grass is walked through: only the other species stand in the way.
     let reach: Vec<Option<f64>> = species_draws
         .iter()
@@ -681,7 +680,7 @@ pub fn clear_of_plants(
     let hi = ChunkCoord::containing(start.0 + margin, start.1 + margin, n, cell);
     let tiles = eroded.then(|| ErosionTiles::new(world, EROSION_TILE, 16));
     let species = world.species();
-    let options = landform::mesh::MeshOptions::default();
+    let options = MeshOptions::default();
     let mut obstacles = Vec::new();
     for cz in lo.z..=hi.z {
         for cx in lo.x..=hi.x {
