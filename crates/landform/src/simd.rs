@@ -40,9 +40,18 @@ impl Kernel {
         })
     }
 
-    /// The fastest kernel the CPU supports, ignoring `LANDFORM_SIMD`.
+    /// The fastest kernel the CPU supports, ignoring `LANDFORM_SIMD`: asked of the CPU once
+    /// and kept (every kernel call checks it, some hundreds of times a chunk's row; the feature
+    /// tests it took cost about 3 % of a chunk's instructions).
     #[must_use]
+    #[inline]
     pub fn cpu_best() -> Self {
+        static BEST: OnceLock<Kernel> = OnceLock::new();
+        *BEST.get_or_init(Self::ask_cpu)
+    }
+
+    /// [`Self::cpu_best`], asked of the CPU.
+    fn ask_cpu() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f")

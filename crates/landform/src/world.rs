@@ -1007,8 +1007,23 @@ impl WeightNodes {
         (i as i64, u - i)
     }
 
-    /// The four node indices each of `coords` reads, sorted, once each.
+    /// The four node indices each of `coords` reads, sorted, once each. A grid's coordinates
+    /// are in order, so each sample's four follow the ones before them or repeat some: kept
+    /// once in one pass (sorting a chunk's 524 took some 4 % of its instructions); others are
+    /// sorted.
     fn indices(coords: &[f64], spacing: f64) -> Vec<i64> {
+        if coords.windows(2).all(|w| w[0] <= w[1]) {
+            let mut v: Vec<i64> = Vec::with_capacity(coords.len() + 3);
+            for &c in coords {
+                let i = Self::locate(c, spacing).0;
+                for j in i - 1..=i + 2 {
+                    if v.last().is_none_or(|&l| l < j) {
+                        v.push(j);
+                    }
+                }
+            }
+            return v;
+        }
         let mut v: Vec<i64> = coords
             .iter()
             .flat_map(|&c| {
@@ -1253,7 +1268,45 @@ impl Ground for Sampler<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::{first_equal, quotient};
+    use super::{first_equal, quotient, WeightNodes};
+
+    /// The one-pass node indices of ordered coordinates are the sorted, deduplicated ones: rows
+    /// finer and coarser than the nodes, negative coordinates, repeats, one sample, none; and
+    /// coordinates out of order still come back sorted.
+    #[test]
+    fn node_indices_of_ordered_coordinates_are_sorted_once_each() {
+        let sorted = |coords: &[f64], spacing: f64| {
+            let mut v: Vec<i64> = coords
+                .iter()
+                .flat_map(|&c| {
+                    let i = (c / spacing).floor() as i64;
+                    i - 1..=i + 2
+                })
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        let mut rng = crate::seed::SplitMix64::new(7);
+        for case in 0..400 {
+            let n = case % 40;
+            let (start, step) = (rng.next_f64() * 4000.0 - 2000.0, rng.next_f64() * 900.0);
+            let spacing = 50.0 + rng.next_f64() * 300.0;
+            let mut coords: Vec<f64> = (0..n)
+                .map(|k| start + step * (k / (1 + case % 3)) as f64)
+                .collect();
+            assert_eq!(
+                WeightNodes::indices(&coords, spacing),
+                sorted(&coords, spacing),
+                "{coords:?} at {spacing}"
+            );
+            coords.reverse();
+            assert_eq!(
+                WeightNodes::indices(&coords, spacing),
+                sorted(&coords, spacing)
+            );
+        }
+    }
 
     /// Markstein's correction gives the division's bits over the weights' range: a million
     /// pairs `p <= k` (random, equal, a few ulps apart, tiny `p`) checked. (Four billion such

@@ -539,6 +539,19 @@ impl<'a> FbmGrid<'a> {
         if columns.is_empty() {
             return;
         }
+        let kernel = self.kernel;
+        // One kernel switch for the whole row: entering a kernel's copy costs some tens of
+        // instructions, which a chunk's short rows paid for every octave.
+        simd::with_wide_kernel(
+            kernel,
+            #[inline(always)]
+            || self.octaves_along(columns, z, out),
+        );
+    }
+
+    /// [`Self::accumulate_row`]'s body, run in the kernel's copy.
+    #[inline(always)]
+    fn octaves_along(&mut self, columns: Range<usize>, z: f64, out: &mut [f32]) {
         let (fbm, kernel, vbmi) = (self.fbm, self.kernel, self.vbmi);
         let xs = &self.xs[columns.clone()];
         for (o, grid) in fbm.octaves().iter().zip(&mut self.octaves) {
@@ -554,11 +567,9 @@ impl<'a> FbmGrid<'a> {
                     ol.hash_row(fbm.noise(), yi, vbmi);
                     let ol = &mut **ol;
                     match &mut ol.path {
-                        Path::Runs(runs) => simd::with_wide_kernel(
-                            kernel,
-                            #[inline(always)]
-                            || runs.accumulate(&ol.lattice, columns.clone(), fy, o.amplitude, out),
-                        ),
+                        Path::Runs(runs) => {
+                            runs.accumulate(&ol.lattice, columns.clone(), fy, o.amplitude, out);
+                        }
                         Path::Spread(spread) => {
                             spread.spread(
                                 &ol.lattice,
@@ -566,11 +577,7 @@ impl<'a> FbmGrid<'a> {
                                 &columns,
                                 kernel,
                             );
-                            simd::with_wide_kernel(
-                                kernel,
-                                #[inline(always)]
-                                || spread.accumulate(columns.clone(), fy, o.amplitude, out),
-                            );
+                            spread.accumulate(columns.clone(), fy, o.amplitude, out);
                         }
                         Path::Row => accumulate_on_lattice(
                             &ol.lattice,
@@ -586,14 +593,8 @@ impl<'a> FbmGrid<'a> {
                 }
             }
         }
-        simd::with_wide_kernel(
-            kernel,
-            #[inline(always)]
-            || {
-                for v in out.iter_mut() {
-                    *v = fbm.finish(*v);
-                }
-            },
-        );
+        for v in out.iter_mut() {
+            *v = fbm.finish(*v);
+        }
     }
 }
