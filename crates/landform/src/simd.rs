@@ -41,7 +41,7 @@ impl Kernel {
     }
 
     /// The fastest kernel the CPU supports, ignoring `LANDFORM_SIMD`: asked of the CPU once
-    /// and kept (every kernel call checks it, some hundreds of times a chunk's row; the feature
+    /// and kept (every kernel call checks it, some ninety times a row of a chunk; the feature
     /// tests it took cost about 3 % of a chunk's instructions).
     #[must_use]
     #[inline]
