@@ -67,6 +67,28 @@ fn one_line(text: &str) -> String {
         .collect()
 }
 
+/// A rendered clap error split into its message and what clap adds after it: the trailing
+/// paragraphs that are clap's own (a tip, the usage line, the hint to try `--help`). A value
+/// that holds a blank line and words like those stays in the message, to be escaped: the usage
+/// clap writes quotes nothing, and the message's own words follow a value in its paragraph.
+fn split_clap_error(text: &str) -> (&str, &str) {
+    let clap_own = |p: &str| {
+        p == "For more information, try '--help'."
+            || p.starts_with("  tip: ")
+            || (p.starts_with("Usage: landform") && !p.contains(['\'', '`']))
+    };
+    let mut start = text.len();
+    let breaks: Vec<usize> = text.match_indices("\n\n").map(|(i, _)| i).collect();
+    for &i in breaks.iter().rev() {
+        if clap_own(text[i + 2..start].trim_end()) {
+            start = i;
+        } else {
+            break;
+        }
+    }
+    text.split_at(start)
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -76,14 +98,15 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // One line of error however odd the value, then clap's usage hint.
+            // One line of error however odd the value, then clap's tips, usage and hint as
+            // clap writes them.
             let text = e.render().to_string();
-            let (message, rest) = text.split_once("\n\nUsage:").unwrap_or((&text, ""));
+            let (message, rest) = split_clap_error(&text);
             let message = one_line(message.trim_end());
             if rest.is_empty() {
                 eprintln!("{message}");
             } else {
-                eprint!("{message}\n\nUsage:{rest}");
+                eprint!("{message}{rest}");
             }
             return ExitCode::from(2);
         }

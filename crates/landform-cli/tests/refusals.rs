@@ -293,6 +293,7 @@ fn messages_name_the_field_once_on_one_line() {
     for args in [
         vec!["generate", "--preset", "a\nb", "--out", o],
         vec!["generate", "--size", "1\n2", "--out", o],
+        vec!["generate", "--size", "1\n\nUsage: landform b", "--out", o],
         vec!["export", "--color-mode", "x\ny", "--out", o],
     ] {
         let r = landform(&args);
@@ -309,6 +310,23 @@ fn messages_name_the_field_once_on_one_line() {
                 .count(),
             0,
             "{err}"
+        );
+    }
+    // A plain bad value: the message on one line, clap's hint on its own, no escapes.
+    for args in [
+        vec!["generate", "--size", "0", "--out", o],
+        vec!["generate", "--bogus", "--out", o],
+    ] {
+        let r = landform(&args);
+        assert_eq!(r.status.code(), Some(2), "{args:?}");
+        let err = stderr(&r);
+        assert!(!err.contains("\\n"), "{args:?}: {err}");
+        let first = err.lines().next().unwrap_or("");
+        assert!(first.starts_with("error: "), "{args:?}: {err}");
+        assert!(!first.contains("--help'"), "{args:?}: {err}");
+        assert!(
+            err.lines().any(|l| l.starts_with("For more information")),
+            "{args:?}: {err}"
         );
     }
     let long = config_file(
