@@ -10,6 +10,7 @@ pub mod budget;
 pub mod erosion_baseline;
 pub mod export;
 pub mod generate;
+pub mod messages;
 #[cfg(feature = "peers")]
 pub mod peers;
 pub mod tiles;

@@ -612,7 +612,10 @@ fn explore(args: &Args, world: World, assets: Assets, declared: bool) -> anyhow:
 }
 
 fn main() -> ExitCode {
-    let mut args = Args::parse();
+    let mut args = match Args::try_parse() {
+        Ok(args) => args,
+        Err(e) => return landform_cli::messages::parse_failure(&e, "landform-view"),
+    };
     // A bad config is the user's input (exit code 2); a failing GPU or window is not (1).
     let loaded = load_world(&args).and_then(|(world, declared)| {
         let assets = assets(&args, &world);

@@ -258,6 +258,28 @@ pub fn view_bin(args: &[&str]) -> std::process::Output {
     cmd.args(args).output().unwrap()
 }
 
+/// A bad flag or value is one line of error (a newline in the value escaped), then clap's
+/// usage or hint on lines of their own, and exit code 2, as `landform` prints them.
+#[test]
+fn a_bad_argument_is_one_line_of_error() {
+    for (args, usage) in [(&["--size", "1\n2"][..], false), (&["--bogus"][..], true)] {
+        let o = view_bin(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        let lines: Vec<&str> = err.lines().collect();
+        assert!(lines[0].starts_with("error: "), "{args:?}: {err}");
+        assert!(!lines[0].contains("For more information"), "{err}");
+        assert_eq!(lines[0].contains("\\n"), args.len() == 2, "{err}");
+        assert_eq!(lines.iter().filter(|l| l.starts_with("error")).count(), 1);
+        assert_eq!(
+            lines.iter().any(|l| l.starts_with("Usage: landform-view")),
+            usage,
+            "{err}"
+        );
+        assert!(lines.iter().any(|l| l.starts_with("For more information")));
+    }
+}
+
 #[test]
 fn screenshot_and_bench_frames_from_the_command_line() {
     if renderer().is_none() {
