@@ -77,7 +77,7 @@ pub struct App {
     frame_times: Vec<f32>,
     error: Option<String>,
     device_lost: Arc<std::sync::Mutex<Option<String>>>,
-    skybox: Option<std::path::PathBuf>,
+    skybox: Option<crate::renderer::SkyboxFaces>,
     assets: Option<Assets>,
     vegetation: VegetationSettings,
     editor: Editor,
@@ -260,10 +260,10 @@ impl App {
         self
     }
 
-    /// Uses the six-image skybox in `dir` instead of the procedural sky.
+    /// Draws the six-image skybox `faces` instead of the procedural sky.
     #[must_use]
-    pub fn with_skybox(mut self, dir: Option<std::path::PathBuf>) -> Self {
-        self.skybox = dir;
+    pub fn with_skybox(mut self, faces: Option<crate::renderer::SkyboxFaces>) -> Self {
+        self.skybox = faces;
         self
     }
 
@@ -296,10 +296,8 @@ impl App {
         // handler panics): record it, and the next frame exits.
         let fatal = self.device_lost.clone();
         let mut renderer = Renderer::new(&instance, Some(&surface))?;
-        if let Some(dir) = &self.skybox {
-            renderer
-                .load_skybox(dir)
-                .map_err(|e| anyhow::anyhow!("--skybox {e}"))?;
+        if let Some(faces) = &self.skybox {
+            renderer.set_skybox(faces);
         }
         let (world, dir) = (&self.world, self.config_dir.as_deref());
         let assets = self.assets.get_or_insert_with(|| Assets::load(world, dir));

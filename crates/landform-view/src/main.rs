@@ -14,7 +14,7 @@ use landform::World;
 use landform_io::options::{self, WorldSource};
 use landform_view::app::Assets;
 use landform_view::camera::Camera;
-use landform_view::renderer::{instance, Look, Renderer};
+use landform_view::renderer::{instance, Look, Renderer, SkyboxFaces};
 use landform_view::streaming::{StreamSettings, Streamer};
 use landform_view::vegetation::VegetationSettings;
 
@@ -159,12 +159,20 @@ fn assets(args: &Args, world: &World) -> Assets {
     assets
 }
 
-fn renderer_with(args: &Args, assets: &Assets) -> anyhow::Result<Renderer> {
+/// The `--skybox` folder's faces, read and checked before any window or device: a missing or
+/// broken face is the user's input.
+fn skybox(args: &Args) -> anyhow::Result<Option<SkyboxFaces>> {
+    args.skybox
+        .as_deref()
+        .map(SkyboxFaces::read)
+        .transpose()
+        .map_err(|e| anyhow!("--skybox {e}"))
+}
+
+fn renderer_with(assets: &Assets, sky: Option<&SkyboxFaces>) -> anyhow::Result<Renderer> {
     let mut renderer = Renderer::new(&instance(), None)?;
-    if let Some(dir) = &args.skybox {
-        renderer
-            .load_skybox(dir)
-            .map_err(|e| anyhow!("--skybox {e}"))?;
+    if let Some(faces) = sky {
+        renderer.set_skybox(faces);
     }
     renderer.set_ground(&assets.ground);
     renderer.set_species(&assets.species);
@@ -264,14 +272,14 @@ fn stream_settings(args: &Args, declared: bool) -> StreamSettings {
 fn screenshot(
     args: &Args,
     world: World,
-    assets: Assets,
+    (assets, sky): (Assets, Option<&SkyboxFaces>),
     declared: bool,
     path: &std::path::Path,
 ) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let mut camera = start_camera(args, &world, -12.0);
     let look = look(args, &world);
-    let renderer = renderer_with(args, &assets)?;
+    let renderer = renderer_with(&assets, sky)?;
     let settings = StreamSettings {
         uploads_per_frame: usize::MAX,
         ..stream_settings(args, declared)
@@ -427,12 +435,12 @@ fn fly(
 fn bench_frames(
     args: &Args,
     world: World,
-    assets: &Assets,
+    (assets, sky): (&Assets, Option<&SkyboxFaces>),
     declared: bool,
     frames: u32,
 ) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let renderer = renderer_with(args, assets)?;
+    let renderer = renderer_with(assets, sky)?;
     let threads =
         std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
     let settings = stream_settings(args, declared);
@@ -544,9 +552,14 @@ fn wait_for(
 }
 
 /// `--bench-edit`: edit-to-first-new-chunk and edit-to-complete-view latencies.
-fn bench_edit(args: &Args, world: World, assets: &Assets, edits: u32) -> anyhow::Result<()> {
+fn bench_edit(
+    args: &Args,
+    world: World,
+    (assets, sky): (&Assets, Option<&SkyboxFaces>),
+    edits: u32,
+) -> anyhow::Result<()> {
     let world = Arc::new(world);
-    let renderer = renderer_with(args, assets)?;
+    let renderer = renderer_with(assets, sky)?;
     let threads =
         std::thread::available_parallelism().map_or(2, |n| n.get().saturating_sub(1).max(1));
     let camera = start_camera(args, &world, -8.0);
@@ -598,13 +611,18 @@ fn bench_edit(args: &Args, world: World, assets: &Assets, edits: u32) -> anyhow:
     Ok(())
 }
 
-fn explore(args: &Args, world: World, assets: Assets, declared: bool) -> anyhow::Result<()> {
+fn explore(
+    args: &Args,
+    world: World,
+    (assets, sky): (Assets, Option<SkyboxFaces>),
+    declared: bool,
+) -> anyhow::Result<()> {
     let world = Arc::new(world);
     let camera = start_camera(args, &world, -12.0);
     let look = look(args, &world);
     let settings = stream_settings(args, declared);
     landform_view::app::App::new(world, camera, look, settings)
-        .with_skybox(args.skybox.clone())
+        .with_skybox(sky)
         .with_assets(assets)
         .with_vegetation(vegetation(args))
         .with_config_path(args.config.clone())
@@ -616,20 +634,25 @@ fn main() -> ExitCode {
         Ok(args) => args,
         Err(e) => return landform_cli::messages::parse_failure(&e, "landform-view"),
     };
-    // A bad config is the user's input (exit code 2); a failing GPU or window is not (1).
+    // A bad config or skybox is the user's input (exit code 2); a failing GPU or window is
+    // not (1).
     let loaded = load_world(&args).and_then(|(world, declared)| {
+        let sky = skybox(&args)?;
         let assets = assets(&args, &world);
         resolve_walk_in(&mut args, &world, declared, &assets)?;
-        Ok((world, declared, assets))
+        Ok((world, declared, assets, sky))
     });
     let result = match loaded {
         Err(e) => Err((2, e)),
-        Ok((world, declared, assets)) => {
+        Ok((world, declared, assets, sky)) => {
+            let inputs = (&assets, sky.as_ref());
             match (&args.screenshot, args.bench_frames, args.bench_edit) {
-                (_, _, Some(edits)) => bench_edit(&args, world, &assets, edits),
-                (_, Some(frames), None) => bench_frames(&args, world, &assets, declared, frames),
-                (Some(path), None, None) => screenshot(&args, world, assets, declared, path),
-                (None, None, None) => explore(&args, world, assets, declared),
+                (_, _, Some(edits)) => bench_edit(&args, world, inputs, edits),
+                (_, Some(frames), None) => bench_frames(&args, world, inputs, declared, frames),
+                (Some(path), None, None) => {
+                    screenshot(&args, world, (assets, sky.as_ref()), declared, path)
+                }
+                (None, None, None) => explore(&args, world, (assets, sky), declared),
             }
             .map_err(|e| (1, e))
         }

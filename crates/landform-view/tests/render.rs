@@ -280,6 +280,31 @@ fn a_bad_argument_is_one_line_of_error() {
     }
 }
 
+/// A broken or missing skybox face is the user's input: exit code 2 naming the face, before
+/// any window, device or picture.
+#[test]
+fn a_broken_skybox_is_refused_before_any_work() {
+    let dir = std::env::temp_dir().join(format!("landform-bad-sky-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = dir.join("shot.png");
+    std::fs::write(dir.join("px.png"), b"not a png").unwrap();
+    for (sky, named) in [(dir.clone(), "px.png"), (dir.join("none"), "no face `px`")] {
+        let o = view_bin(&[
+            "--skybox",
+            sky.to_str().unwrap(),
+            "--screenshot",
+            shot.to_str().unwrap(),
+            "--size",
+            "64x64",
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("--skybox") && err.contains(named), "{err}");
+        assert!(!shot.exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn screenshot_and_bench_frames_from_the_command_line() {
     if renderer().is_none() {

@@ -21,7 +21,7 @@ use landform::mesh::Mesh;
 
 pub use crate::geometry::{Geometry, GpuVertex};
 pub use gpu_mesh::GpuMesh;
-pub use sky::SKYBOX_FACES;
+pub use sky::{SkyboxFaces, SKYBOX_FACES};
 
 use crate::camera::{Camera, Frustum};
 use crate::ground::GroundLayers;
@@ -430,14 +430,19 @@ impl Renderer {
     /// # Errors
     /// A message naming the face that is missing, unreadable or of the wrong size.
     pub fn load_skybox(&mut self, dir: &std::path::Path) -> Result<(), String> {
+        self.set_skybox(&SkyboxFaces::read(dir)?);
+        Ok(())
+    }
+
+    /// Draws `faces` as the sky instead of the procedural one.
+    pub fn set_skybox(&mut self, faces: &SkyboxFaces) {
         self.skybox = Some(sky::load_skybox(
             &self.device,
             &self.queue,
             &self.globals_layout,
             self.format,
-            dir,
-        )?);
-        Ok(())
+            faces,
+        ));
     }
 
     /// Draws one frame of `meshes` (no plants) seen by `camera` into `target`.

@@ -1,6 +1,6 @@
 //! The six-image skybox: faces loaded from a folder into a cubemap, drawn by `sky_cube.wgsl`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::pipelines::{self, PipelineSpec};
 
@@ -16,52 +16,70 @@ pub(super) struct Skybox {
     pub group: wgpu::BindGroup,
 }
 
-/// Loads a six-image skybox from `dir`: `px nx py ny pz nz` or `right left top bottom front
-/// back`, each `.png` or `.jpg`, all square and the same size. It replaces the procedural sky.
-///
-/// # Errors
-/// A message naming the face that is missing, unreadable or of the wrong size.
+/// A skybox's six faces read from a folder, checked, and not yet on the GPU: read before any
+/// window or device exists, so that a missing or broken face is the user's input (exit code 2)
+/// found before any work.
+#[derive(Debug, Clone)]
+pub struct SkyboxFaces {
+    /// Each face's path and pixels, in wgpu's cube order.
+    faces: Vec<(PathBuf, image::RgbaImage)>,
+    side: u32,
+}
+
+impl SkyboxFaces {
+    /// Reads the faces in `dir`: `px nx py ny pz nz` or `right left top bottom front back`,
+    /// each `.png` or `.jpg`, all square and the same size.
+    ///
+    /// # Errors
+    /// A message naming the face that is missing, unreadable or of the wrong size.
+    pub fn read(dir: &Path) -> Result<Self, String> {
+        let mut faces = Vec::with_capacity(6);
+        for (name, alias) in SKYBOX_FACES.iter().zip(SKYBOX_ALIASES) {
+            let path = ["png", "jpg", "jpeg"]
+                .iter()
+                .flat_map(|ext| {
+                    [
+                        dir.join(format!("{name}.{ext}")),
+                        dir.join(format!("{alias}.{ext}")),
+                    ]
+                })
+                .find(|p| p.is_file())
+                .ok_or_else(|| {
+                    format!(
+                        "{}: no face `{name}` (or `{alias}`) as .png or .jpg",
+                        dir.display()
+                    )
+                })?;
+            let img = image::open(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?
+                .to_rgba8();
+            faces.push((path, img));
+        }
+        let side = faces[0].1.width();
+        if let Some((p, img)) = faces
+            .iter()
+            .find(|(_, i)| i.width() != side || i.height() != side)
+        {
+            return Err(format!(
+                "{}: {}x{}, but every face must be {side}x{side}",
+                p.display(),
+                img.width(),
+                img.height()
+            ));
+        }
+        Ok(Self { faces, side })
+    }
+}
+
+/// Puts `faces` on the GPU as a cubemap with its pipeline; it replaces the procedural sky.
 pub(super) fn load_skybox(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     globals_layout: &wgpu::BindGroupLayout,
     format: wgpu::TextureFormat,
-    dir: &Path,
-) -> Result<Skybox, String> {
-    let mut faces = Vec::with_capacity(6);
-    for (name, alias) in SKYBOX_FACES.iter().zip(SKYBOX_ALIASES) {
-        let path = ["png", "jpg", "jpeg"]
-            .iter()
-            .flat_map(|ext| {
-                [
-                    dir.join(format!("{name}.{ext}")),
-                    dir.join(format!("{alias}.{ext}")),
-                ]
-            })
-            .find(|p| p.is_file())
-            .ok_or_else(|| {
-                format!(
-                    "{}: no face `{name}` (or `{alias}`) as .png or .jpg",
-                    dir.display()
-                )
-            })?;
-        let img = image::open(&path)
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .to_rgba8();
-        faces.push((path, img));
-    }
-    let side = faces[0].1.width();
-    if let Some((p, img)) = faces
-        .iter()
-        .find(|(_, i)| i.width() != side || i.height() != side)
-    {
-        return Err(format!(
-            "{}: {}x{}, but every face must be {side}x{side}",
-            p.display(),
-            img.width(),
-            img.height()
-        ));
-    }
+    faces: &SkyboxFaces,
+) -> Skybox {
+    let (side, faces) = (faces.side, &faces.faces);
     let size = wgpu::Extent3d {
         width: side,
         height: side,
@@ -144,5 +162,5 @@ pub(super) fn load_skybox(
             format,
         },
     );
-    Ok(Skybox { pipeline, group })
+    Skybox { pipeline, group }
 }
