@@ -21,9 +21,8 @@ pub(super) struct Skybox {
 /// found before any work.
 #[derive(Debug, Clone)]
 pub struct SkyboxFaces {
-    /// Each face's path and pixels, in wgpu's cube order.
+    /// Each face's path and pixels, in wgpu's cube order; all square and the same size.
     faces: Vec<(PathBuf, image::RgbaImage)>,
-    side: u32,
 }
 
 impl SkyboxFaces {
@@ -67,7 +66,7 @@ impl SkyboxFaces {
                 img.height()
             ));
         }
-        Ok(Self { faces, side })
+        Ok(Self { faces })
     }
 }
 
@@ -79,7 +78,8 @@ pub(super) fn load_skybox(
     format: wgpu::TextureFormat,
     faces: &SkyboxFaces,
 ) -> Skybox {
-    let (side, faces) = (faces.side, &faces.faces);
+    let faces = &faces.faces;
+    let side = faces[0].1.width();
     let size = wgpu::Extent3d {
         width: side,
         height: side,
