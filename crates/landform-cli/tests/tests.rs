@@ -1,10 +1,12 @@
 //! The `landform` command's integration tests: one test binary, one module per subject,
 //! helpers in `util`.
 
+mod doc_blocks;
 mod util;
 
 mod blender;
 mod commands;
+mod docs;
 mod overrides;
 mod parts;
 mod refusals;

@@ -2,6 +2,9 @@
 //! models and textured ground (`plants`), the editor (`editing`), the panels and minimap
 //! under pointer input (`panels`).
 
+#[path = "../../landform-cli/tests/doc_blocks.rs"]
+mod doc_blocks;
+mod docs;
 mod editing;
 mod panels;
 mod plants;

@@ -1,4 +1,4 @@
-//! Compares the blending methods (issue 13, `docs/borders.md`): for each world and method, the
+//! Compares the blending methods (issue 13, `docs/guide/src/borders.md`): for each world and method, the
 //! border scores of `landform analyze` (every pair's blend zone and the junctions against the
 //! rougher interior they join), the biome cores kept, the biomes' own looks on the cores every
 //! method shares, and the cost of a grid sample and of a point.

@@ -1,5 +1,26 @@
 //! Landform: a biome-first procedural terrain generator.
 //!
+//! Layout maps (elevation, temperature, humidity, erosion) from fractal improved Perlin noise
+//! decide where each biome belongs; each biome shapes its own ground (its noise, height
+//! multiplier, baseline and remap curve); the shapes are blended by continuous weights onto
+//! the elevation term, then optionally eroded, meshed and covered with plants. Every value is a
+//! pure function of the config, the seed and the world point: the same bits from any region,
+//! chunk, thread count or order of work.
+//!
+//! # Where to start
+//!
+//! - [`WorldConfig`]: a world's TOML config ([`WorldConfig::preset`],
+//!   [`WorldConfig::from_toml_str`]), validated field by field with errors that name the field.
+//! - [`World`]: the world made from a config; [`World::height_at`] and [`World::sample`] at a
+//!   point, [`World::generate`] over a [`Region`] into a [`WorldGrid`], [`World::erode`],
+//!   [`World::mesh`], [`World::scatter`].
+//! - [`Chunk`] and [`ChunkCoord`]: an endless world in chunks that join exactly, with
+//!   [`ErosionTiles`] for eroded chunks that join exactly too.
+//! - [`mesh`]: triangle meshes with normals, UVs, the colour modes, LOD and skirts.
+//!
+//! The user guide (`docs/guide/` in the repository) explains the pipeline and every config
+//! field; `landform-io` writes the files.
+//!
 //! The crate is built in layers; each module imports only from the layers above it in this
 //! list (a test, `tests/layers.rs`, holds the rule):
 //!
@@ -70,3 +91,8 @@ pub use world::{Sample, Sampler, World};
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 struct ReadmeDoctests;
+
+/// The user guide's library chapter, compiled and run as doc tests too.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/guide/src/library.md")]
+struct GuideLibraryDoctests;

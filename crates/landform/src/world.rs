@@ -58,6 +58,24 @@ impl BiomeShape {
 }
 
 /// A prepared world: sample it anywhere, or fill regions.
+///
+/// Made once from a validated [`WorldConfig`]; then every method is a pure function of the
+/// config and the world point, so the same point gives the same bits from [`World::height_at`],
+/// [`World::sample`], any [`Region`] of [`World::generate`] and any chunk, on any
+/// thread count. `World` is `Sync`: share it between threads by reference or in an `Arc`.
+///
+/// # Example
+///
+/// ```
+/// use landform::{Region, World, WorldConfig};
+///
+/// let world = World::new(&WorldConfig::preset("default")?)?;
+/// let s = world.sample(250.0, 1000.0);              // height, weights, layout values
+/// assert!((s.weights.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+/// let grid = world.generate(&Region::new([250.0, 1000.0], 8.0, 4, 4)?);
+/// assert_eq!(grid.heights()[0], s.height);          // a grid equals its points
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct World {
     config: WorldConfig,

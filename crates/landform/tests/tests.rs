@@ -6,6 +6,7 @@ mod util;
 mod borders;
 mod chunk;
 mod config_errors;
+mod config_reference;
 mod erosion;
 mod fluvial;
 mod fuzz;

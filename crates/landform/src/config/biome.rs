@@ -104,7 +104,7 @@ fn default_multiplier() -> f64 {
 /// How the biomes' shapes are joined where their weights overlap (`blend.method`). Every method
 /// gives the same world at a point whatever the region, chunk or order of work; they differ only
 /// inside blend zones (where one biome's weight is 1, all four give that biome's height).
-/// `docs/borders.md` compares them.
+/// `docs/guide/src/borders.md` compares them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum BlendMethod {
@@ -123,7 +123,7 @@ pub enum BlendMethod {
     /// they differ by `relief` metres or more (eased between), so zones widen only where a tall
     /// biome meets a low one. The default: on the default world it is the one method whose
     /// zones are no steeper and no rougher than the biomes they join while keeping most of the
-    /// biomes' interiors (`docs/borders.md`).
+    /// biomes' interiors (`docs/guide/src/borders.md`).
     #[default]
     Adaptive,
 }

@@ -105,8 +105,8 @@ pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> C
 
 /// The embedded presets: name and TOML.
 pub const PRESETS: &[(&str, &str)] = &[
-    ("default", include_str!("../../../../presets/default.toml")),
-    ("islands", include_str!("../../../../presets/islands.toml")),
+    ("default", include_str!("../../presets/default.toml")),
+    ("islands", include_str!("../../presets/islands.toml")),
 ];
 
 impl WorldConfig {

@@ -25,7 +25,8 @@ pub struct SpeciesConfig {
     /// Smallest and largest scale factor, above 0. By default `[0.8, 1.2]`.
     #[serde(default = "default_scale")]
     pub scale: [f64; 2],
-    /// Model file (OBJ) for the explorer, relative to the config. By default none.
+    /// Model file for the explorer, relative to the config: OBJ (with its MTL and textures),
+    /// glTF or GLB, in metres. By default none: a procedural model chosen by the name.
     #[serde(default)]
     pub model: Option<String>,
 }

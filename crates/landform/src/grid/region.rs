@@ -63,6 +63,18 @@ impl RegionError {
 ///
 /// Made only by [`Region::new`] (or [`Region::lattice`]), so every region is usable: a finite
 /// cell in [`CELL_RANGE`], at least one sample, and every sample within ±[`MAX_COORDINATE`].
+///
+/// # Example
+///
+/// ```
+/// use landform::Region;
+///
+/// // 512 x 256 samples 4 m apart, the north-west corner at x = 100 m, z = -50 m
+/// let region = Region::new([100.0, -50.0], 4.0, 512, 256)?;
+/// assert_eq!((region.x_at(1), region.z_at(2)), (104.0, -42.0)); // rows run south (+Z)
+/// assert!(Region::new([0.0, 0.0], 0.0, 8, 8).is_err());        // a cell of 0 m is refused
+/// # Ok::<(), landform::RegionError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Region {
     origin: [f64; 2],

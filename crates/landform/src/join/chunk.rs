@@ -83,6 +83,27 @@ impl ChunkCoord {
 
 /// One chunk: its samples and its mesh, made together by [`Chunk::new`] (or
 /// [`Chunk::eroded`]) so that they always describe the same ground.
+///
+/// A chunk of `chunk_size` cells has `chunk_size + 1` samples a side on the world's lattice:
+/// neighbours share their edge samples and normals exactly, whichever is made first or on
+/// which thread.
+///
+/// # Example
+///
+/// ```
+/// use landform::mesh::MeshOptions;
+/// use landform::{Chunk, ChunkCoord, World, WorldConfig};
+///
+/// let world = World::new(&WorldConfig::preset("default")?)?;
+/// let west = Chunk::new(&world, ChunkCoord::new(0, 0), &MeshOptions::default())?;
+/// let east = Chunk::new(&world, ChunkCoord::new(1, 0), &MeshOptions::default())?;
+/// let n = world.chunk_size() + 1;
+/// let (w, e) = (west.grid().heights(), east.grid().heights());
+/// for row in 0..n {
+///     assert_eq!(w[row * n + n - 1], e[row * n]); // the shared edge, bit for bit
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct Chunk {
     coord: ChunkCoord,

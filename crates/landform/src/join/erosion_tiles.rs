@@ -213,6 +213,24 @@ impl Window {
 /// Eroded tiles of one world, made on demand and kept in a bounded cache. One set of tiles can
 /// serve many threads (it is `Sync`); [`ErosionTiles::shared`] owns its world, so worker
 /// threads that outlive any one borrow can hold it in an `Arc`.
+///
+/// Each tile is eroded from its own window of the world, so an eroded sample is the same
+/// whichever chunk or grid asks for it, in any order: eroded chunks join exactly.
+///
+/// # Example
+///
+/// ```
+/// use landform::mesh::MeshOptions;
+/// use landform::{Chunk, ChunkCoord, ErosionTiles, World, WorldConfig};
+///
+/// let world = World::new(&WorldConfig::preset("default")?)?;
+/// let tiles = ErosionTiles::new(&world, 256, 16);   // 256-cell tiles, at most 16 cached
+/// let at = ChunkCoord::new(0, 0);
+/// let plain = Chunk::new(&world, at, &MeshOptions::default())?;
+/// let eroded = Chunk::eroded(&world, at, &MeshOptions::default(), &tiles)?;
+/// assert_ne!(plain.grid().heights(), eroded.grid().heights());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug)]
 pub struct ErosionTiles<'w> {
     world: WorldRef<'w>,

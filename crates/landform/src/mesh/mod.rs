@@ -79,7 +79,23 @@ pub struct Vertex {
     pub color: [u8; 4],
 }
 
-/// A triangle mesh.
+/// A triangle mesh: vertices (position relative to [`Mesh::origin`], normal, UV, colour) and
+/// triangle indices in the mesh's [`Winding`].
+///
+/// # Example
+///
+/// ```
+/// use landform::mesh::MeshOptions;
+/// use landform::{Region, World, WorldConfig};
+///
+/// let world = World::new(&WorldConfig::preset("default")?)?;
+/// // 33 x 33 samples at LOD 1: every second sample, 17 x 17 vertices
+/// let region = Region::new([0.0, 0.0], 4.0, 33, 33)?;
+/// let mesh = world.mesh(&region, &MeshOptions { lod: 1, ..Default::default() })?;
+/// assert_eq!(mesh.vertices().len(), 17 * 17);
+/// assert_eq!(mesh.indices().len(), 16 * 16 * 6);  // two triangles a quad
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     origin: [f64; 3],
