@@ -19,6 +19,9 @@ const CONTINUITY_STEP_M: f64 = 1e-3;
 /// # Errors
 /// Bad input (exit code 2) or a failed write (exit code 1).
 pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
+    if let Some(dem) = &args.dem {
+        return run_dem(args, dem);
+    }
     let mut config = args.world.config()?;
     if let Some(method) = &args.method {
         config.blend.method =
@@ -31,17 +34,33 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
                 ))
             })?;
     }
+    let erosion_bytes = if args.erosion {
+        crate::generate::EROSION_BYTES_PER_SAMPLE
+    } else {
+        0
+    };
     let region = args.world.region_with(
         &config,
-        crate::args::bytes_per_sample(config.biomes.len()) + 12,
+        crate::args::bytes_per_sample(config.biomes.len())
+            + 12
+            + crate::drainage::BYTES_PER_SAMPLE
+            + erosion_bytes,
     )?;
     let world = World::new(&config).map_err(|e| Failure::input(anyhow!("config: {e}")))?;
+    if args.erosion {
+        crate::budget::check_erosion_budgets(&config.erosion, &region, args.world.force)?;
+    }
     let out = args
         .out
         .as_ref()
         .map(|dir| landform_io::OutputDir::create(dir, args.overwrite).map_err(Failure::io))
         .transpose()?;
-    let grid = world.generate(&region);
+    let mut grid = world.generate(&region);
+    if args.erosion {
+        world
+            .erode(&mut grid, &|_| {})
+            .map_err(|e| Failure::input(anyhow!("{e}")))?;
+    }
     let (w, h) = (region.width(), region.height());
     let report = borders(grid.heights(), grid.weights(), w, h, region.cell());
     let names: Vec<&str> = config.biomes.iter().map(|b| b.name.as_str()).collect();
@@ -64,8 +83,24 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
         .collect();
     let jump = steps.iter().copied().fold(0.0f32, f32::max);
     print!("{}", table(&report, &names, &region, jump));
+    let masks: Vec<(String, Vec<bool>)> = names
+        .iter()
+        .zip(grid.weights())
+        .map(|(name, weights)| {
+            let mask = weights
+                .iter()
+                .map(|&v| v >= crate::drainage::BIOME_WEIGHT)
+                .collect();
+            ((*name).to_string(), mask)
+        })
+        .collect();
+    let sea = config.sea_level.map(|s| s as f32);
+    let drainage = crate::drainage::measure(grid.heights(), w, h, region.cell(), sea, &masks);
+    print!("{}", crate::drainage::table(&drainage));
     if let Some(out) = out {
-        let meta = report_json(&report, &names, &region, jump, &config);
+        let mut meta = report_json(&report, &names, &region, jump, &config);
+        meta["eroded"] = json!(args.erosion);
+        meta["drainage"] = crate::drainage::json(&drainage);
         std::fs::write(
             out.file("analyze.json"),
             serde_json::to_string_pretty(&meta).expect("json") + "\n",
@@ -74,6 +109,79 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
         write_picture(&out.file("borders.png"), &grid, &config, &report)?;
         let target = out.commit().map_err(Failure::io)?;
         eprintln!("wrote analyze.json and borders.png to {}", target.display());
+    }
+    Ok(())
+}
+
+/// `landform analyze --dem FILE`: the drainage and relief of a height field from a file.
+fn run_dem(args: &AnalyzeArgs, path: &Path) -> Result<(), Failure> {
+    let cell = args.world.cell.ok_or_else(|| {
+        Failure::input(anyhow!(
+            "--cell: give the DEM's metres between samples (a 3-arc-second DEM: about 90)"
+        ))
+    })?;
+    if !(cell.is_finite() && cell > 0.0) {
+        return Err(Failure::input(anyhow!(
+            "--cell: metres between samples must be above 0, got {cell}"
+        )));
+    }
+    let range = args
+        .height_range
+        .as_deref()
+        .map(|text| {
+            let [min, max] = landform_io::options::parse_numbers::<2>(text, "--height-range")
+                .map_err(|e| Failure::input(anyhow!("{e}")))?;
+            if !(min.is_finite() && max.is_finite() && min < max) {
+                return Err(Failure::input(anyhow!(
+                    "--height-range: `{}` must be two finite metres, the lower first",
+                    text.escape_debug()
+                )));
+            }
+            Ok(landform_io::HeightRange {
+                min: min as f32,
+                max: max as f32,
+            })
+        })
+        .transpose()?;
+    let out = args
+        .out
+        .as_ref()
+        .map(|dir| landform_io::OutputDir::create(dir, args.overwrite).map_err(Failure::io))
+        .transpose()?;
+    let dem = landform_io::read_dem(path, args.dem_size.map(|(w, h)| [w, h]), range)
+        .map_err(|e| Failure::input(anyhow!("--dem {e}")))?;
+    let bytes = (dem.width * dem.height) as u64 * (4 + crate::drainage::BYTES_PER_SAMPLE) as u64;
+    crate::budget::check_memory("measuring the DEM", bytes, args.world.force)?;
+    println!(
+        "{}: {}x{} samples of {cell} m ({:.1} km x {:.1} km), heights {:.1} to {:.1} m",
+        path.display(),
+        dem.width,
+        dem.height,
+        dem.width as f64 * cell / 1e3,
+        dem.height as f64 * cell / 1e3,
+        dem.heights.iter().copied().fold(f32::INFINITY, f32::min),
+        dem.heights
+            .iter()
+            .copied()
+            .fold(f32::NEG_INFINITY, f32::max),
+    );
+    let report = crate::drainage::measure(&dem.heights, dem.width, dem.height, cell, None, &[]);
+    print!("{}", crate::drainage::table(&report));
+    if let Some(out) = out {
+        let meta = json!({
+            "generator": format!("landform {}", env!("CARGO_PKG_VERSION")),
+            "dem": path.display().to_string(),
+            "size": [dem.width, dem.height],
+            "cell": cell,
+            "drainage": crate::drainage::json(&report),
+        });
+        std::fs::write(
+            out.file("analyze.json"),
+            serde_json::to_string_pretty(&meta).expect("json") + "\n",
+        )
+        .map_err(|e| Failure::other(anyhow!("analyze.json: {e}")))?;
+        let target = out.commit().map_err(Failure::io)?;
+        eprintln!("wrote analyze.json to {}", target.display());
     }
     Ok(())
 }

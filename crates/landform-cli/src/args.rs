@@ -119,7 +119,29 @@ pub struct AnalyzeArgs {
     /// the config's `blend.method`.
     #[arg(long, value_name = "M")]
     pub method: Option<String>,
-    /// Folder for `analyze.json` and `borders.png`; without it the report is only printed.
+    /// Erode the world first (the config's `[erosion]`, as `generate --erosion` does), so the
+    /// drainage measured is the eroded land's.
+    #[arg(long)]
+    pub erosion: bool,
+    /// Measure the drainage and relief of a height field read from a file instead of a world:
+    /// a real DEM or a Landform heightmap (greyscale PNG, `.r16` or `.raw`); needs `--cell`.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["method", "erosion", "config", "preset"])]
+    pub dem: Option<PathBuf>,
+    /// The DEM's samples a side, `WxH`, for a RAW file that is not square.
+    #[arg(long, value_name = "WxH", requires = "dem", value_parser = parse_size)]
+    pub dem_size: Option<(usize, usize)>,
+    /// Metres of the DEM's lowest and highest value (0 and 65535, or 255 for 8 bits),
+    /// `MIN,MAX`. By default the `height_range` of a Landform JSON file beside it, else each
+    /// value is its own height in metres.
+    #[arg(
+        long,
+        value_name = "MIN,MAX",
+        requires = "dem",
+        allow_hyphen_values = true
+    )]
+    pub height_range: Option<String>,
+    /// Folder for `analyze.json` (and `borders.png` for a world); without it the report is only
+    /// printed.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Replace `--out` even if it holds files Landform did not write (they are deleted).

@@ -7,6 +7,7 @@ pub mod analyze;
 pub mod args;
 pub mod bench;
 pub mod budget;
+pub mod drainage;
 pub mod erosion_baseline;
 pub mod export;
 pub mod generate;

@@ -7,6 +7,7 @@ mod util;
 mod blender;
 mod commands;
 mod docs;
+mod drainage;
 mod overrides;
 mod parts;
 mod refusals;

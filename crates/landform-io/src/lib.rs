@@ -7,6 +7,7 @@
 
 #![forbid(unsafe_code)]
 
+mod dem;
 mod error;
 mod glb;
 mod heightmap;
@@ -18,6 +19,7 @@ mod output;
 mod preview;
 mod splat;
 
+pub use dem::{read_dem, Dem, DemError, MAX_DEM_SAMPLES};
 pub use error::IoError;
 pub use glb::{glb_bytes, glb_size, gltf_json, write_glb, MAX_GLB_BYTES};
 pub use heightmap::{quantize_heights, write_png16, write_r16, HeightRange};

@@ -7,6 +7,7 @@ mod borders;
 mod chunk;
 mod config_errors;
 mod config_reference;
+mod drainage;
 mod erosion;
 mod fluvial;
 mod fuzz;

@@ -1,6 +1,12 @@
 //! Terrain measurements over a height field: curvature (|Laplacian|), pits, D8 drainage and
-//! percentiles. They say in numbers what a picture shows (erosion that pits flat ground, borders
-//! steeper than the biomes they join) and the tests hold them.
+//! percentiles here; drainage as geomorphologists measure it ([`drainage`]: Hack's law, the
+//! slope-area law, χ, stream share, drainage density, hypsometry) and relief ([`relief`]:
+//! spectrum, peak prominence and isolation), the same on a world and on a real DEM. They say in
+//! numbers what a picture shows (erosion that pits flat ground, borders steeper than the biomes
+//! they join, drainage unlike real land's) and the tests hold them.
+
+pub mod drainage;
+pub mod relief;
 
 use crate::grid::HeightField;
 

@@ -1,0 +1,211 @@
+//! `landform analyze` measures drainage and relief: per biome and for the whole map on a world,
+//! and the same figures on a height field read back with `--dem`, so a world compares with a
+//! real DEM line for line.
+
+use crate::util::{assert_refused, landform, landform_ok, stderr};
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn analyze_measures_drainage_per_biome_and_reads_its_own_heightmap_back_as_a_dem() {
+    let dir = tempfile::tempdir().unwrap();
+    let an = dir.path().join("an");
+    let o = landform(&[
+        "analyze",
+        "--size",
+        "256",
+        "--cell",
+        "32",
+        "--out",
+        an.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for needle in ["Hack h", "concavity θ", "spectrum: P(k) ~ k^-", "desert"] {
+        assert!(text.contains(needle), "{needle:?} missing from {text}");
+    }
+    let world = json(&an.join("analyze.json"));
+    let rows = world["drainage"]["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 5, "the map and four biomes");
+    assert_eq!(rows[0]["name"], "map");
+    assert_eq!(rows[0]["cells"], 256 * 256);
+    let hi = rows[0]["hypsometric_integral"].as_f64().unwrap();
+    assert!(hi > 0.0 && hi < 1.0, "hypsometric integral {hi}");
+    assert!(rows[0]["hack"]["exponent"].as_f64().is_some());
+    assert!(world["drainage"]["spectrum"]["exponent"].as_f64().unwrap() > 1.0);
+
+    // The same world's heightmap, read back as a DEM (its world.json beside it gives the
+    // metres of the 16-bit values): the same figures but for the quantisation.
+    let gen = dir.path().join("gen");
+    landform_ok("generate --size 256 --cell 32", &gen);
+    let dem = dir.path().join("dem");
+    let png = gen.join("heightmap.png");
+    let o = landform(&[
+        "analyze",
+        "--dem",
+        png.to_str().unwrap(),
+        "--cell",
+        "32",
+        "--out",
+        dem.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read = json(&dem.join("analyze.json"));
+    let map = &read["drainage"]["rows"][0];
+    assert_eq!(read["drainage"]["rows"].as_array().unwrap().len(), 1);
+    for key in ["hypsometric_integral", "stream_share"] {
+        let (a, b) = (map[key].as_f64().unwrap(), rows[0][key].as_f64().unwrap());
+        assert!(
+            (a - b).abs() < 0.01,
+            "{key}: {a} from the file, {b} from the world"
+        );
+    }
+    let (a, b) = (
+        map["hack"]["exponent"].as_f64().unwrap(),
+        rows[0]["hack"]["exponent"].as_f64().unwrap(),
+    );
+    assert!(
+        (a - b).abs() < 0.05,
+        "Hack h {a} from the file, {b} from the world"
+    );
+    // The RAW twin, with the range given by hand, reads the same.
+    let r16 = gen.join("heightmap.r16");
+    let range = &json(&gen.join("world.json"))["height_range"];
+    let range = format!("{},{}", range["min"], range["max"]);
+    let o = landform(&[
+        "analyze",
+        "--dem",
+        r16.to_str().unwrap(),
+        "--cell",
+        "32",
+        "--height-range",
+        &range,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.contains("256x256 samples of 32 m"), "{printed}");
+}
+
+#[test]
+fn a_bad_dem_is_refused_naming_what_is_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let odd = dir.path().join("odd.r16");
+    std::fs::write(&odd, [0u8; 6]).unwrap();
+    let tif = dir.path().join("dem.tif");
+    std::fs::write(&tif, b"II*\0").unwrap();
+    let missing = dir.path().join("missing.png");
+    let broken = dir.path().join("broken.png");
+    std::fs::write(&broken, b"not a png").unwrap();
+    let o = out.to_str().unwrap();
+    for (args, needle) in [
+        (
+            vec!["analyze", "--dem", odd.to_str().unwrap(), "--out", o],
+            "--cell",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                odd.to_str().unwrap(),
+                "--cell",
+                "30",
+                "--out",
+                o,
+            ],
+            "not a square",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                odd.to_str().unwrap(),
+                "--cell",
+                "30",
+                "--dem-size",
+                "2x2",
+                "--out",
+                o,
+            ],
+            "not the 2x2",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                tif.to_str().unwrap(),
+                "--cell",
+                "30",
+                "--out",
+                o,
+            ],
+            "GeoTIFF",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                missing.to_str().unwrap(),
+                "--cell",
+                "30",
+                "--out",
+                o,
+            ],
+            "missing.png",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                broken.to_str().unwrap(),
+                "--cell",
+                "30",
+                "--out",
+                o,
+            ],
+            "not a PNG",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                odd.to_str().unwrap(),
+                "--cell",
+                "30",
+                "--height-range",
+                "5,1",
+                "--out",
+                o,
+            ],
+            "--height-range",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                odd.to_str().unwrap(),
+                "--cell",
+                "-3",
+                "--out",
+                o,
+            ],
+            "--cell",
+        ),
+        (
+            vec![
+                "analyze",
+                "--dem",
+                odd.to_str().unwrap(),
+                "--preset",
+                "default",
+                "--out",
+                o,
+            ],
+            "--preset",
+        ),
+    ] {
+        assert_refused(&args, needle, &out);
+    }
+}

@@ -1,0 +1,149 @@
+//! The drainage and relief measures on terrain with known answers: a steady-state stream-power
+//! landscape shows the concavity it was made with (θ = m/n), a straight V valley gives Hack's
+//! exponent near 1, white noise gives no slope-area law, and a field synthesised with a power
+//! spectrum `k^-β` gives back `β`.
+
+use landform::analyze::drainage::Drainage;
+use landform::analyze::relief::{peaks, spectrum};
+use landform::config::FluvialConfig;
+use landform::erosion::fluvial::{stream_power, FluvialGrid, FluvialInputs};
+use landform::seed::SplitMix64;
+
+#[test]
+fn a_steady_state_stream_power_landscape_shows_its_concavity() {
+    // Uplift balanced by incision with m = 0.45, n = 1: channels obey S ~ A^-0.45.
+    let config = FluvialConfig {
+        enabled: true,
+        cell: 100.0,
+        years: 6e8,
+        steps: 3000,
+        k: 2e-5,
+        m: 0.45,
+        n: 1.0,
+        uplift: 5e-4,
+        channel_area: 0.0,
+        diffusion: 0.0,
+    };
+    let (w, h) = (96, 96);
+    let mut rng = SplitMix64::new(3);
+    let mut g = FluvialGrid {
+        w,
+        h,
+        cell: 100.0,
+        heights: (0..w * h).map(|_| rng.next_f64()).collect(),
+    };
+    stream_power(&mut g, &config, &FluvialInputs::default());
+    let heights: Vec<f32> = g.heights.iter().map(|&z| z as f32).collect();
+    let d = Drainage::route(&heights, w, h, 100.0, None);
+    let f = d.figures(&heights, None);
+    let sa = f.slope_area.expect("a slope-area fit");
+    let theta = -sa.slope;
+    assert!(sa.points > 500, "{} channel cells", sa.points);
+    assert!(
+        (theta - 0.45).abs() < 0.05,
+        "slope-area θ {theta:.3} (R² {:.3})",
+        sa.r2
+    );
+    // Not 1: a five-cell reach averages the slopes of cells of different areas.
+    assert!(sa.r2 > 0.8, "slope-area R² {:.3}", sa.r2);
+    let (chi_theta, chi_r2) = f.chi.expect("a χ fit");
+    assert!(
+        (chi_theta - 0.45).abs() <= 0.1,
+        "χ θ {chi_theta} (R² {chi_r2:.3})"
+    );
+    let hack = f.hack.expect("a Hack fit");
+    assert!(
+        (0.4..0.8).contains(&hack.slope),
+        "Hack h {:.3} on a branching network",
+        hack.slope
+    );
+}
+
+#[test]
+fn a_straight_valley_gives_hacks_exponent_near_one() {
+    // Two planes tilted towards a channel down the middle, which falls south to the edge:
+    // the channel's area and length both grow with distance from its head.
+    let (w, h) = (21, 2000);
+    let heights: Vec<f32> = (0..w * h)
+        .map(|i| {
+            let (c, r) = ((i % w) as f32, (i / w) as f32);
+            (c - 10.0).abs() * 2.0 + (h as f32 - 1.0 - r) * 0.5
+        })
+        .collect();
+    let d = Drainage::route(&heights, w, h, 10.0, None);
+    let hack = d.figures(&heights, None).hack.expect("a Hack fit");
+    assert!((hack.slope - 1.0).abs() < 0.1, "Hack h {:.3}", hack.slope);
+}
+
+#[test]
+fn white_noise_has_no_slope_area_law() {
+    let (w, h) = (256, 256);
+    let mut rng = SplitMix64::new(11);
+    let heights: Vec<f32> = (0..w * h)
+        .map(|_| (rng.next_f64() * 100.0) as f32)
+        .collect();
+    let d = Drainage::route(&heights, w, h, 30.0, None);
+    let f = d.figures(&heights, None);
+    if let Some(sa) = f.slope_area {
+        assert!(sa.r2 < 0.2, "noise fits S ~ A^-θ with R² {:.3}", sa.r2);
+    }
+    let s = spectrum(&heights, w, h).expect("a spectrum");
+    assert!(
+        s.exponent.abs() < 0.5,
+        "white noise spectrum exponent {:.2}",
+        s.exponent
+    );
+}
+
+/// A `side x side` field whose power spectrum is `k^-beta`: random phases, amplitude
+/// `k^(-beta/2)`, summed as cosines (a slow sum, small sizes only).
+fn power_law_field(side: usize, beta: f64, seed: u64) -> Vec<f32> {
+    let mut rng = SplitMix64::new(seed);
+    let mut field = vec![0.0f64; side * side];
+    let half = side as i64 / 2;
+    for ky in -half..half {
+        for kx in 0..half {
+            let k = ((kx * kx + ky * ky) as f64).sqrt();
+            if k < 1.0 {
+                continue;
+            }
+            let amplitude = k.powf(-beta / 2.0);
+            let phase = rng.next_f64() * std::f64::consts::TAU;
+            for (i, v) in field.iter_mut().enumerate() {
+                let (x, y) = ((i % side) as f64, (i / side) as f64);
+                let arg = std::f64::consts::TAU * (kx as f64 * x + ky as f64 * y) / side as f64;
+                *v += amplitude * (arg + phase).cos();
+            }
+        }
+    }
+    field.iter().map(|&v| v as f32).collect()
+}
+
+#[test]
+fn a_power_law_field_gives_back_its_spectrum_exponent() {
+    for beta in [2.0, 3.0] {
+        let field = power_law_field(64, beta, 5);
+        let s = spectrum(&field, 64, 64).expect("a spectrum");
+        assert!(
+            (s.exponent - beta).abs() < 0.3,
+            "β {beta}: measured {:.2} (R² {:.3})",
+            s.exponent,
+            s.r2
+        );
+    }
+}
+
+#[test]
+fn a_cone_is_one_peak_of_its_own_height() {
+    let (w, h) = (51, 51);
+    let heights: Vec<f32> = (0..w * h)
+        .map(|i| {
+            let (c, r) = ((i % w) as f32 - 25.0, (i / w) as f32 - 25.0);
+            (300.0 - 10.0 * (c * c + r * r).sqrt()).max(0.0)
+        })
+        .collect();
+    let found = peaks(&heights, w, h, 20.0);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].cell, (25, 25));
+    assert_eq!(found[0].prominence, 300.0);
+}
