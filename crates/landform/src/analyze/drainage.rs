@@ -7,7 +7,7 @@
 
 use std::collections::BinaryHeap;
 
-use super::NEIGHBOURS;
+use super::{neighbours_within, NEIGHBOURS};
 
 /// Least upstream area of a channel cell, square metres (a tenth of a square kilometre, the
 /// fluvial pass's default `channel_area`).
@@ -403,13 +403,7 @@ fn flood(heights: &[f32], w: usize, h: usize, sea_level: Option<f32>) -> Vec<f64
         }
     }
     while let Some(Waiting(z, i)) = queue.pop() {
-        let (c, r) = (i % w, i / w);
-        for (dc, dr) in NEIGHBOURS {
-            let (nc, nr) = (c as isize + dc, r as isize + dr);
-            if nc < 0 || nr < 0 || nc >= w as isize || nr >= h as isize {
-                continue;
-            }
-            let j = nr as usize * w + nc as usize;
+        for j in neighbours_within(i, w, h) {
             if !done[j] {
                 done[j] = true;
                 filled[j] = filled[j].max(z + FILL_EPSILON);

@@ -24,6 +24,17 @@ const NEIGHBOURS: [(isize, isize); 8] = [
     (1, 1),
 ];
 
+/// The neighbours of cell `i` of a row-major `w x h` field that lie inside it, in
+/// [`NEIGHBOURS`]' order.
+fn neighbours_within(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
+    let (c, r) = ((i % w) as isize, (i / w) as isize);
+    NEIGHBOURS.into_iter().filter_map(move |(dc, dr)| {
+        let (nc, nr) = (c + dc, r + dr);
+        (nc >= 0 && nr >= 0 && nc < w as isize && nr < h as isize)
+            .then(|| nr as usize * w + nc as usize)
+    })
+}
+
 /// The 99th percentile of `values` (NaN for none).
 #[must_use]
 pub fn p99(mut v: Vec<f32>) -> f32 {

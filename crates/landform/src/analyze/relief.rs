@@ -4,7 +4,7 @@
 //! generated and real terrain by them).
 
 use super::drainage::Fit;
-use super::NEIGHBOURS;
+use super::neighbours_within;
 
 /// Peaks lower than this above their key col are not counted, metres.
 pub const MIN_PROMINENCE: f64 = 10.0;
@@ -200,14 +200,8 @@ pub fn peaks(heights: &[f32], w: usize, h: usize, cell: f64) -> Vec<Peak> {
     };
     for &i in &order {
         seen[i] = true;
-        let (c, r) = (i % w, i / w);
         let mut mine = i;
-        for (dc, dr) in NEIGHBOURS {
-            let (nc, nr) = (c as isize + dc, r as isize + dr);
-            if nc < 0 || nr < 0 || nc >= w as isize || nr >= h as isize {
-                continue;
-            }
-            let j = nr as usize * w + nc as usize;
+        for j in neighbours_within(i, w, h) {
             if !seen[j] {
                 continue;
             }
