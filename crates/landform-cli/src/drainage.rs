@@ -11,9 +11,13 @@ use landform::analyze::relief::{
 };
 use serde_json::{json, Value};
 
-/// Bytes a sample the measures need besides the heights: the routing's planes (filled heights,
-/// receivers, order, area, length), χ's two planes, and the peaks' order and merge planes.
-pub const BYTES_PER_SAMPLE: usize = 8 + 4 + 4 + 8 + 8 + 16 + 8 + 4 + 4 + 1 + 8;
+/// Bytes a sample the routing needs (filled heights, receivers, order, area, length), and
+/// `water.png`'s depth, lake marks and 16-bit values besides.
+pub const ROUTING_BYTES_PER_SAMPLE: usize = 8 + 4 + 4 + 8 + 8 + 4 + 2 + 2;
+
+/// Bytes a sample the measures need besides the heights: the routing's planes, χ's two planes,
+/// and the peaks' order and merge planes.
+pub const BYTES_PER_SAMPLE: usize = ROUTING_BYTES_PER_SAMPLE + 16 + 8 + 4 + 4 + 1 + 8;
 
 /// A biome's cells: where its weight is at least this.
 pub const BIOME_WEIGHT: f32 = 0.5;

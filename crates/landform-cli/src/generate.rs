@@ -9,7 +9,7 @@ use landform::World;
 use landform_io::{ErosionInfo, StageTime, WorldMetadata};
 
 use crate::args::GenerateArgs;
-use crate::world_files::{config_digest, write_erosion_files, write_world_files};
+use crate::world_files::{config_digest, write_erosion_files, write_water, write_world_files};
 use crate::Failure;
 
 /// A progress bar over `total` steps on stderr when it is a terminal; hidden otherwise.
@@ -29,7 +29,7 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
 }
 
 /// Bytes a sample erosion needs beside the grid (see [`run`]).
-pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
+pub const EROSION_BYTES_PER_SAMPLE: usize = 24 + crate::drainage::ROUTING_BYTES_PER_SAMPLE;
 
 /// Runs `landform generate`.
 ///
@@ -107,6 +107,11 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         }
         None => None,
     };
+    let water = if eroded.is_some() {
+        Some(write_water(&out, &grid, config.sea_level, &mut files).map_err(Failure::other)?)
+    } else {
+        None
+    };
     files.push(("world.json".into(), "this file".into()));
     let meta = WorldMetadata {
         generator: format!("landform {}", env!("CARGO_PKG_VERSION")),
@@ -122,6 +127,7 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         files,
         timings,
         erosion,
+        water,
     };
     let total_seconds: f64 = meta.timings.iter().map(|t| t.seconds).sum();
     meta.write(&out.file("world.json"))

@@ -90,6 +90,60 @@ pub fn write_erosion_files(
     Ok((maxima[0], maxima[1]))
 }
 
+/// Metres of water a step of `water.png` stands for: a millimetre, so 65535 is 65.5 m.
+pub const WATER_STEP_M: f64 = 1e-3;
+
+/// Writes `water.png` (16-bit depth of the lakes and rivers of the eroded heights, millimetres,
+/// [`landform::analyze::water`]) and returns the lakes and rivers for `world.json`.
+///
+/// # Errors
+/// If the file cannot be written.
+pub fn write_water(
+    out: &OutputDir,
+    grid: &WorldGrid,
+    sea_level: Option<f64>,
+    files: &mut Vec<(String, String)>,
+) -> Result<landform_io::WaterInfo, IoError> {
+    let region = grid.region();
+    let (w, h) = (region.width(), region.height());
+    let water = analyze::water::water(
+        grid.heights(),
+        w,
+        h,
+        region.cell(),
+        sea_level.map(|s| s as f32),
+    );
+    let steps: Vec<u16> = water
+        .depth
+        .iter()
+        .map(|&d| (f64::from(d) / WATER_STEP_M).round().clamp(0.0, 65535.0) as u16)
+        .collect();
+    write_png16(&out.file("water.png"), w, h, &steps)?;
+    files.push((
+        "water.png".into(),
+        "16-bit water depth of lakes (filled to their spill level) and rivers (width and depth \
+         from the area upstream), a millimetre a step; 0 dry and in the sea"
+            .into(),
+    ));
+    let cell_area = region.cell() * region.cell();
+    Ok(landform_io::WaterInfo {
+        depth_step_m: WATER_STEP_M,
+        river_area_m2: analyze::water::RIVER_AREA,
+        river_cells: water.river_cells,
+        lakes: water
+            .lakes
+            .iter()
+            .map(|l| landform_io::LakeInfo {
+                level_m: l.level,
+                area_m2: l.cells as f64 * cell_area,
+                max_depth_m: l.max_depth,
+                volume_m3: l.volume,
+                deepest: [region.x_at(l.deepest.0), region.z_at(l.deepest.1)],
+            })
+            .collect(),
+    })
+}
+
 /// What [`write_world_files`] wrote.
 #[derive(Debug)]
 pub struct Written {

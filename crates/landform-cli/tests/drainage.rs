@@ -209,3 +209,38 @@ fn a_bad_dem_is_refused_naming_what_is_wrong() {
         assert_refused(&args, needle, &out);
     }
 }
+
+/// `generate --erosion` writes the lakes and rivers the drainage implies: `water.png` (depth, a
+/// millimetre a step) and the lakes in `world.json`, each lake's level above its deepest ground.
+#[test]
+fn generate_with_erosion_writes_its_lakes_and_rivers() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("w");
+    landform_ok("generate --size 384 --cell 8 --erosion", &out);
+    let meta = json(&out.join("world.json"));
+    let water = &meta["water"];
+    assert_eq!(water["depth_step_m"], 0.001);
+    let (w, h, depth) = crate::util::read_png16(&out.join("water.png"));
+    assert_eq!((w, h), (384, 384));
+    let wet = depth.iter().filter(|&&d| d > 0).count();
+    let river_cells = water["river_cells"].as_u64().unwrap() as usize;
+    assert!(river_cells > 0, "no river on 3 km of eroded land");
+    let lakes = water["lakes"].as_array().unwrap();
+    let lake_area: f64 = lakes.iter().map(|l| l["area_m2"].as_f64().unwrap()).sum();
+    assert!(
+        wet >= river_cells + (lake_area / 64.0).round() as usize,
+        "{wet} wet cells, {river_cells} river cells and {lake_area} m² of lakes"
+    );
+    for lake in lakes {
+        let deepest = lake["max_depth_m"].as_f64().unwrap();
+        assert!(
+            deepest >= 0.1 && lake["volume_m3"].as_f64().unwrap() > 0.0,
+            "{lake}"
+        );
+    }
+    // Without erosion there is no water file.
+    let plain = dir.path().join("p");
+    landform_ok("generate --size 64 --cell 8", &plain);
+    assert!(!plain.join("water.png").exists());
+    assert!(json(&plain.join("world.json")).get("water").is_none());
+}

@@ -24,7 +24,9 @@ pub use error::IoError;
 pub use glb::{glb_bytes, glb_size, gltf_json, write_glb, MAX_GLB_BYTES};
 pub use heightmap::{quantize_heights, write_png16, write_r16, HeightRange};
 pub use images::{write_gray8, write_rgb8, write_rgba8};
-pub use metadata::{file_stems, BiomeInfo, ErosionInfo, StageTime, WorldMetadata};
+pub use metadata::{
+    file_stems, BiomeInfo, ErosionInfo, LakeInfo, StageTime, WaterInfo, WorldMetadata,
+};
 pub use obj::write_obj;
 pub use output::{OutputDir, MARKER};
 pub use preview::{biome_map, layout_ramp, relief, LAYOUT_RAMP_COLOURS};

@@ -105,6 +105,34 @@ pub struct ErosionInfo {
     pub deposition_mask_max_m: f32,
 }
 
+/// One lake, for `world.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LakeInfo {
+    /// The water surface, metres.
+    pub level_m: f64,
+    /// Square metres under water.
+    pub area_m2: f64,
+    /// The deepest water, metres.
+    pub max_depth_m: f64,
+    /// Cubic metres of water.
+    pub volume_m3: f64,
+    /// World position of the deepest water, `[x, z]` metres.
+    pub deepest: [f64; 2],
+}
+
+/// The lakes and rivers of an eroded world, for `world.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct WaterInfo {
+    /// Metres of water that one step of `water.png` stands for.
+    pub depth_step_m: f64,
+    /// Least upstream area of a river, square metres.
+    pub river_area_m2: f64,
+    /// Cells a river runs through.
+    pub river_cells: usize,
+    /// The lakes, largest first.
+    pub lakes: Vec<LakeInfo>,
+}
+
 /// The contents of `world.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct WorldMetadata {
@@ -135,6 +163,9 @@ pub struct WorldMetadata {
     /// Present when the world was eroded.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub erosion: Option<ErosionInfo>,
+    /// Lakes and rivers, present when the world was eroded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub water: Option<WaterInfo>,
 }
 
 impl WorldMetadata {

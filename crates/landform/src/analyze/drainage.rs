@@ -182,6 +182,13 @@ impl Drainage {
         }
     }
 
+    /// The heights with every closed basin filled to its spill point, metres (a millionth of
+    /// a metre a cell higher towards the spill point).
+    #[must_use]
+    pub fn filled(&self) -> &[f64] {
+        &self.filled
+    }
+
     /// Upstream area of each cell, square metres (its own cell included).
     #[must_use]
     pub fn area(&self) -> &[f64] {

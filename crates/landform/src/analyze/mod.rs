@@ -7,6 +7,7 @@
 
 pub mod drainage;
 pub mod relief;
+pub mod water;
 
 use crate::grid::HeightField;
 
