@@ -181,6 +181,14 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
     let weights: Vec<Vec<f32>> = grid.weights().iter().map(|p| inner_plane(p)).collect();
     drop(grid);
     let (w, h) = (region.width(), region.height());
+    // The lakes and rivers of the eroded region, as `generate --erosion` writes them.
+    let water = if args.world_erosion {
+        let water =
+            crate::world_files::write_water(&out, &heights, &region, config.sea_level, &mut files);
+        Some(water.map_err(Failure::other)?)
+    } else {
+        None
+    };
 
     if wants(Format::Png16) || wants(Format::R16) {
         let q = quantize_heights(&heights, range);
@@ -220,6 +228,7 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
         "height_step": range.step(),
         "biomes": BiomeInfo::list(&config, wants(Format::Splat)),
         "mesh": mesh_info,
+        "water": water,
         "files": files,
         "seconds": started.elapsed().as_secs_f64(),
     });

@@ -108,7 +108,14 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         None => None,
     };
     let water = if eroded.is_some() {
-        Some(write_water(&out, &grid, config.sea_level, &mut files).map_err(Failure::other)?)
+        let water = write_water(
+            &out,
+            grid.heights(),
+            grid.region(),
+            config.sea_level,
+            &mut files,
+        );
+        Some(water.map_err(Failure::other)?)
     } else {
         None
     };

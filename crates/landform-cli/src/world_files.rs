@@ -93,26 +93,21 @@ pub fn write_erosion_files(
 /// Metres of water a step of `water.png` stands for: a millimetre, so 65535 is 65.5 m.
 pub const WATER_STEP_M: f64 = 1e-3;
 
-/// Writes `water.png` (16-bit depth of the lakes and rivers of the eroded heights, millimetres,
-/// [`landform::analyze::water`]) and returns the lakes and rivers for `world.json`.
+/// Writes `water.png` (16-bit depth of the lakes and rivers of the eroded `heights` of
+/// `region`, millimetres, [`landform::analyze::water`]) and returns the lakes and rivers for
+/// `world.json` or `terrain.json`.
 ///
 /// # Errors
 /// If the file cannot be written.
 pub fn write_water(
     out: &OutputDir,
-    grid: &WorldGrid,
+    heights: &[f32],
+    region: &landform::Region,
     sea_level: Option<f64>,
     files: &mut Vec<(String, String)>,
 ) -> Result<landform_io::WaterInfo, IoError> {
-    let region = grid.region();
     let (w, h) = (region.width(), region.height());
-    let water = analyze::water::water(
-        grid.heights(),
-        w,
-        h,
-        region.cell(),
-        sea_level.map(|s| s as f32),
-    );
+    let water = analyze::water::water(heights, w, h, region.cell(), sea_level.map(|s| s as f32));
     let steps: Vec<u16> = water
         .depth
         .iter()

@@ -238,6 +238,16 @@ fn generate_with_erosion_writes_its_lakes_and_rivers() {
             "{lake}"
         );
     }
+    // `export --erosion` carries the same water beside its mesh and heightmaps.
+    let exported = dir.path().join("e");
+    landform_ok(
+        "export --size 129 --cell 8 --erosion --format png16",
+        &exported,
+    );
+    let (w, h, _) = crate::util::read_png16(&exported.join("water.png"));
+    assert_eq!((w, h), (129, 129));
+    let terrain = json(&exported.join("terrain.json"));
+    assert!(terrain["water"]["lakes"].is_array(), "{terrain}");
     // Without erosion there is no water file.
     let plain = dir.path().join("p");
     landform_ok("generate --size 64 --cell 8", &plain);
