@@ -183,9 +183,9 @@ pub fn run_observed(args: &ExportArgs, observe: Observer<'_>) -> Result<(), Fail
     let (w, h) = (region.width(), region.height());
     // The lakes and rivers of the eroded region, as `generate --erosion` writes them.
     let water = if args.world_erosion {
-        let water =
-            crate::world_files::write_water(&out, &heights, &region, config.sea_level, &mut files);
-        Some(water.map_err(Failure::other)?)
+        let water = crate::world_files::water_of(&heights, &region, config.sea_level);
+        let info = crate::world_files::write_water(&out, &water, &region, &mut files);
+        Some(info.map_err(Failure::other)?)
     } else {
         None
     };

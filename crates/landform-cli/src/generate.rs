@@ -9,7 +9,9 @@ use landform::World;
 use landform_io::{ErosionInfo, StageTime, WorldMetadata};
 
 use crate::args::GenerateArgs;
-use crate::world_files::{config_digest, write_erosion_files, write_water, write_world_files};
+use crate::world_files::{
+    config_digest, water_of, write_erosion_files, write_water, write_world_files,
+};
 use crate::Failure;
 
 /// A progress bar over `total` steps on stderr when it is a terminal; hidden otherwise.
@@ -82,7 +84,11 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     }
 
     let started = Instant::now();
-    let written = write_world_files(&out, &config, &grid).map_err(Failure::other)?;
+    let water = eroded
+        .is_some()
+        .then(|| water_of(grid.heights(), grid.region(), config.sea_level));
+    let depth = water.as_ref().map(|w| &w.depth[..]);
+    let written = write_world_files(&out, &config, depth, &grid).map_err(Failure::other)?;
     let encoded = started.elapsed().as_secs_f64();
     timings.push(StageTime {
         stage: "encode files".into(),
@@ -107,17 +113,11 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         }
         None => None,
     };
-    let water = if eroded.is_some() {
-        let water = write_water(
-            &out,
-            grid.heights(),
-            grid.region(),
-            config.sea_level,
-            &mut files,
-        );
-        Some(water.map_err(Failure::other)?)
-    } else {
-        None
+    let water = match &water {
+        Some(water) => {
+            Some(write_water(&out, water, grid.region(), &mut files).map_err(Failure::other)?)
+        }
+        None => None,
     };
     files.push(("world.json".into(), "this file".into()));
     let meta = WorldMetadata {

@@ -93,21 +93,34 @@ pub fn write_erosion_files(
 /// Metres of water a step of `water.png` stands for: a millimetre, so 65535 is 65.5 m.
 pub const WATER_STEP_M: f64 = 1e-3;
 
-/// Writes `water.png` (16-bit depth of the lakes and rivers of the eroded `heights` of
-/// `region`, millimetres, [`landform::analyze::water`]) and returns the lakes and rivers for
-/// `world.json` or `terrain.json`.
+/// The lakes and rivers of the eroded `heights` of `region` ([`landform::analyze::water`]).
+#[must_use]
+pub fn water_of(
+    heights: &[f32],
+    region: &landform::Region,
+    sea_level: Option<f64>,
+) -> analyze::water::Water {
+    analyze::water::water(
+        heights,
+        region.width(),
+        region.height(),
+        region.cell(),
+        sea_level.map(|s| s as f32),
+    )
+}
+
+/// Writes `water.png` (16-bit depth of `water`'s lakes and rivers, millimetres) and returns
+/// them for `world.json` or `terrain.json`.
 ///
 /// # Errors
 /// If the file cannot be written.
 pub fn write_water(
     out: &OutputDir,
-    heights: &[f32],
+    water: &analyze::water::Water,
     region: &landform::Region,
-    sea_level: Option<f64>,
     files: &mut Vec<(String, String)>,
 ) -> Result<landform_io::WaterInfo, IoError> {
     let (w, h) = (region.width(), region.height());
-    let water = analyze::water::water(heights, w, h, region.cell(), sea_level.map(|s| s as f32));
     let steps: Vec<u16> = water
         .depth
         .iter()
@@ -150,13 +163,15 @@ pub struct Written {
     pub biomes: Vec<BiomeInfo>,
 }
 
-/// Writes heightmaps, layout maps, biome map, weights, splat maps and the relief into `out`.
+/// Writes heightmaps, layout maps, biome map, weights, splat maps and the relief into `out`,
+/// the relief with `water_depth`'s lakes and rivers laid over it where given.
 ///
 /// # Errors
 /// If a file cannot be written.
 pub fn write_world_files(
     out: &OutputDir,
     config: &WorldConfig,
+    water_depth: Option<&[f32]>,
     grid: &WorldGrid,
 ) -> Result<Written, IoError> {
     let (w, h) = (grid.region().width(), grid.region().height());
@@ -209,15 +224,15 @@ pub fn write_world_files(
         );
     }
 
-    write_rgb8(
-        &out.file("relief.png"),
-        w,
-        h,
-        relief(grid, &colours, config.sea_level.map(|s| s as f32)),
-    )?;
+    let mut picture = relief(grid, &colours, config.sea_level.map(|s| s as f32));
+    if let Some(depth) = water_depth {
+        landform_io::lay_water(&mut picture, depth);
+    }
+    write_rgb8(&out.file("relief.png"), w, h, picture)?;
     note(
         "relief.png",
-        "hill-shaded terrain in weight-blended biome colours, the sea blue below sea_level",
+        "hill-shaded terrain in weight-blended biome colours, the sea blue below sea_level, \
+         lakes and rivers blue where the world was eroded",
     );
     Ok(Written {
         range,

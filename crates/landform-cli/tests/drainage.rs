@@ -231,12 +231,18 @@ fn generate_with_erosion_writes_its_lakes_and_rivers() {
         wet >= river_cells + (lake_area / 64.0).round() as usize,
         "{wet} wet cells, {river_cells} river cells and {lake_area} m² of lakes"
     );
+    let (_, relief) = crate::util::decode(&out.join("relief.png"));
     for lake in lakes {
         let deepest = lake["max_depth_m"].as_f64().unwrap();
         assert!(
             deepest >= 0.1 && lake["volume_m3"].as_f64().unwrap() > 0.0,
             "{lake}"
         );
+        // The relief draws the lake blue at its deepest point.
+        let at = |k: usize| lake["deepest"][k].as_f64().unwrap() / 8.0;
+        let i = (at(1) as usize * 384 + at(0) as usize) * 3;
+        let (r, b) = (relief[i], relief[i + 2]);
+        assert!(b > r, "relief at a lake's deepest point: red {r}, blue {b}");
     }
     // `export --erosion` carries the same water beside its mesh and heightmaps.
     let exported = dir.path().join("e");

@@ -87,3 +87,20 @@ pub fn relief(grid: &WorldGrid, colours: &[[u8; 3]], sea_level: Option<f32>) -> 
     }
     out
 }
+
+/// Lays lakes and rivers over a [`relief`]: where `depth` (metres of water a cell) is above 0,
+/// the sea's colour over the lit ground, from 40 % opaque in the shallows to fully at 3 m.
+///
+/// # Panics
+/// If `rgb` does not hold three bytes for each value of `depth`.
+pub fn lay_water(rgb: &mut [u8], depth: &[f32]) {
+    assert_eq!(rgb.len(), depth.len() * 3, "one RGB pixel a depth");
+    for (pixel, &d) in rgb.chunks_exact_mut(3).zip(depth) {
+        if d > 0.0 {
+            let t = (d / 3.0).clamp(0.4, 1.0);
+            for (v, water) in pixel.iter_mut().zip(SEA) {
+                *v = (f32::from(*v) + (water - f32::from(*v)) * t).round() as u8;
+            }
+        }
+    }
+}
