@@ -165,6 +165,12 @@ fn run_dem(args: &AnalyzeArgs, path: &Path) -> Result<(), Failure> {
             .copied()
             .fold(f32::NEG_INFINITY, f32::max),
     );
+    if dem.missing > 0 {
+        println!(
+            "{} cells hold no data: given the lowest height of the rest, they drain like the sea",
+            dem.missing
+        );
+    }
     let report = crate::drainage::measure(&dem.heights, dem.width, dem.height, cell, None, &[]);
     print!("{}", crate::drainage::table(&report));
     if let Some(out) = out {
@@ -173,6 +179,7 @@ fn run_dem(args: &AnalyzeArgs, path: &Path) -> Result<(), Failure> {
             "dem": path.display().to_string(),
             "size": [dem.width, dem.height],
             "cell": cell,
+            "missing_cells": dem.missing,
             "drainage": crate::drainage::json(&report),
         });
         std::fs::write(

@@ -124,7 +124,8 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub erosion: bool,
     /// Measure the drainage and relief of a height field read from a file instead of a world:
-    /// a real DEM or a Landform heightmap (greyscale PNG, `.r16` or `.raw`); needs `--cell`.
+    /// a real DEM or a Landform heightmap (greyscale PNG, `.r16`, `.raw`, or a single-band
+    /// GeoTIFF `.tif`); needs `--cell` (square cells, metres).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["method", "erosion", "config", "preset"])]
     pub dem: Option<PathBuf>,
     /// The DEM's samples a side, `WxH`, for a RAW file that is not square.

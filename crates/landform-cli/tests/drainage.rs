@@ -141,7 +141,7 @@ fn a_bad_dem_is_refused_naming_what_is_wrong() {
                 "--out",
                 o,
             ],
-            "GeoTIFF",
+            "not a TIFF",
         ),
         (
             vec![

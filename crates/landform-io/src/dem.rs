@@ -17,6 +17,9 @@ pub struct Dem {
     pub height: usize,
     /// Heights, metres.
     pub heights: Vec<f32>,
+    /// Cells the file marks as holding no data (a GeoTIFF's GDAL nodata value, or NaN), given
+    /// the lowest height of the rest: they drain like the sea.
+    pub missing: usize,
 }
 
 /// Why a DEM could not be read.
@@ -41,16 +44,17 @@ pub enum DemError {
     },
 }
 
-/// Reads `path` as heights: a greyscale PNG (16 or 8 bits) or a RAW `.r16` / `.raw`
-/// (16-bit little-endian, square unless `size` gives `[width, height]`). A value `v` of
-/// `max` (65535 or 255) is `range.min + v / max * (range.max - range.min)` metres; without a
-/// range, the `height_range` of a `world.json`, `terrain.json` or `manifest.json` beside the
-/// file where there is one, else the value itself in metres (DEMs stored as whole metres).
+/// Reads `path` as heights: a greyscale PNG (16 or 8 bits), a RAW `.r16` / `.raw` (16-bit
+/// little-endian, square unless `size` gives `[width, height]`) or a single-band GeoTIFF
+/// (`.tif`: 8, 16 or 32-bit integers or floats; its GDAL nodata cells get the lowest height of
+/// the rest). An unsigned value `v` of `max` (65535 or 255) is `range.min + v / max *
+/// (range.max - range.min)` metres; without a range, the `height_range` of a `world.json`,
+/// `terrain.json` or `manifest.json` beside the file where there is one (not for TIFF), else
+/// the value itself in metres (DEMs stored as metres). Signed and float samples are metres.
 ///
 /// # Errors
-/// [`DemError`] naming the file: unreadable, not a greyscale PNG or a RAW file of the size
-/// given, larger than [`MAX_DEM_SAMPLES`], or of another format (GeoTIFF is not read: convert
-/// it to a 16-bit PNG or RAW first).
+/// [`DemError`] naming the file: unreadable, not an image this reader knows, not a single band,
+/// a RAW file not of the size given, or larger than [`MAX_DEM_SAMPLES`].
 pub fn read_dem(
     path: &Path,
     size: Option<[usize; 2]>,
@@ -124,15 +128,17 @@ pub fn read_dem(
             (w, h, values, 65535.0)
         }
         "tif" | "tiff" => {
-            return Err(format(
-                "GeoTIFF is not read: convert it to a 16-bit PNG or RAW first (for example \
-                 `gdal_translate -of PNG -ot UInt16 in.tif out.png`) and give its --height-range"
-                    .into(),
-            ))
+            let (w, h, heights, missing) = read_tiff(&bytes, range).map_err(format)?;
+            return Ok(Dem {
+                width: w,
+                height: h,
+                heights,
+                missing,
+            });
         }
         other => {
             return Err(format(format!(
-                "unknown DEM format `.{}` (a 16-bit PNG, .r16 or .raw)",
+                "unknown DEM format `.{}` (a greyscale PNG, .r16, .raw or a GeoTIFF .tif)",
                 other.escape_debug()
             )))
         }
@@ -149,7 +155,72 @@ pub fn read_dem(
         width,
         height,
         heights,
+        missing: 0,
     })
+}
+
+/// A single-band TIFF (a GeoTIFF DEM) as metres: integer samples mapped by `range` where
+/// given (0 to the type's largest value), else taken as metres; float samples as metres.
+/// Returns the size, the heights and how many cells held no data.
+fn read_tiff(
+    bytes: &[u8],
+    range: Option<HeightRange>,
+) -> Result<(usize, usize, Vec<f32>, usize), String> {
+    use tiff::decoder::{Decoder, DecodingResult};
+    let bad = |e: tiff::TiffError| format!("not a TIFF this reader knows: {e}");
+    let mut decoder = Decoder::new(std::io::Cursor::new(bytes)).map_err(bad)?;
+    let (w, h) = decoder.dimensions().map_err(bad)?;
+    let (w, h) = (w as usize, h as usize);
+    check_samples(w, h)?;
+    match decoder.colortype().map_err(bad)? {
+        tiff::ColorType::Gray(_) => {}
+        other => {
+            return Err(format!(
+                "a DEM has one band of heights, this TIFF is {other:?}"
+            ))
+        }
+    }
+    let nodata: Option<f64> = decoder
+        .get_tag_ascii_string(tiff::tags::Tag::GdalNodata)
+        .ok()
+        .and_then(|s| s.trim().trim_end_matches('\0').parse().ok());
+    let scaled = |v: f64, max: f64| match range {
+        Some(r) => f64::from(r.min) + v / max * f64::from(r.max - r.min),
+        None => v,
+    };
+    let values: Vec<f64> = match decoder.read_image().map_err(bad)? {
+        DecodingResult::U8(v) => v.into_iter().map(|x| scaled(f64::from(x), 255.0)).collect(),
+        DecodingResult::U16(v) => v
+            .into_iter()
+            .map(|x| scaled(f64::from(x), 65535.0))
+            .collect(),
+        DecodingResult::I16(v) => v.into_iter().map(f64::from).collect(),
+        DecodingResult::I32(v) => v.into_iter().map(f64::from).collect(),
+        DecodingResult::F32(v) => v.into_iter().map(f64::from).collect(),
+        DecodingResult::F64(v) => v,
+        _ => return Err("the TIFF's sample type is not one a DEM uses".into()),
+    };
+    if values.len() != w * h {
+        return Err(format!(
+            "{} samples, not the {w}x{h} of its header",
+            values.len()
+        ));
+    }
+    let is_missing = |v: f64| !v.is_finite() || nodata == Some(v);
+    let lowest = values
+        .iter()
+        .copied()
+        .filter(|&v| !is_missing(v))
+        .fold(f64::INFINITY, f64::min);
+    if !lowest.is_finite() {
+        return Err("every sample is marked as holding no data".into());
+    }
+    let missing = values.iter().filter(|&&v| is_missing(v)).count();
+    let heights = values
+        .into_iter()
+        .map(|v| if is_missing(v) { lowest } else { v } as f32)
+        .collect();
+    Ok((w, h, heights, missing))
 }
 
 fn check_samples(w: usize, h: usize) -> Result<(), String> {
@@ -175,4 +246,46 @@ fn range_beside(path: &Path) -> Option<HeightRange> {
                 max: r.get("max")?.as_f64()? as f32,
             })
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tiff::encoder::{colortype, TiffEncoder};
+
+    /// A 3x2 float GeoTIFF with one nodata cell reads back as metres, the nodata cell given
+    /// the lowest height of the rest.
+    #[test]
+    fn a_float_geotiff_reads_as_metres_with_its_nodata_filled() {
+        let dir = std::env::temp_dir().join(format!("landform-dem-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("dem.tif");
+        let values = [120.5f32, 130.0, -9999.0, 110.25, 140.0, 150.0];
+        {
+            let file = std::fs::File::create(&path).unwrap();
+            let mut tiff = TiffEncoder::new(file).unwrap();
+            let mut image = tiff.new_image::<colortype::Gray32Float>(3, 2).unwrap();
+            image
+                .encoder()
+                .write_tag(tiff::tags::Tag::GdalNodata, "-9999")
+                .unwrap();
+            image.write_data(&values).unwrap();
+        }
+        let dem = read_dem(&path, None, None).unwrap();
+        assert_eq!((dem.width, dem.height, dem.missing), (3, 2, 1));
+        assert_eq!(
+            dem.heights,
+            vec![120.5, 130.0, 110.25, 110.25, 140.0, 150.0]
+        );
+        // An RGB TIFF is not a DEM.
+        {
+            let file = std::fs::File::create(&path).unwrap();
+            let mut tiff = TiffEncoder::new(file).unwrap();
+            tiff.write_image::<colortype::RGB8>(1, 1, &[1, 2, 3])
+                .unwrap();
+        }
+        let err = read_dem(&path, None, None).unwrap_err().to_string();
+        assert!(err.contains("one band"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
