@@ -54,42 +54,30 @@ pub fn measure(
     let drainage = Drainage::route(heights, w, h, cell, sea_level);
     let found = peaks(heights, w, h, cell);
     let land: Option<Vec<bool>> = sea_level.map(|sea| heights.iter().map(|&z| z > sea).collect());
-    let mut rows = vec![one(
-        "map",
-        &drainage,
-        &found,
-        heights,
-        land.as_deref(),
-        w,
-        cell,
-    )];
+    // The whole field (its land, where there is a sea), then each mask on land.
+    let mut names = vec!["map".to_string()];
+    let mut planes: Vec<Option<Vec<bool>>> = vec![land.clone()];
     for (name, mask) in masks {
-        let mask: Vec<bool> = match &land {
+        names.push(name.clone());
+        planes.push(Some(match &land {
             Some(land) => mask.iter().zip(land).map(|(&m, &l)| m && l).collect(),
             None => mask.clone(),
-        };
-        rows.push(one(name, &drainage, &found, heights, Some(&mask), w, cell));
+        }));
     }
+    let views: Vec<Option<&[bool]>> = planes.iter().map(Option::as_deref).collect();
+    let rows = names
+        .into_iter()
+        .zip(drainage.figures_of(heights, &views))
+        .zip(&views)
+        .map(|((name, figures), &mask)| Measured {
+            name,
+            peaks: peak_figures(&found, mask, w, figures.cells, cell),
+            drainage: figures,
+        })
+        .collect();
     Report {
         rows,
         spectrum: spectrum(heights, w, h),
-    }
-}
-
-fn one(
-    name: &str,
-    drainage: &Drainage,
-    found: &[landform::analyze::relief::Peak],
-    heights: &[f32],
-    mask: Option<&[bool]>,
-    w: usize,
-    cell: f64,
-) -> Measured {
-    let figures = drainage.figures(heights, mask);
-    Measured {
-        name: name.to_string(),
-        peaks: peak_figures(found, mask, w, figures.cells, cell),
-        drainage: figures,
     }
 }
 

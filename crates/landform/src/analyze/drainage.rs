@@ -230,8 +230,37 @@ impl Drainage {
     /// If `heights` or `mask` is not the field's size.
     #[must_use]
     pub fn figures(&self, heights: &[f32], mask: Option<&[bool]>) -> DrainageFigures {
+        self.figures_of(heights, &[mask]).remove(0)
+    }
+
+    /// [`Self::figures`] for each of `masks`: χ, whose passes over the network do not depend
+    /// on the mask, is worked out once for all of them.
+    ///
+    /// # Panics
+    /// If `heights` or a mask is not the field's size.
+    #[must_use]
+    pub fn figures_of(&self, heights: &[f32], masks: &[Option<&[bool]>]) -> Vec<DrainageFigures> {
+        assert_eq!(
+            heights.len(),
+            self.w * self.h,
+            "heights are the routed field's"
+        );
+        let chi = self.chi_concavities(masks);
+        masks
+            .iter()
+            .zip(chi)
+            .map(|(&mask, chi)| self.figures_with(heights, mask, chi))
+            .collect()
+    }
+
+    /// The figures of one mask, its χ concavity given.
+    fn figures_with(
+        &self,
+        heights: &[f32],
+        mask: Option<&[bool]>,
+        chi: Option<(f64, f64)>,
+    ) -> DrainageFigures {
         let n = self.w * self.h;
-        assert_eq!(heights.len(), n, "heights are the routed field's");
         let inside = |i: usize| mask.is_none_or(|m| m[i]);
         let cells = (0..n).filter(|&i| inside(i)).count();
         let channel = |i: usize| inside(i) && self.area[i] >= CHANNEL_AREA;
@@ -276,7 +305,7 @@ impl Drainage {
             cells,
             hack,
             slope_area,
-            chi: self.chi_concavity(&inside),
+            chi,
             stream_share: if cells > 0 {
                 streams as f64 / cells as f64
             } else {
@@ -295,8 +324,8 @@ impl Drainage {
     /// each channel from its outlet; the `θ` at which the channels' heights above their outlets
     /// lie closest to one straight line in χ is the network's concavity. Tried from 0.05 to
     /// 1.0 in steps of 0.05; `None` without enough channel cells. χ runs through the whole
-    /// network; the fit takes the channel cells `inside` holds for.
-    fn chi_concavity(&self, inside: &dyn Fn(usize) -> bool) -> Option<(f64, f64)> {
+    /// network; each mask's fit takes the channel cells it holds for.
+    fn chi_concavities(&self, masks: &[Option<&[bool]>]) -> Vec<Option<(f64, f64)>> {
         const A0: f64 = 1e6;
         let n = self.w * self.h;
         // Each cell's outlet height, outlets first.
@@ -306,7 +335,7 @@ impl Drainage {
             base[i] = if r == i { self.filled[i] } else { base[r] };
         }
         let mut chi = vec![0.0f64; n];
-        let mut best: Option<(f64, f64)> = None;
+        let mut best: Vec<Option<(f64, f64)>> = vec![None; masks.len()];
         for step in 1..=20 {
             let theta = f64::from(step) * 0.05;
             for &i in &self.order {
@@ -317,14 +346,20 @@ impl Drainage {
                     chi[r] + (A0 / self.area[i]).powf(theta) * self.cell * distance(i, r, self.w)
                 };
             }
-            let fit = Fit::of(
-                (0..n)
-                    .filter(|&i| inside(i) && self.area[i] >= CHANNEL_AREA && chi[i] > 0.0)
-                    .map(|i| (chi[i], self.filled[i] - base[i])),
-            );
-            if let Some(fit) = fit {
-                if best.is_none_or(|(_, r2)| fit.r2 > r2) {
-                    best = Some((theta, fit.r2));
+            for (mask, best) in masks.iter().zip(&mut best) {
+                let fit = Fit::of(
+                    (0..n)
+                        .filter(|&i| {
+                            mask.is_none_or(|m| m[i])
+                                && self.area[i] >= CHANNEL_AREA
+                                && chi[i] > 0.0
+                        })
+                        .map(|i| (chi[i], self.filled[i] - base[i])),
+                );
+                if let Some(fit) = fit {
+                    if best.is_none_or(|(_, r2)| fit.r2 > r2) {
+                        *best = Some((theta, fit.r2));
+                    }
                 }
             }
         }
