@@ -31,7 +31,7 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
 }
 
 /// Bytes a sample erosion needs beside the grid (see [`run`]).
-pub const EROSION_BYTES_PER_SAMPLE: usize = 24 + crate::drainage::ROUTING_BYTES_PER_SAMPLE;
+pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
 
 /// Runs `landform generate`.
 ///
@@ -40,9 +40,10 @@ pub const EROSION_BYTES_PER_SAMPLE: usize = 24 + crate::drainage::ROUTING_BYTES_
 pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let config = args.world.config()?;
     // Erosion adds a working copy of the heights, the heights before, the erosion and
-    // deposition masks, the flow map and the erodibility plane: 24 bytes a sample.
+    // deposition masks, the flow map and the erodibility plane: 24 bytes a sample; its lakes
+    // and rivers the water's routing.
     let erosion_bytes = if args.erosion {
-        EROSION_BYTES_PER_SAMPLE
+        EROSION_BYTES_PER_SAMPLE + crate::drainage::ROUTING_BYTES_PER_SAMPLE
     } else {
         0
     };
@@ -83,11 +84,17 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         eroded = Some((maps, seconds));
     }
 
-    let started = Instant::now();
-    let water = eroded
-        .is_some()
-        .then(|| water_of(grid.heights(), grid.region(), config.sea_level));
+    let water = eroded.is_some().then(|| {
+        let started = Instant::now();
+        let water = water_of(grid.heights(), grid.region(), config.sea_level);
+        timings.push(StageTime {
+            stage: "water (lakes and rivers)".into(),
+            seconds: started.elapsed().as_secs_f64(),
+        });
+        water
+    });
     let depth = water.as_ref().map(|w| &w.depth[..]);
+    let started = Instant::now();
     let written = write_world_files(&out, &config, depth, &grid).map_err(Failure::other)?;
     let encoded = started.elapsed().as_secs_f64();
     timings.push(StageTime {
