@@ -75,10 +75,18 @@ pub fn read_dem(
     })?;
     let (width, height, values, max) = match extension.as_str() {
         "png" => {
-            let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-                .map_err(|e| format(format!("not a PNG image: {e}")))?;
-            let (w, h) = (image.width() as usize, image.height() as usize);
+            let not_png = |e: image::ImageError| format(format!("not a PNG image: {e}"));
+            // The size from the header, before any pixel is decoded.
+            let (w, h) = image::ImageReader::with_format(
+                std::io::Cursor::new(&bytes),
+                image::ImageFormat::Png,
+            )
+            .into_dimensions()
+            .map_err(not_png)?;
+            let (w, h) = (w as usize, h as usize);
             check_samples(w, h).map_err(format)?;
+            let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+                .map_err(not_png)?;
             match image {
                 image::DynamicImage::ImageLuma16(g) => (w, h, g.into_raw(), 65535.0),
                 image::DynamicImage::ImageLuma8(g) => (
@@ -159,8 +167,9 @@ pub fn read_dem(
     })
 }
 
-/// A single-band TIFF (a GeoTIFF DEM) as metres: integer samples mapped by `range` where
-/// given (0 to the type's largest value), else taken as metres; float samples as metres.
+/// A single-band TIFF (a GeoTIFF DEM) as metres: unsigned samples mapped by `range` where
+/// given (0 to the type's largest value), else taken as metres; signed and float samples as
+/// metres; the file's GDAL nodata value matched on the samples as stored.
 /// Returns the size, the heights and how many cells held no data.
 fn read_tiff(
     bytes: &[u8],
@@ -184,20 +193,15 @@ fn read_tiff(
         .get_tag_ascii_string(tiff::tags::Tag::GdalNodata)
         .ok()
         .and_then(|s| s.trim().trim_end_matches('\0').parse().ok());
-    let scaled = |v: f64, max: f64| match range {
-        Some(r) => f64::from(r.min) + v / max * f64::from(r.max - r.min),
-        None => v,
-    };
-    let values: Vec<f64> = match decoder.read_image().map_err(bad)? {
-        DecodingResult::U8(v) => v.into_iter().map(|x| scaled(f64::from(x), 255.0)).collect(),
-        DecodingResult::U16(v) => v
-            .into_iter()
-            .map(|x| scaled(f64::from(x), 65535.0))
-            .collect(),
-        DecodingResult::I16(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::I32(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::F32(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::F64(v) => v,
+    // The samples as the file holds them, and the largest value of an unsigned type, which
+    // `range` maps to its top; nodata is the file's own value, so it is matched before scaling.
+    let (values, unsigned_max): (Vec<f64>, Option<f64>) = match decoder.read_image().map_err(bad)? {
+        DecodingResult::U8(v) => (v.into_iter().map(f64::from).collect(), Some(255.0)),
+        DecodingResult::U16(v) => (v.into_iter().map(f64::from).collect(), Some(65535.0)),
+        DecodingResult::I16(v) => (v.into_iter().map(f64::from).collect(), None),
+        DecodingResult::I32(v) => (v.into_iter().map(f64::from).collect(), None),
+        DecodingResult::F32(v) => (v.into_iter().map(f64::from).collect(), None),
+        DecodingResult::F64(v) => (v, None),
         _ => return Err("the TIFF's sample type is not one a DEM uses".into()),
     };
     if values.len() != w * h {
@@ -206,11 +210,16 @@ fn read_tiff(
             values.len()
         ));
     }
+    let metres = |v: f64| match (range, unsigned_max) {
+        (Some(r), Some(max)) => f64::from(r.min) + v / max * f64::from(r.max - r.min),
+        _ => v,
+    };
     let is_missing = |v: f64| !v.is_finite() || nodata == Some(v);
     let lowest = values
         .iter()
         .copied()
         .filter(|&v| !is_missing(v))
+        .map(metres)
         .fold(f64::INFINITY, f64::min);
     if !lowest.is_finite() {
         return Err("every sample is marked as holding no data".into());
@@ -218,7 +227,7 @@ fn read_tiff(
     let missing = values.iter().filter(|&&v| is_missing(v)).count();
     let heights = values
         .into_iter()
-        .map(|v| if is_missing(v) { lowest } else { v } as f32)
+        .map(|v| if is_missing(v) { lowest } else { metres(v) } as f32)
         .collect();
     Ok((w, h, heights, missing))
 }
@@ -277,6 +286,24 @@ mod tests {
             dem.heights,
             vec![120.5, 130.0, 110.25, 110.25, 140.0, 150.0]
         );
+        // A 16-bit file with a range: nodata is the stored value, matched before scaling.
+        {
+            let file = std::fs::File::create(&path).unwrap();
+            let mut tiff = TiffEncoder::new(file).unwrap();
+            let mut image = tiff.new_image::<colortype::Gray16>(3, 1).unwrap();
+            image
+                .encoder()
+                .write_tag(tiff::tags::Tag::GdalNodata, "0")
+                .unwrap();
+            image.write_data(&[0u16, 65535, 13107]).unwrap();
+        }
+        let range = HeightRange {
+            min: 100.0,
+            max: 200.0,
+        };
+        let dem = read_dem(&path, None, Some(range)).unwrap();
+        assert_eq!(dem.missing, 1);
+        assert_eq!(dem.heights, vec![120.0, 200.0, 120.0]);
         // An RGB TIFF is not a DEM.
         {
             let file = std::fs::File::create(&path).unwrap();
