@@ -247,6 +247,23 @@ pub fn run_script(script: &str, dir: &Path, name: &str, bin: &Path) -> std::proc
         .expect("run bash")
 }
 
+/// Holds the generated page at `page` (relative to the repository) to `made`: with
+/// `LANDFORM_BLESS` set, writes it; otherwise fails, saying what changed (`why`) and the command
+/// that writes it anew (`bless`), when the committed page differs.
+pub fn check_generated_page(page: &str, made: &str, why: &str, bless: &str) {
+    let path = repo().join(page);
+    if std::env::var_os("LANDFORM_BLESS").is_some() {
+        std::fs::write(&path, made).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        return;
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == made,
+        "{} is not {why}: run `LANDFORM_BLESS=1 {bless}` and commit the page",
+        path.display()
+    );
+}
+
 #[test]
 fn shrink_makes_sizes_small_and_keeps_the_rest() {
     assert_eq!(

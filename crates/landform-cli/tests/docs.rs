@@ -100,17 +100,10 @@ fn command_reference() -> String {
 
 #[test]
 fn the_command_reference_is_the_binarys_help() {
-    let path = crate::doc_blocks::repo().join("docs/guide/src/reference/commands.md");
-    let made = command_reference();
-    if std::env::var_os("LANDFORM_BLESS").is_some() {
-        std::fs::write(&path, &made).expect("write the command reference");
-        return;
-    }
-    let committed = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        committed == made,
-        "{} is not the binary's help any more (a flag added, renamed or re-documented): run \
-         `LANDFORM_BLESS=1 cargo test -p landform-cli docs` and commit the page",
-        path.display()
+    crate::doc_blocks::check_generated_page(
+        "docs/guide/src/reference/commands.md",
+        &command_reference(),
+        "the binary's help any more (a flag added, renamed or re-documented)",
+        "cargo test -p landform-cli docs",
     );
 }

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::doc_blocks::{all_blocks, repo, run_script, script_for, Kind};
+use crate::doc_blocks::{all_blocks, check_generated_page, run_script, script_for, Kind};
 use crate::render::renderer;
 
 /// The explorer's lines of a block with a view distance short enough for a test.
@@ -73,17 +73,10 @@ fn flag_reference() -> String {
 
 #[test]
 fn the_explorer_flag_reference_is_the_binarys_help() {
-    let path = repo().join("docs/guide/src/reference/landform-view.md");
-    let made = flag_reference();
-    if std::env::var_os("LANDFORM_BLESS").is_some() {
-        std::fs::write(&path, &made).expect("write the flag reference");
-        return;
-    }
-    let committed = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        committed == made,
-        "{} is not the explorer's help any more: run `LANDFORM_BLESS=1 cargo test -p \
-         landform-view docs` and commit the page",
-        path.display()
+    check_generated_page(
+        "docs/guide/src/reference/landform-view.md",
+        &flag_reference(),
+        "the explorer's help any more",
+        "cargo test -p landform-view docs",
     );
 }
