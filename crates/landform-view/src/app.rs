@@ -414,6 +414,7 @@ impl App {
             ui.add(egui::Slider::new(&mut self.look.sun_azimuth, 0.0..=360.0).text("sun azimuth"));
             ui.add(egui::Slider::new(&mut self.look.sun_elevation, -5.0..=90.0).text("sun elevation"));
             ui.add(egui::Slider::new(&mut self.look.wind, 0.0..=1.0).text("wind"));
+            ui.checkbox(&mut self.look.shadows, "sun shadows");
             ui.add(egui::Slider::new(&mut settings.view_distance, 500.0..=8000.0).text("view distance"));
             ui.checkbox(&mut settings.flat, "flat shading");
             self.look.flat = settings.flat;

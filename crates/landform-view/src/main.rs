@@ -80,6 +80,10 @@ struct Args {
     /// `--wind` freezes the sway at one moment.
     #[arg(long, value_name = "S", value_parser = parse_unit)]
     wind: Option<f32>,
+    /// Sun shadows on the terrain and the plants (cascaded shadow maps out to the view
+    /// distance): `on` or `off`.
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    shadows: String,
     /// View distance in metres.
     #[arg(long, default_value_t = 4000.0)]
     view_distance: f64,
@@ -259,6 +263,8 @@ fn look(args: &Args, world: &World) -> Look {
                 DEFAULT_WIND
             },
         ),
+        shadows: args.shadows == "on",
+        shadow_distance: args.view_distance as f32,
         ..Look::default()
     }
 }

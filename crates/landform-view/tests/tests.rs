@@ -6,6 +6,7 @@
 mod doc_blocks;
 mod docs;
 mod editing;
+mod light;
 mod panels;
 mod plants;
 mod render;

@@ -10,6 +10,7 @@ mod gpu_mesh;
 mod pipelines;
 mod plants;
 mod readback;
+mod shadows;
 mod sky;
 mod textures;
 
@@ -21,12 +22,17 @@ use landform::mesh::Mesh;
 
 pub use crate::geometry::{Geometry, GpuVertex};
 pub use gpu_mesh::GpuMesh;
+pub use shadows::{cascades, splits, Cascade, CASCADES};
 pub use sky::{SkyboxFaces, SKYBOX_FACES};
 
 use crate::camera::{Camera, Frustum};
 use crate::ground::GroundLayers;
 use crate::vegetation::{ChunkPlants, SpeciesDraw, VegetationSettings};
 use pipelines::{DepthTarget, PipelineSpec};
+
+/// Plants cast shadows into the cascades that begin nearer than this, metres (beyond it a
+/// plant's shadow is under a texel of the map).
+const PLANT_SHADOW_DISTANCE: f32 = 1000.0;
 
 /// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -59,6 +65,10 @@ pub struct Look {
     pub wind: f32,
     /// Seconds on the wind's clock: the sway's phase (screenshots keep it fixed).
     pub time: f32,
+    /// Sun shadows on the terrain and the plants.
+    pub shadows: bool,
+    /// How far from the eye shadows reach, metres (the explorer's view distance).
+    pub shadow_distance: f32,
 }
 
 impl Default for Look {
@@ -76,6 +86,8 @@ impl Default for Look {
             textured: true,
             wind: 0.0,
             time: 0.0,
+            shadows: true,
+            shadow_distance: 4000.0,
         }
     }
 }
@@ -103,6 +115,11 @@ struct Globals {
     horizon: [f32; 4],
     params: [f32; 4],
     ground: [f32; 4],
+    shadow_matrices: [[[f32; 4]; 4]; CASCADES],
+    shadow_ends: [f32; 4],
+    shadow_texels: [f32; 4],
+    /// xyz: the camera's forward; w: 1 with shadows.
+    view_dir: [f32; 4],
 }
 
 /// What one frame draws: chunk meshes and, optionally, their plants.
@@ -147,6 +164,10 @@ pub struct Renderer {
     terrain: wgpu::RenderPipeline,
     water: wgpu::RenderPipeline,
     plant: wgpu::RenderPipeline,
+    /// The sun's shadow maps and the depth-only pipelines that draw casters into them.
+    shadow: shadows::ShadowMap,
+    cast_terrain: wgpu::RenderPipeline,
+    cast_plant: wgpu::RenderPipeline,
     texture_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     /// The ground layers of the `textured` mode.
@@ -244,9 +265,28 @@ impl Renderer {
             },
             count: None,
         };
+        // The globals, and the sun's shadow maps with their comparison sampler.
         let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
-            entries: &[uniform_entry(wgpu::ShaderStages::VERTEX_FRAGMENT)],
+            entries: &[
+                uniform_entry(wgpu::ShaderStages::VERTEX_FRAGMENT),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+            ],
         });
         let chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("chunk"),
@@ -258,13 +298,24 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let shadow = shadows::ShadowMap::new(&device, &globals);
         let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
             layout: &globals_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&shadow.array_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow.sampler),
+                },
+            ],
         });
         let texture_layout = textures::layout(
             &device,
@@ -333,6 +384,28 @@ impl Renderer {
                 ..spec("plants", &plant_layout, "vs_plant", "fs_plant")
             },
         );
+        let cast_terrain_layout = pipelines::layout(
+            &device,
+            "terrain casters",
+            &[Some(&shadow.caster_layout), Some(&chunk_layout)],
+        );
+        let cast_plant_layout = pipelines::layout(
+            &device,
+            "plant casters",
+            &[Some(&shadow.caster_layout), None, Some(&texture_layout)],
+        );
+        let cast_terrain = shadows::caster_pipeline(
+            &device,
+            ("terrain casters", &cast_terrain_layout, &shader),
+            ("vs_cast_terrain", None),
+            &[Some(GpuVertex::LAYOUT)],
+        );
+        let cast_plant = shadows::caster_pipeline(
+            &device,
+            ("plant casters", &cast_plant_layout, &shader),
+            ("vs_cast_plant", Some("fs_cast_plant")),
+            &[Some(GpuVertex::LAYOUT), Some(plants::GpuPlant::LAYOUT)],
+        );
         let layers = [
             crate::ground::Material::Rock.texture(),
             crate::ground::Material::Snow.texture(),
@@ -341,6 +414,9 @@ impl Renderer {
         let ground = textures::group(&device, &texture_layout, &view, &sampler);
         Ok(Self {
             plant,
+            shadow,
+            cast_terrain,
+            cast_plant,
             texture_layout,
             sampler,
             ground,
@@ -483,6 +559,16 @@ impl Renderer {
         let view_proj = camera.view_proj(origin, aspect, look.far);
         let sun = look.sun_direction();
         let eye = (camera.position - origin).as_vec3();
+        let forward = camera.forward();
+        // Shadows while the sun is above the horizon.
+        let shadowed = look.shadows && sun.y > 0.01;
+        let cascades = shadows::cascades(
+            (camera.position, forward),
+            (camera.fov_y, aspect),
+            origin,
+            sun,
+            look.shadow_distance.min(look.far),
+        );
         let globals = Globals {
             view_proj: view_proj.to_cols_array_2d(),
             inv_view_proj: view_proj.inverse().to_cols_array_2d(),
@@ -498,30 +584,66 @@ impl Renderer {
             ],
             // The wind's clock wraps every hour, so f32 keeps its phase precise.
             ground: [0.0, 4.0, look.wind, look.time.rem_euclid(3600.0)],
+            shadow_matrices: cascades.map(|c| c.view_proj.to_cols_array_2d()),
+            shadow_ends: cascades.map(|c| c.end),
+            shadow_texels: cascades.map(|c| c.texel),
+            view_dir: [
+                forward.x,
+                forward.y,
+                forward.z,
+                if shadowed { 1.0 } else { 0.0 },
+            ],
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         let frustum = Frustum::from_matrix(view_proj);
         let mut stats = FrameStats::default();
+        // Each mesh's box relative to the render origin; every mesh that the view or a
+        // cascade sees gets its offset written.
+        let boxes: Vec<(Vec3, Vec3)> = scene
+            .meshes
+            .iter()
+            .map(|m| {
+                let shift = (m.origin - origin).as_vec3();
+                (m.bounds.0 + shift, m.bounds.1 + shift)
+            })
+            .collect();
+        let in_view: Vec<bool> = boxes
+            .iter()
+            .map(|&(lo, hi)| frustum.intersects(lo, hi))
+            .collect();
+        let casters: Vec<Vec<usize>> = if shadowed {
+            cascades
+                .iter()
+                .map(|c| {
+                    let f = Frustum::from_matrix(c.view_proj);
+                    (0..boxes.len())
+                        .filter(|&i| f.intersects(boxes[i].0, boxes[i].1))
+                        .collect()
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut used = in_view.clone();
+        for &i in casters.iter().flatten() {
+            used[i] = true;
+        }
+        for (m, _) in scene.meshes.iter().zip(&used).filter(|(_, &u)| u) {
+            let shift = (m.origin - origin).as_vec3();
+            self.queue.write_buffer(
+                &m.offset,
+                0,
+                bytemuck::bytes_of(&[shift.x, shift.y, shift.z, 0.0]),
+            );
+        }
         let visible: Vec<&GpuMesh> = scene
             .meshes
             .iter()
-            .copied()
-            .filter(|m| {
-                let shift = (m.origin - origin).as_vec3();
-                let inside = frustum.intersects(m.bounds.0 + shift, m.bounds.1 + shift);
-                if inside {
-                    self.queue.write_buffer(
-                        &m.offset,
-                        0,
-                        bytemuck::bytes_of(&[shift.x, shift.y, shift.z, 0.0]),
-                    );
-                } else {
-                    stats.culled += 1;
-                }
-                inside
-            })
+            .zip(&in_view)
+            .filter_map(|(m, &inside)| inside.then_some(*m))
             .collect();
+        stats.culled = (scene.meshes.len() - visible.len()) as u32;
         let mut depth = self
             .depth
             .lock()
@@ -561,6 +683,19 @@ impl Renderer {
             self.queue.write_buffer(instances, 0, bytes);
         }
         let mut encoder = self.device.create_command_encoder(&Default::default());
+        if shadowed {
+            self.shadow.write(&self.queue, &cascades);
+            for (c, list) in casters.iter().enumerate() {
+                let plants = (c == 0 || cascades[c - 1].end < PLANT_SHADOW_DISTANCE)
+                    && !gathered.batches.is_empty();
+                self.cast_shadows(
+                    &mut encoder,
+                    c,
+                    list.iter().map(|&i| scene.meshes[i]),
+                    plants.then_some((&gathered, instances)),
+                );
+            }
+        }
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
@@ -619,6 +754,46 @@ impl Renderer {
         }
         self.queue.submit([encoder.finish()]);
         stats
+    }
+
+    /// Draws the casters of cascade `c` into its depth map: `meshes`, and the plants of
+    /// `plants` (the view's gathered instances) where given.
+    fn cast_shadows<'m>(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        c: usize,
+        meshes: impl Iterator<Item = &'m GpuMesh>,
+        plants: Option<(&plants::Gathered, &wgpu::Buffer)>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadow cascade"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.shadow.layer_views[c],
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let offset = [self.shadow.stride * c as u32];
+        pass.set_pipeline(&self.cast_terrain);
+        pass.set_bind_group(0, &self.shadow.caster_group, &offset);
+        for m in meshes {
+            pass.set_bind_group(1, &m.bind_group, &[]);
+            pass.set_vertex_buffer(0, m.vertices.slice(..));
+            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..m.index_count, 0, 0..1);
+        }
+        if let Some((gathered, instances)) = plants {
+            pass.set_pipeline(&self.cast_plant);
+            pass.set_bind_group(0, &self.shadow.caster_group, &offset);
+            plants::draw(&mut pass, &self.models, gathered, instances);
+        }
     }
 
     /// Renders offscreen and reads the picture back as tightly packed sRGB RGBA8.

@@ -16,6 +16,13 @@ struct Globals {
     // x: unused; y: metres per repeat of a ground texture; z: wind strength, 0 to 1; w: the
     // wind's clock in seconds.
     ground: vec4<f32>,
+    // The sun's shadow cascades: light view-projections (relative to the render origin), the
+    // view depth where each ends and the metres of one texel of each.
+    shadow_matrices: array<mat4x4<f32>, 4>,
+    shadow_ends: vec4<f32>,
+    shadow_texels: vec4<f32>,
+    // xyz: the camera's forward; w: 1 with shadows.
+    view_dir: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> g: Globals;

@@ -15,6 +15,9 @@ struct Chunk {
 // plants.
 @group(2) @binding(0) var layers: texture_2d_array<f32>;
 @group(2) @binding(1) var layer_sampler: sampler;
+// The sun's shadow cascades, one layer each, and their comparison sampler.
+@group(0) @binding(1) var shadow_maps: texture_depth_2d_array;
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -59,14 +62,44 @@ fn fog(colour: vec3<f32>, world: vec3<f32>) -> vec3<f32> {
     return mix(colour, g.horizon.rgb, clamp(amount, 0.0, 1.0));
 }
 
-// Blinn-Phong: ambient from the sky, the sun's diffuse light, and a highlight of `shininess`
-// scaled by `gloss` (ground is matte, water glossy).
-fn shade(albedo: vec3<f32>, n: vec3<f32>, world: vec3<f32>, shininess: f32, gloss: f32) -> vec3<f32> {
+// The share of the sunlight that reaches `world` on a surface facing `n`: 1 in the open, 0 in
+// shadow. The cascade is picked by view depth; the point is pushed off the surface along its
+// normal by a texel or more (more where the sun grazes it) against shadow acne, and four
+// filtered comparisons (each 2x2 texels) soften the edge; shadows fade out over the last tenth
+// of their distance.
+fn sunlight(world: vec3<f32>, n: vec3<f32>) -> f32 {
+    let depth = dot(world - g.camera.xyz, g.view_dir.xyz);
+    let end = g.shadow_ends.w;
+    if (g.view_dir.w < 0.5 || depth > end) {
+        return 1.0;
+    }
+    var c = 3u;
+    if (depth <= g.shadow_ends.z) { c = 2u; }
+    if (depth <= g.shadow_ends.y) { c = 1u; }
+    if (depth <= g.shadow_ends.x) { c = 0u; }
+    let texel = g.shadow_texels[c];
+    let grazing = 1.0 - clamp(dot(n, g.sun.xyz), 0.0, 1.0);
+    let p = world + n * texel * (1.0 + 2.0 * grazing);
+    let q = g.shadow_matrices[c] * vec4<f32>(p, 1.0);
+    let uv = vec2<f32>(q.x * 0.5 + 0.5, 0.5 - q.y * 0.5);
+    let d = 0.75 / f32(textureDimensions(shadow_maps).x);
+    var lit = 0.0;
+    lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(-d, -d), c, q.z);
+    lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(d, -d), c, q.z);
+    lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(-d, d), c, q.z);
+    lit += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + vec2<f32>(d, d), c, q.z);
+    return mix(lit * 0.25, 1.0, smoothstep(0.9 * end, end, depth));
+}
+
+// Blinn-Phong: ambient from the sky, the sun's diffuse light (times `light`, the share that
+// is not in shadow), and a highlight of `shininess` scaled by `gloss` (ground is matte, water
+// glossy).
+fn shade(albedo: vec3<f32>, n: vec3<f32>, world: vec3<f32>, shininess: f32, gloss: f32, light: f32) -> vec3<f32> {
     let l = g.sun.xyz;
     let v = normalize(g.camera.xyz - world);
     let h = normalize(l + v);
-    let diffuse = max(dot(n, l), 0.0);
-    let specular = pow(max(dot(n, h), 0.0), shininess) * g.sun.w * gloss * step(0.0, dot(n, l));
+    let diffuse = max(dot(n, l), 0.0) * light;
+    let specular = pow(max(dot(n, h), 0.0), shininess) * g.sun.w * gloss * step(0.0, dot(n, l)) * light;
     let sun_colour = vec3<f32>(1.0, 0.96, 0.88);
     let ambient = g.params.z * mix(g.horizon.rgb, g.zenith.rgb, 0.5 + 0.5 * n.y);
     return albedo * (ambient + diffuse * sun_colour) + specular * sun_colour;
@@ -84,7 +117,8 @@ fn fs_terrain(in: VertexOut) -> @location(0) vec4<f32> {
     if (g.params.w > 0.5) {
         albedo = ground_albedo(in, n);
     }
-    let lit = shade(albedo, n, in.world, 24.0, 0.2);
+    let light = sunlight(in.world, normalize(in.normal));
+    let lit = shade(albedo, n, in.world, 24.0, 0.2, light);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 
@@ -160,12 +194,16 @@ struct PlantOut {
     @location(4) fade: f32,
 };
 
-@vertex
-fn vs_plant(v: VertexIn, p: PlantIn) -> PlantOut {
+// The instance's yaw as a rotation about the vertical.
+fn plant_turn(p: PlantIn) -> mat3x3<f32> {
     let c = cos(p.position_yaw.w);
     let s = sin(p.position_yaw.w);
-    let turn = mat3x3<f32>(vec3<f32>(c, 0.0, s), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(-s, 0.0, c));
-    var world = p.position_yaw.xyz + turn * (v.position * p.params.x);
+    return mat3x3<f32>(vec3<f32>(c, 0.0, s), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(-s, 0.0, c));
+}
+
+// Where a plant's vertex lies, relative to the render origin, bent by the wind.
+fn plant_world(v: VertexIn, p: PlantIn) -> vec3<f32> {
+    var world = p.position_yaw.xyz + plant_turn(p) * (v.position * p.params.x);
     // Wind: the model bends along the wind, not at all at its base and most at its top
     // (quadratic in height), in a slow sway and a faster flutter whose phases come from the
     // instance's position, so neighbours do not move in step.
@@ -178,14 +216,26 @@ fn vs_plant(v: VertexIn, p: PlantIn) -> PlantOut {
         let bend = wind * 0.012 * h * h * (0.6 + 0.4 * sway);
         world = world + vec3<f32>(0.8, 0.0, 0.6) * bend;
     }
+    return world;
+}
+
+// How far a plant is faded out at its distance: 1 drawn, 0 gone.
+fn plant_fade(p: PlantIn) -> f32 {
+    let distance = length(p.position_yaw.xyz - g.camera.xyz);
+    return clamp((p.params.z - distance) / max(p.params.z - p.params.y, 1.0), 0.0, 1.0);
+}
+
+@vertex
+fn vs_plant(v: VertexIn, p: PlantIn) -> PlantOut {
+    let turn = plant_turn(p);
+    let world = plant_world(v, p);
     var out: PlantOut;
     out.clip = g.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
     out.normal = turn * v.normal;
     out.albedo = srgb_to_linear(v.color.rgb);
     out.uv = v.uv;
-    let distance = length(p.position_yaw.xyz - g.camera.xyz);
-    out.fade = clamp((p.params.z - distance) / max(p.params.z - p.params.y, 1.0), 0.0, 1.0);
+    out.fade = plant_fade(p);
     return out;
 }
 
@@ -205,7 +255,8 @@ fn fs_plant(in: PlantOut) -> @location(0) vec4<f32> {
     var n = normalize(in.normal);
     // Leaves and blades are seen from both sides.
     if (dot(n, g.camera.xyz - in.world) < 0.0) { n = -n; }
-    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0, 0.3);
+    let light = sunlight(in.world, n);
+    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0, 0.3, light);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 
@@ -228,7 +279,8 @@ fn vs_water(@builtin(vertex_index) i: u32) -> VertexOut {
 
 @fragment
 fn fs_water(in: VertexOut) -> @location(0) vec4<f32> {
-    let lit = shade(in.albedo, vec3<f32>(0.0, 1.0, 0.0), in.world, 96.0, 1.0);
+    let up = vec3<f32>(0.0, 1.0, 0.0);
+    let lit = shade(in.albedo, up, in.world, 96.0, 1.0, sunlight(in.world, up));
     return vec4<f32>(fog(lit, in.world), 0.82);
 }
 
@@ -246,4 +298,40 @@ fn fs_sky(in: SkyOut) -> @location(0) vec4<f32> {
     let glow = pow(max(sun, 0.0), 256.0) * 0.35;
     colour = colour + vec3<f32>(1.0, 0.9, 0.7) * (disc * 4.0 + glow);
     return vec4<f32>(colour, 1.0);
+}
+
+// Shadow casters: depth only, from the sun's view of one cascade (by dynamic offset).
+struct Caster {
+    view_proj: mat4x4<f32>,
+};
+
+@group(0) @binding(3) var<uniform> caster: Caster;
+
+@vertex
+fn vs_cast_terrain(v: VertexIn) -> @builtin(position) vec4<f32> {
+    return caster.view_proj * vec4<f32>(v.position + chunk.offset.xyz, 1.0);
+}
+
+struct CastPlantOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) fade: f32,
+};
+
+@vertex
+fn vs_cast_plant(v: VertexIn, p: PlantIn) -> CastPlantOut {
+    var out: CastPlantOut;
+    out.clip = caster.view_proj * vec4<f32>(plant_world(v, p), 1.0);
+    out.uv = v.uv;
+    out.fade = plant_fade(p);
+    return out;
+}
+
+// Cut-out leaves cast cut-out shadows; a plant fading out casts none past half its fade.
+@fragment
+fn fs_cast_plant(in: CastPlantOut) {
+    let texel = textureSampleLevel(layers, layer_sampler, in.uv, 0, 0.0);
+    if (texel.a < 0.5 || in.fade < 0.5) {
+        discard;
+    }
 }
