@@ -86,6 +86,8 @@ pub struct App {
     export: Option<std::thread::JoinHandle<Result<std::path::PathBuf, String>>>,
     export_progress: Arc<crate::editor::ExportProgress>,
     minimap: crate::minimap::Minimap,
+    /// The HUD's time of day, hours: moving it moves the sun.
+    hours: f32,
 }
 
 impl App {
@@ -108,6 +110,7 @@ impl App {
             frame_times: Vec::new(),
             error: None,
             device_lost: Arc::default(),
+            hours: 10.0,
             skybox: None,
             assets: None,
             vegetation: VegetationSettings::default(),
@@ -267,6 +270,16 @@ impl App {
         self
     }
 
+    /// Starts the HUD's clock at `hours` (local solar time), where the sun already stands;
+    /// without it the clock reads 10:00 until the slider moves the sun.
+    #[must_use]
+    pub fn with_time_of_day(mut self, hours: Option<f32>) -> Self {
+        if let Some(h) = hours {
+            self.hours = h;
+        }
+        self
+    }
+
     /// Opens the window and runs until it closes.
     ///
     /// # Errors
@@ -411,6 +424,10 @@ impl App {
             ui.label(format!("speed: {:.0} m/s (wheel)  walk: {} (G)", self.speed, if self.walk { "on" } else { "off" }));
             ui.separator();
             ui.add(egui::Slider::new(&mut self.look.fog_density, 0.0..=0.003).text("fog"));
+            if ui.add(egui::Slider::new(&mut self.hours, 0.0..=24.0).text("time of day")).changed() {
+                (self.look.sun_azimuth, self.look.sun_elevation) = crate::renderer::sun_at(self.hours);
+            }
+            ui.add(egui::Slider::new(&mut self.look.turbidity, 1.7..=10.0).text("haze"));
             ui.add(egui::Slider::new(&mut self.look.sun_azimuth, 0.0..=360.0).text("sun azimuth"));
             ui.add(egui::Slider::new(&mut self.look.sun_elevation, -5.0..=90.0).text("sun elevation"));
             ui.add(egui::Slider::new(&mut self.look.wind, 0.0..=1.0).text("wind"));

@@ -16,7 +16,8 @@ pub struct GpuVertex {
     pub normal: [f32; 3],
     /// Texture coordinate.
     pub uv: [f32; 2],
-    /// sRGB colour and alpha.
+    /// sRGB colour; alpha: the share of the sky the vertex sees (terrain's ambient
+    /// occlusion, 255 for plants and models).
     pub color: [u8; 4],
     /// Weights (0 to 255) of the eight ground layers of the `textured` mode.
     pub materials: [u8; 8],

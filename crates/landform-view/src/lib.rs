@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod ground;
 pub mod minimap;
 pub mod models;
+pub mod occlusion;
 pub mod panels;
 pub mod renderer;
 pub mod streaming;

@@ -14,7 +14,7 @@ use landform::World;
 use landform_io::options::{self, WorldSource};
 use landform_view::app::Assets;
 use landform_view::camera::Camera;
-use landform_view::renderer::{instance, Look, Renderer, SkyboxFaces};
+use landform_view::renderer::{instance, parse_time, sun_at, Look, Renderer, SkyboxFaces};
 use landform_view::streaming::{StreamSettings, Streamer};
 use landform_view::vegetation::VegetationSettings;
 
@@ -75,6 +75,14 @@ struct Args {
     /// Sun `azimuth,elevation` in degrees.
     #[arg(long, default_value = "135,35", value_parser = parse_pair, allow_hyphen_values = true)]
     sun: (f32, f32),
+    /// Time of day `HH:MM` (local solar time, 45° north, a day in early May): it places the
+    /// sun, and the sky, the sunlight and the fog follow. Instead of `--sun`.
+    #[arg(long, value_name = "HH:MM", value_parser = parse_time, conflicts_with = "sun")]
+    time: Option<f32>,
+    /// Haze of the air, 1.7 (very clear) to 10 (thick haze): the sky's colour, the sunlight's
+    /// and the fog's.
+    #[arg(long, default_value_t = 2.5, value_parser = parse_turbidity)]
+    turbidity: f32,
     /// Wind strength, 0 (still) to 1 (a gale): plants sway. By default 0.3 in the window and 0
     /// in `--screenshot` and the benchmarks, so their pictures stay the same; a screenshot with
     /// `--wind` freezes the sway at one moment.
@@ -95,8 +103,9 @@ struct Args {
     #[arg(long, value_name = "DIR")]
     skybox: Option<PathBuf>,
     /// Fly a fixed path for N frames offscreen (80 m/s north, 60 simulated frames a second),
-    /// with plants and without, printing frame-time percentiles, triangles, draw calls and
-    /// plants drawn; then time a cold view until it is fully eroded.
+    /// with plants and without (and, with shadows on, with plants and no shadows), printing
+    /// frame-time percentiles, triangles, draw calls and plants drawn; then time a cold view
+    /// until it is fully eroded.
     #[arg(long, value_name = "N")]
     bench_frames: Option<u32>,
     /// Make N edits of the world (a biome's height multiplier) in a loaded view, with erosion
@@ -119,6 +128,15 @@ fn parse_ground(s: &str) -> Result<Ground, String> {
         options::parse_color_mode(s)
             .map(Ground::Vertex)
             .map_err(|e| format!("{e}, or textured"))
+    }
+}
+
+fn parse_turbidity(s: &str) -> Result<f32, String> {
+    let v: f32 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    if (1.7..=10.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not between 1.7 and 10"))
     }
 }
 
@@ -248,11 +266,13 @@ fn start_camera(args: &Args, world: &World, pitch: f32) -> Camera {
 
 /// Fog, sun and shading from the flags; the water plane at `world`'s sea level.
 fn look(args: &Args, world: &World) -> Look {
+    let sun = args.time.map_or(args.sun, sun_at);
     Look {
         water_level: world.config().sea_level,
         fog_density: args.fog,
-        sun_azimuth: args.sun.0,
-        sun_elevation: args.sun.1,
+        sun_azimuth: sun.0,
+        sun_elevation: sun.1,
+        turbidity: args.turbidity,
         flat: args.flat,
         textured: args.color_mode == Ground::Textured,
         wind: args.wind.unwrap_or(
@@ -409,11 +429,14 @@ fn fly(
     world: &World,
     renderer: &Renderer,
     streamer: &mut Streamer,
-    vegetation: VegetationSettings,
+    (vegetation, shadows): (VegetationSettings, bool),
     frames: u32,
 ) -> anyhow::Result<Flight> {
     let start = start_camera(args, world, -8.0);
-    let look = look(args, world);
+    let look = Look {
+        shadows,
+        ..look(args, world)
+    };
     let target = renderer.device().create_texture(&wgpu::TextureDescriptor {
         label: Some("bench"),
         size: wgpu::Extent3d {
@@ -476,8 +499,14 @@ fn bench_frames(
         threads,
         if settings.erosion { "on" } else { "off" },
     );
+    // Plants on and off with the flags' shadows; then, with shadows on, plants without them.
+    let shadows = args.shadows == "on";
+    let mut flights = vec![(true, shadows), (false, shadows)];
+    if shadows {
+        flights.push((true, false));
+    }
     let mut results = Vec::new();
-    for plants in [true, false] {
+    for (plants, shadows) in flights {
         let settings = StreamSettings {
             plants_up_to_lod: plants.then_some(1),
             erosion: false,
@@ -497,11 +526,19 @@ fn bench_frames(
             enabled: plants,
             ..vegetation(args)
         };
-        let flight = fly(args, &world, &renderer, &mut streamer, vegetation, frames)?;
-        flight.print(if plants {
-            "vegetation on "
-        } else {
-            "vegetation off"
+        let flight = fly(
+            args,
+            &world,
+            &renderer,
+            &mut streamer,
+            (vegetation, shadows),
+            frames,
+        )?;
+        flight.print(match (plants, shadows) {
+            (true, true) => "vegetation on, shadows on  ",
+            (false, true) => "vegetation off, shadows on ",
+            (true, false) => "vegetation on, shadows off ",
+            (false, false) => "vegetation off, shadows off",
         });
         results.push(flight);
     }
@@ -514,6 +551,12 @@ fn bench_frames(
         "vegetation costs {:.2}x the bare terrain's p50 frame time",
         p50(&results[0]) / p50(&results[1]).max(1e-9)
     );
+    if let Some(unshadowed) = results.get(2) {
+        println!(
+            "shadows cost {:.2}x the unshadowed p50 frame time (with vegetation)",
+            p50(&results[0]) / p50(unshadowed).max(1e-9)
+        );
+    }
     // A cold view with erosion: plain chunks first, then eroded ones.
     let eroding = StreamSettings {
         erosion: true,
@@ -645,6 +688,7 @@ fn explore(
     let settings = stream_settings(args, declared);
     landform_view::app::App::new(world, camera, look, settings)
         .with_skybox(sky)
+        .with_time_of_day(args.time)
         .with_assets(assets)
         .with_vegetation(vegetation(args))
         .with_config_path(args.config.clone())

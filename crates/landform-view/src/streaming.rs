@@ -118,6 +118,9 @@ impl WorldState {
             first,
             world.config().cell,
         );
+        crate::occlusion::bake(&mut geometry, world.config().cell, &|x, z| {
+            world.height_at(x, z)
+        });
         let plants = job
             .plants
             .then(|| ChunkPlants::new(geometry.origin, chunk.instances(), self.species.len()));

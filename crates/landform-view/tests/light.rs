@@ -1,9 +1,10 @@
-//! Light: sun shadows on a known hill, cascades that do not shimmer as the camera moves.
+//! Light: sun shadows on a known hill, cascades that do not shimmer as the camera moves, the
+//! sky, sunlight and fog following the time of day.
 
 use glam::{DVec3, Vec3};
 use landform_view::camera::Camera;
 use landform_view::geometry::{Geometry, GpuVertex};
-use landform_view::renderer::{project, Look, Renderer};
+use landform_view::renderer::{project, sun_at, Look, Renderer};
 
 use crate::render::{distance, renderer};
 
@@ -113,7 +114,7 @@ fn a_low_sun_leaves_the_far_side_of_a_hill_in_shadow() {
         brightness(pixel(&on, &camera, west)),
     );
     assert!(
-        lit - shaded > 40.0,
+        lit - shaded > 25.0 && shaded < lit * 0.8,
         "with shadows the hill's shadow reads {shaded} against the lit ground's {lit}"
     );
     let (lit_off, shaded_off) = (
@@ -178,5 +179,100 @@ fn shadow_edges_stay_put_as_the_camera_moves() {
     assert!(
         worst < 12.0,
         "an edge pixel changed by {worst} as the camera moved 5 cm"
+    );
+}
+
+/// The time of day moves the sun and, with it, the sky, the light and the fog: at noon the sky
+/// overhead is blue and the lit ground bright; just before sunset the sky at the horizon
+/// towards the sun is warmer (redder against blue) and the ground darker.
+#[test]
+fn the_sky_and_the_light_follow_the_time_of_day() {
+    let Some(r) = renderer() else { return };
+    let scene = r.upload_geometry(&hill_scene());
+    let at = |hours: f32| {
+        let (az, el) = sun_at(hours);
+        Look {
+            sun_azimuth: az,
+            sun_elevation: el,
+            textured: false,
+            ..Look::default()
+        }
+    };
+    // Looking west, level, from above the ground's east edge: sky above, ground below.
+    let camera = Camera::new([900.0, 60.0, 0.0], 270.0, 0.0);
+    let noon = render(&r, &camera, &at(12.0), &scene);
+    let dusk = render(&r, &camera, &at(18.75), &scene);
+    let (w, h) = (SIZE.0, SIZE.1);
+    let px = |img: &[[u8; 4]], x: u32, y: u32| img[(y * w + x) as usize];
+    let warmth = |p: [u8; 4]| f32::from(p[0]) / f32::from(p[2]).max(1.0);
+    let (top_noon, top_dusk) = (px(&noon, w / 2, 2), px(&dusk, w / 2, 2));
+    assert!(
+        top_noon[2] > top_noon[0] + 60,
+        "blue overhead at noon: {top_noon:?}"
+    );
+    let (sky_noon, sky_dusk) = (px(&noon, w / 2, h / 2 - 6), px(&dusk, w / 2, h / 2 - 6));
+    assert!(
+        warmth(sky_dusk) > warmth(sky_noon) * 1.15,
+        "the low sky towards the setting sun is warmer: {sky_dusk:?} against {sky_noon:?}"
+    );
+    let (ground_noon, ground_dusk) = (px(&noon, w / 2, h - 4), px(&dusk, w / 2, h - 4));
+    assert!(
+        brightness(ground_dusk) < brightness(ground_noon) * 0.8,
+        "the ground is darker at dusk: {ground_dusk:?} against {ground_noon:?}"
+    );
+    let _ = top_dusk;
+}
+
+/// Ambient occlusion joins across chunk edges: two neighbouring eroded chunks, one at a
+/// coarser level of detail, give every vertex of their shared edge the same occlusion; and
+/// it varies over the ground (valleys see less sky).
+#[test]
+fn ambient_occlusion_joins_across_a_chunk_edge() {
+    use landform::join::{Chunk, ChunkCoord, ErosionTiles};
+    use landform::mesh::MeshOptions;
+    use landform_view::occlusion::bake;
+    let world = crate::render::world();
+    let tiles = ErosionTiles::new(&world, landform_view::streaming::EROSION_TILE, 16);
+    let cell = world.config().cell;
+    let baked = |coord: ChunkCoord, lod: u32| {
+        let options = MeshOptions {
+            lod,
+            ..MeshOptions::default()
+        };
+        let chunk = Chunk::eroded(&world, coord, &options, &tiles).expect("chunk");
+        let mut g = Geometry::from(chunk.mesh());
+        bake(&mut g, cell, &|x, z| world.height_at(x, z));
+        g
+    };
+    let (west, east) = (
+        baked(ChunkCoord::new(0, 0), 0),
+        baked(ChunkCoord::new(1, 0), 1),
+    );
+    let world_xz = |g: &Geometry, v: &GpuVertex| {
+        let x = ((g.origin.x + f64::from(v.position[0])) / cell).round() as i64;
+        let z = ((g.origin.z + f64::from(v.position[2])) / cell).round() as i64;
+        (x, z, v.position[1] + g.origin.y as f32)
+    };
+    let edge = (world.chunk_size()) as i64;
+    let mut shared = 0;
+    for v in &east.vertices {
+        let (x, z, y) = world_xz(&east, v);
+        if x != edge {
+            continue;
+        }
+        if let Some(w) = west.vertices.iter().find(|w| {
+            let (wx, wz, wy) = world_xz(&west, w);
+            wx == x && wz == z && (wy - y).abs() < 1e-3
+        }) {
+            assert_eq!(w.color[3], v.color[3], "at sample ({x}, {z})");
+            shared += 1;
+        }
+    }
+    assert!(shared > 50, "the chunks share {shared} edge vertices");
+    let darkest = west.vertices.iter().map(|v| v.color[3]).min().unwrap();
+    let brightest = west.vertices.iter().map(|v| v.color[3]).max().unwrap();
+    assert!(
+        brightest - darkest > 40,
+        "occlusion varies over the ground: {darkest} to {brightest}"
     );
 }

@@ -254,8 +254,11 @@ fn the_eroded_view_differs_from_the_plain_one_and_shows_no_sky_through_the_groun
     assert_eq!(wanted, done, "every chunk shows eroded ground");
     let d = crate::render::mean_difference(&a, &b);
     assert!(d > 1.0, "erosion changed the picture by {d}");
+    // The sky at the horizon ahead, where it would show through a hole in the ground.
+    let ahead = cam.forward();
     let sky = Look::default()
-        .horizon
+        .daylight()
+        .sky(glam::Vec3::new(ahead.x, 0.0, ahead.z))
         .map(|c| (c.powf(1.0 / 2.2) * 255.0) as u8);
     let skyish = b
         .iter()

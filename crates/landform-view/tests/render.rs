@@ -114,9 +114,10 @@ fn sky_above_terrain_below_and_fog_towards_the_sky() {
     );
     assert!(img.iter().all(|p| p[3] == 255), "opaque");
 
-    // Fog: distant ground (just below the horizon) is nearer the horizon colour than near
-    // ground, and nearer than without fog.
-    let horizon = look.horizon.map(|c| (c.powf(1.0 / 2.2) * 255.0) as u8);
+    // Fog: distant ground (just below the horizon) is nearer the colour of the air ahead than
+    // without fog, and fog changes it more than it changes near ground.
+    let air = look.daylight().sky(glam::Vec3::new(0.0, 0.12, -1.0));
+    let horizon = air.map(|c| (c.powf(1.0 / 2.2) * 255.0) as u8);
     let horizon = [horizon[0], horizon[1], horizon[2], 255];
     // Pixels of ground 300 m and 2200 m ahead of the camera.
     let cam = camera(&w);
@@ -126,10 +127,6 @@ fn sky_above_terrain_below_and_fog_towards_the_sky() {
         at(img, x as u32, (y as u32).min(SIZE.1 - 1))
     };
     let (near, far) = (pixel(&img, -300.0), pixel(&img, -2200.0));
-    assert!(
-        distance(far, horizon) < distance(near, horizon),
-        "far {far:?} near {near:?}"
-    );
     let clear = frame(
         &r,
         &w,
@@ -139,10 +136,15 @@ fn sky_above_terrain_below_and_fog_towards_the_sky() {
             ..look
         },
     );
-    let far_clear = pixel(&clear, -2200.0);
+    let (near_clear, far_clear) = (pixel(&clear, -300.0), pixel(&clear, -2200.0));
     assert!(
         distance(far, horizon) < distance(far_clear, horizon),
         "fog {far:?} clear {far_clear:?}"
+    );
+    assert!(
+        distance(far, far_clear) > distance(near, near_clear) + 10.0,
+        "fog changes far ground more than near: far {far:?} from {far_clear:?}, near {near:?} \
+         from {near_clear:?} (air {horizon:?})"
     );
     image::RgbaImage::from_raw(SIZE.0, SIZE.1, img.iter().flatten().copied().collect())
         .unwrap()
@@ -277,6 +279,26 @@ fn a_bad_argument_is_one_line_of_error() {
             "{err}"
         );
         assert!(lines.iter().any(|l| l.starts_with("For more information")));
+    }
+}
+
+/// Bad values of the light's flags are named, with exit code 2, before any work.
+#[test]
+fn bad_light_flags_are_refused() {
+    for (args, named) in [
+        (&["--time", "25:00"][..], "25:00"),
+        (&["--time", "noon"][..], "noon"),
+        (&["--turbidity", "20"][..], "between 1.7 and 10"),
+        (&["--shadows", "maybe"][..], "maybe"),
+        (&["--time", "12:00", "--sun", "90,10"][..], "--sun"),
+    ] {
+        let o = view_bin(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.starts_with("error: ") && err.contains(named),
+            "{args:?}: {err}"
+        );
     }
 }
 

@@ -6,6 +6,7 @@
 //! description, the depth target), `gpu_mesh` (vertex layout and upload), `sky` (the
 //! cubemap skybox) and `readback` (frames back to the CPU). This file holds the frame.
 
+mod daylight;
 mod gpu_mesh;
 mod pipelines;
 mod plants;
@@ -21,6 +22,7 @@ use glam::{DVec3, Mat4, Vec3};
 use landform::mesh::Mesh;
 
 pub use crate::geometry::{Geometry, GpuVertex};
+pub use daylight::{parse_time, sun_at, Daylight, DECLINATION, LATITUDE};
 pub use gpu_mesh::GpuMesh;
 pub use shadows::{cascades, splits, Cascade, CASCADES};
 pub use sky::{SkyboxFaces, SKYBOX_FACES};
@@ -32,7 +34,7 @@ use pipelines::{DepthTarget, PipelineSpec};
 
 /// Plants cast shadows into the cascades that begin nearer than this, metres (beyond it a
 /// plant's shadow is under a texel of the map).
-const PLANT_SHADOW_DISTANCE: f32 = 1000.0;
+const PLANT_SHADOW_DISTANCE: f32 = 600.0;
 
 /// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -51,11 +53,10 @@ pub struct Look {
     /// Sea level in metres (the world's `sea_level`): the water plane lies there; `None`
     /// draws no water.
     pub water_level: Option<f64>,
-    /// Sky colour overhead (linear RGB).
-    pub zenith: [f32; 3],
-    /// Sky colour at the horizon, also the fog colour (linear RGB).
-    pub horizon: [f32; 3],
-    /// Ambient light strength.
+    /// Haze of the air (2 very clear, 3 clear, 6 hazy, 10 thick haze): the sky's colour, the
+    /// sunlight's and the fog's follow it and the sun.
+    pub turbidity: f32,
+    /// Ambient light strength (times the sky's light).
     pub ambient: f32,
     /// Far clipping distance in metres.
     pub far: f32,
@@ -79,9 +80,8 @@ impl Default for Look {
             sun_elevation: 35.0,
             flat: false,
             water_level: None,
-            zenith: [0.12, 0.30, 0.75],
-            horizon: [0.62, 0.72, 0.85],
-            ambient: 0.35,
+            turbidity: 2.5,
+            ambient: 0.5,
             far: 20_000.0,
             textured: true,
             wind: 0.0,
@@ -102,6 +102,12 @@ impl Look {
         );
         Vec3::new(az.sin() * el.cos(), el.sin(), -az.cos() * el.cos()).normalize()
     }
+
+    /// The sky, sunlight and sky light of this look's sun and air.
+    #[must_use]
+    pub fn daylight(&self) -> Daylight {
+        Daylight::new(self.sun_direction(), self.turbidity)
+    }
 }
 
 #[repr(C)]
@@ -111,6 +117,7 @@ struct Globals {
     inv_view_proj: [[f32; 4]; 4],
     camera: [f32; 4],
     sun: [f32; 4],
+    /// The sky's light on ground facing up and facing the horizon.
     zenith: [f32; 4],
     horizon: [f32; 4],
     params: [f32; 4],
@@ -120,6 +127,10 @@ struct Globals {
     shadow_texels: [f32; 4],
     /// xyz: the camera's forward; w: 1 with shadows.
     view_dir: [f32; 4],
+    /// The sunlight's colour on the ground.
+    sun_colour: [f32; 4],
+    /// The sky model: Perez's A..E for (Y, x, y), then the zenith's (Y, x, y) and daylight.
+    sky: [[f32; 4]; 6],
 }
 
 /// What one frame draws: chunk meshes and, optionally, their plants.
@@ -298,7 +309,13 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let shadow = shadows::ShadowMap::new(&device, &globals);
+        let cpu = adapter_info.device_type == wgpu::DeviceType::Cpu;
+        let shadow_size = if cpu {
+            shadows::CPU_MAP_SIZE
+        } else {
+            shadows::MAP_SIZE
+        };
+        let shadow = shadows::ShadowMap::new(&device, &globals, shadow_size);
         let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
             layout: &globals_layout,
@@ -324,11 +341,7 @@ impl Renderer {
         );
         // 8x anisotropic filtering on a GPU; off on a CPU rasteriser (lavapipe), where each
         // anisotropic tap is a full trilinear sample in software and frames take minutes.
-        let anisotropy = if adapter_info.device_type == wgpu::DeviceType::Cpu {
-            1
-        } else {
-            8
-        };
+        let anisotropy = if cpu { 1 } else { 8 };
         let sampler = textures::repeating_sampler(&device, anisotropy);
         let sky_layout = pipelines::layout(&device, "sky", &[Some(&globals_layout)]);
         let terrain_layout = pipelines::layout(
@@ -558,6 +571,7 @@ impl Renderer {
         let aspect = size.0 as f32 / size.1.max(1) as f32;
         let view_proj = camera.view_proj(origin, aspect, look.far);
         let sun = look.sun_direction();
+        let light = look.daylight();
         let eye = (camera.position - origin).as_vec3();
         let forward = camera.forward();
         // Shadows while the sun is above the horizon.
@@ -566,16 +580,26 @@ impl Renderer {
             (camera.position, forward),
             (camera.fov_y, aspect),
             origin,
-            sun,
-            look.shadow_distance.min(look.far),
+            (sun, look.shadow_distance.min(look.far)),
+            self.shadow.size,
         );
         let globals = Globals {
             view_proj: view_proj.to_cols_array_2d(),
             inv_view_proj: view_proj.inverse().to_cols_array_2d(),
             camera: [eye.x, eye.y, eye.z, look.fog_density],
             sun: [sun.x, sun.y, sun.z, 0.25],
-            zenith: [look.zenith[0], look.zenith[1], look.zenith[2], 1.0],
-            horizon: [look.horizon[0], look.horizon[1], look.horizon[2], 1.0],
+            zenith: [
+                light.ambient.0[0],
+                light.ambient.0[1],
+                light.ambient.0[2],
+                1.0,
+            ],
+            horizon: [
+                light.ambient.1[0],
+                light.ambient.1[1],
+                light.ambient.1[2],
+                1.0,
+            ],
             params: [
                 if look.flat { 1.0 } else { 0.0 },
                 (look.water_level.unwrap_or(-1e9) - origin.y) as f32,
@@ -593,6 +617,13 @@ impl Renderer {
                 forward.z,
                 if shadowed { 1.0 } else { 0.0 },
             ],
+            sun_colour: [
+                light.sun_colour[0],
+                light.sun_colour[1],
+                light.sun_colour[2],
+                0.0,
+            ],
+            sky: light.uniform(),
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));

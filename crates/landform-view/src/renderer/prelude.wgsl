@@ -8,6 +8,7 @@ struct Globals {
     camera: vec4<f32>,
     // xyz: unit direction towards the sun; w: specular strength.
     sun: vec4<f32>,
+    // The sky's light on ground facing up and facing the horizon (linear RGB).
     zenith: vec4<f32>,
     horizon: vec4<f32>,
     // x: 1 for flat shading; y: water level relative to the render origin; z: ambient;
@@ -23,6 +24,11 @@ struct Globals {
     shadow_texels: vec4<f32>,
     // xyz: the camera's forward; w: 1 with shadows.
     view_dir: vec4<f32>,
+    // The sunlight's colour on the ground (linear RGB).
+    sun_colour: vec4<f32>,
+    // The sky (Preetham): Perez's coefficients A to E for (Y, x, y), then the zenith's
+    // (Y, x, y) over Perez's function there, and in w how much daylight is left.
+    sky: array<vec4<f32>, 6>,
 };
 
 @group(0) @binding(0) var<uniform> g: Globals;
@@ -49,7 +55,36 @@ fn view_ray(ndc: vec2<f32>) -> vec3<f32> {
     return normalize(far.xyz / far.w - near.xyz / near.w);
 }
 
-// The sun's disc along `ray`: 1 inside, 0 outside, soft at the rim.
+// The sun's disc along `ray`: 1 inside, 0 outside, soft at the rim (the sky adds its colour).
 fn sun_disc(ray: vec3<f32>) -> f32 {
     return smoothstep(0.9995, 0.9998, dot(ray, g.sun.xyz));
+}
+
+// Perez's distribution for the three channels (Y, x, y) at a view ray `cos_theta` from the
+// zenith and `gamma` radians from the sun.
+fn perez(cos_theta: f32, gamma: f32) -> vec3<f32> {
+    let a = g.sky[0].xyz;
+    let b = g.sky[1].xyz;
+    let c = g.sky[2].xyz;
+    let d = g.sky[3].xyz;
+    let e = g.sky[4].xyz;
+    let cg = cos(gamma);
+    return (vec3<f32>(1.0) + a * exp(b / max(cos_theta, 0.02)))
+        * (vec3<f32>(1.0) + c * exp(d * gamma) + e * cg * cg);
+}
+
+// The clear sky's colour along the unit `ray` (linear, tone-mapped), as `Daylight::sky`
+// computes it on the CPU; below the horizon the horizon's haze.
+fn sky_colour(ray: vec3<f32>) -> vec3<f32> {
+    let gamma = acos(clamp(dot(ray, g.sun.xyz), -1.0, 1.0));
+    let yxy = g.sky[5].xyz * perez(max(ray.y, 0.02), gamma);
+    let y = max(yxy.z, 1e-4);
+    let cx = yxy.y / y * yxy.x;
+    let cz = (1.0 - yxy.y - yxy.z) / y * yxy.x;
+    let rgb = max(vec3<f32>(
+        3.2406 * cx - 1.5372 * yxy.x - 0.4986 * cz,
+        -0.9689 * cx + 1.8758 * yxy.x + 0.0415 * cz,
+        0.0557 * cx - 0.2040 * yxy.x + 1.0570 * cz,
+    ), vec3<f32>(0.0)) * 0.11 * g.sky[5].w;
+    return vec3<f32>(1.0) - exp(-rgb) + vec3<f32>(0.004, 0.007, 0.016);
 }

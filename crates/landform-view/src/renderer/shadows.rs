@@ -15,8 +15,12 @@ use super::pipelines::DEPTH_FORMAT;
 /// Slices of the view, each with its own depth map.
 pub const CASCADES: usize = 4;
 
-/// Side of each cascade's depth map, texels.
+/// Side of each cascade's depth map on a GPU, texels.
 pub const MAP_SIZE: u32 = 2048;
+
+/// Side of each cascade's depth map on a CPU rasteriser (lavapipe), where clearing and
+/// filling four 2048-texel maps costs as much as the frame itself.
+pub const CPU_MAP_SIZE: u32 = 1024;
 
 /// How far beyond a slice's sphere, towards the sun, a caster may stand and still shade it
 /// (mountains between the sun and the view), metres.
@@ -68,15 +72,15 @@ fn light_basis(sun: DVec3) -> (DVec3, DVec3, DVec3) {
 }
 
 /// The cascades for a camera at world `eye` looking along `forward` with vertical field of
-/// view `fov_y` and `aspect`, shadows out to `distance` metres from a sun towards `sun`; the
-/// matrices are relative to the render origin `origin`.
+/// view `fov_y` and `aspect`, shadows out to `distance` metres from a sun towards `sun`, on
+/// maps of `size` texels a side; the matrices are relative to the render origin `origin`.
 #[must_use]
 pub fn cascades(
     (eye, forward): (DVec3, Vec3),
     (fov_y, aspect): (f32, f32),
     origin: DVec3,
-    sun: Vec3,
-    distance: f32,
+    (sun, distance): (Vec3, f32),
+    size: u32,
 ) -> [Cascade; CASCADES] {
     let ends = splits(distance);
     let (right, up, light) = light_basis(sun.as_dvec3());
@@ -96,7 +100,7 @@ pub fn cascades(
         // A little margin, and a radius in whole centimetres so that float noise in the
         // trigonometry cannot change the texel size between frames.
         let radius = (radius * 1.02 * 100.0).ceil() / 100.0;
-        let texel = 2.0 * radius / f64::from(MAP_SIZE);
+        let texel = 2.0 * radius / f64::from(size);
         let centre = eye + forward.as_dvec3() * c;
         // Snap the centre across the light to whole texels, in world coordinates.
         let (u, v) = (centre.dot(right), centre.dot(up));
@@ -138,15 +142,17 @@ pub(super) struct ShadowMap {
     cascade_buffer: wgpu::Buffer,
     /// Bytes between cascades in `cascade_buffer`.
     pub stride: u32,
+    /// Side of each map, texels.
+    pub size: u32,
 }
 
 impl ShadowMap {
-    pub fn new(device: &wgpu::Device, globals: &wgpu::Buffer) -> Self {
+    pub fn new(device: &wgpu::Device, globals: &wgpu::Buffer, size: u32) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("shadow maps"),
             size: wgpu::Extent3d {
-                width: MAP_SIZE,
-                height: MAP_SIZE,
+                width: size,
+                height: size,
                 depth_or_array_layers: CASCADES as u32,
             },
             mip_level_count: 1,
@@ -231,6 +237,7 @@ impl ShadowMap {
             caster_group,
             cascade_buffer,
             stride,
+            size,
         }
     }
 
@@ -302,7 +309,13 @@ mod tests {
         let forward = Vec3::new(yaw.sin(), -0.2, -yaw.cos()).normalize();
         let origin = (eye / 1000.0).round() * 1000.0;
         let sun = Vec3::new(0.5, 0.4, -0.3).normalize();
-        cascades((eye, forward), (1.0, 16.0 / 9.0), origin, sun, 4000.0)
+        cascades(
+            (eye, forward),
+            (1.0, 16.0 / 9.0),
+            origin,
+            (sun, 4000.0),
+            MAP_SIZE,
+        )
     }
 
     #[test]

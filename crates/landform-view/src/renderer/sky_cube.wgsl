@@ -10,5 +10,5 @@ fn fs_sky(in: SkyOut) -> @location(0) vec4<f32> {
     let ray = view_ray(in.ndc);
     let colour = textureSample(sky_texture, sky_sampler, ray).rgb;
     let disc = sun_disc(ray);
-    return vec4<f32>(colour + vec3<f32>(1.0, 0.9, 0.7) * disc * 4.0, 1.0);
+    return vec4<f32>(colour + g.sun_colour.rgb * disc * 4.0, 1.0);
 }

@@ -1,7 +1,9 @@
-// Terrain, plants, water and sky for landform-view: Blinn-Phong from a directional sun,
-// exponential fog towards the horizon colour, a procedural sky with a sun disc; textured ground
+// Terrain, plants, water and sky for landform-view: Blinn-Phong from a directional sun in
+// cascaded shadows, ambient light from the sky, aerial perspective (fog towards the analytic
+// sky behind each point), the daylight sky with a sun disc; textured ground
 // from a layer array blended by per-vertex weights, triplanar on slopes, rock on cliffs and
-// snow by altitude; instanced plants that dither out at their far distance.
+// snow by altitude; instanced plants that dither out at their far distance; depth-only
+// shadow casters.
 
 // (Globals, `g`, `vs_sky`, `view_ray` and `sun_disc` come from prelude.wgsl.)
 
@@ -35,6 +37,8 @@ struct VertexOut {
     @location(2) albedo: vec3<f32>,
     @location(3) materials0: vec4<f32>,
     @location(4) materials1: vec4<f32>,
+    // The share of the sky the point sees (ambient occlusion).
+    @location(5) sky_seen: f32,
 };
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
@@ -53,13 +57,20 @@ fn vs_terrain(v: VertexIn) -> VertexOut {
     out.albedo = srgb_to_linear(v.color.rgb);
     out.materials0 = v.materials0;
     out.materials1 = v.materials1;
+    out.sky_seen = v.color.a;
     return out;
 }
 
+// Aerial perspective: exponential fog by distance towards the colour of the air in the
+// point's direction, the sky's a few degrees above the horizon there (bright and warm towards
+// the sun, blue away from it; the horizon itself is whiter, being seen through far more air).
 fn fog(colour: vec3<f32>, world: vec3<f32>) -> vec3<f32> {
-    let distance = length(world - g.camera.xyz);
+    let to = world - g.camera.xyz;
+    let distance = length(to);
     let amount = 1.0 - exp(-distance * g.camera.w);
-    return mix(colour, g.horizon.rgb, clamp(amount, 0.0, 1.0));
+    let ray = to / max(distance, 1e-3);
+    let air = sky_colour(normalize(vec3<f32>(ray.x, max(ray.y, 0.12), ray.z)));
+    return mix(colour, air, clamp(amount, 0.0, 1.0));
 }
 
 // The share of the sunlight that reaches `world` on a surface facing `n`: 1 in the open, 0 in
@@ -91,17 +102,17 @@ fn sunlight(world: vec3<f32>, n: vec3<f32>) -> f32 {
     return mix(lit * 0.25, 1.0, smoothstep(0.9 * end, end, depth));
 }
 
-// Blinn-Phong: ambient from the sky, the sun's diffuse light (times `light`, the share that
-// is not in shadow), and a highlight of `shininess` scaled by `gloss` (ground is matte, water
+// Blinn-Phong: ambient from the sky (times `sky_seen`, the share of the sky the point sees),
+// the sun's diffuse light (times `light`, the share that is not in shadow), and a highlight of `shininess` scaled by `gloss` (ground is matte, water
 // glossy).
-fn shade(albedo: vec3<f32>, n: vec3<f32>, world: vec3<f32>, shininess: f32, gloss: f32, light: f32) -> vec3<f32> {
+fn shade(albedo: vec3<f32>, n: vec3<f32>, world: vec3<f32>, shininess: f32, gloss: f32, light: f32, sky_seen: f32) -> vec3<f32> {
     let l = g.sun.xyz;
     let v = normalize(g.camera.xyz - world);
     let h = normalize(l + v);
     let diffuse = max(dot(n, l), 0.0) * light;
     let specular = pow(max(dot(n, h), 0.0), shininess) * g.sun.w * gloss * step(0.0, dot(n, l)) * light;
-    let sun_colour = vec3<f32>(1.0, 0.96, 0.88);
-    let ambient = g.params.z * mix(g.horizon.rgb, g.zenith.rgb, 0.5 + 0.5 * n.y);
+    let sun_colour = g.sun_colour.rgb;
+    let ambient = g.params.z * sky_seen * mix(g.horizon.rgb, g.zenith.rgb, 0.5 + 0.5 * n.y);
     return albedo * (ambient + diffuse * sun_colour) + specular * sun_colour;
 }
 
@@ -118,7 +129,7 @@ fn fs_terrain(in: VertexOut) -> @location(0) vec4<f32> {
         albedo = ground_albedo(in, n);
     }
     let light = sunlight(in.world, normalize(in.normal));
-    let lit = shade(albedo, n, in.world, 24.0, 0.2, light);
+    let lit = shade(albedo, n, in.world, 24.0, 0.2, light, in.sky_seen);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 
@@ -192,6 +203,9 @@ struct PlantOut {
     @location(2) albedo: vec3<f32>,
     @location(3) uv: vec2<f32>,
     @location(4) fade: f32,
+    // Darker near the ground: the sky a plant's lowest parts see is hidden by the plant and
+    // its neighbours.
+    @location(5) sky_seen: f32,
 };
 
 // The instance's yaw as a rotation about the vertical.
@@ -236,6 +250,8 @@ fn vs_plant(v: VertexIn, p: PlantIn) -> PlantOut {
     out.albedo = srgb_to_linear(v.color.rgb);
     out.uv = v.uv;
     out.fade = plant_fade(p);
+    let above = max(v.position.y, 0.0) * p.params.x;
+    out.sky_seen = mix(0.35, 1.0, clamp(above / 2.5, 0.0, 1.0));
     return out;
 }
 
@@ -256,7 +272,7 @@ fn fs_plant(in: PlantOut) -> @location(0) vec4<f32> {
     // Leaves and blades are seen from both sides.
     if (dot(n, g.camera.xyz - in.world) < 0.0) { n = -n; }
     let light = sunlight(in.world, n);
-    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0, 0.3, light);
+    let lit = shade(in.albedo * texel.rgb, n, in.world, 8.0, 0.3, light, in.sky_seen);
     return vec4<f32>(fog(lit, in.world), 1.0);
 }
 
@@ -274,29 +290,26 @@ fn vs_water(@builtin(vertex_index) i: u32) -> VertexOut {
     out.world = world;
     out.normal = vec3<f32>(0.0, 1.0, 0.0);
     out.albedo = vec3<f32>(0.02, 0.09, 0.16);
+    out.sky_seen = 1.0;
     return out;
 }
 
 @fragment
 fn fs_water(in: VertexOut) -> @location(0) vec4<f32> {
     let up = vec3<f32>(0.0, 1.0, 0.0);
-    let lit = shade(in.albedo, up, in.world, 96.0, 1.0, sunlight(in.world, up));
+    let lit = shade(in.albedo, up, in.world, 96.0, 1.0, sunlight(in.world, up), 1.0);
     return vec4<f32>(fog(lit, in.world), 0.82);
 }
 
-// Sky: the gradient from horizon to zenith along the view ray, with the sun disc and its glow.
+// Sky: the analytic daylight sky along the view ray, with the sun's disc.
 @fragment
 fn fs_sky(in: SkyOut) -> @location(0) vec4<f32> {
     let ray = view_ray(in.ndc);
-    let up = clamp(ray.y, 0.0, 1.0);
-    var colour = mix(g.horizon.rgb, g.zenith.rgb, pow(up, 0.6));
+    var colour = sky_colour(ray);
     if (ray.y < 0.0) {
-        colour = g.horizon.rgb * (1.0 + 0.4 * ray.y);
+        colour = colour * (1.0 + 0.4 * ray.y);
     }
-    let sun = dot(ray, g.sun.xyz);
-    let disc = sun_disc(ray);
-    let glow = pow(max(sun, 0.0), 256.0) * 0.35;
-    colour = colour + vec3<f32>(1.0, 0.9, 0.7) * (disc * 4.0 + glow);
+    colour = colour + g.sun_colour.rgb * sun_disc(ray) * 4.0;
     return vec4<f32>(colour, 1.0);
 }
 
