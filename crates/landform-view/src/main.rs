@@ -131,22 +131,22 @@ fn parse_ground(s: &str) -> Result<Ground, String> {
     }
 }
 
-fn parse_turbidity(s: &str) -> Result<f32, String> {
+/// A number from `lo` to `hi`.
+fn parse_within(s: &str, (lo, hi): (f32, f32)) -> Result<f32, String> {
     let v: f32 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
-    if (1.7..=10.0).contains(&v) {
+    if (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(format!("{v} is not between 1.7 and 10"))
+        Err(format!("{v} is not between {lo} and {hi}"))
     }
 }
 
+fn parse_turbidity(s: &str) -> Result<f32, String> {
+    parse_within(s, (1.7, 10.0))
+}
+
 fn parse_unit(s: &str) -> Result<f32, String> {
-    let v: f32 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
-    if (0.0..=1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("{v} is not between 0 and 1"))
-    }
+    parse_within(s, (0.0, 1.0))
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {

@@ -41,7 +41,7 @@ impl Lattice {
         (x0, x1): (f64, f64),
         (z0, z1): (f64, f64),
         cell: f64,
-        height: &impl Fn(f64, f64) -> f32,
+        heights: &impl Fn([i64; 2], usize, usize, f64) -> Vec<f32>,
     ) -> Self {
         let spacing = cell * LATTICE_CELLS;
         let reach = cell * REACH_CELLS;
@@ -55,16 +55,10 @@ impl Lattice {
         );
         let width = (i1 - i0 + 1) as usize;
         let rows = (j1 - j0 + 1) as usize;
-        let mut heights = Vec::with_capacity(width * rows);
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                heights.push(height(i as f64 * spacing, j as f64 * spacing));
-            }
-        }
         Self {
             first: (i0, j0),
             width,
-            heights,
+            heights: heights([i0, j0], width, rows, spacing),
             spacing,
         }
     }
@@ -102,10 +96,29 @@ impl Lattice {
     }
 }
 
+/// The heights of `world` on the lattice `heights` asks for: `width x rows` points `spacing`
+/// metres apart from lattice index `first`, row by row, made as one grid (a grid equals its
+/// points, bit for bit, in any region).
+pub fn world_lattice(
+    world: &landform::World,
+) -> impl Fn([i64; 2], usize, usize, f64) -> Vec<f32> + '_ {
+    move |first, width, rows, spacing| match landform::Region::lattice(first, spacing, width, rows)
+    {
+        Ok(region) => world.generate(&region).heights().to_vec(),
+        // Out of the world's range: no occlusion there (level ground at the vertex's height
+        // reads as the open sky).
+        Err(_) => vec![f32::NEG_INFINITY; width * rows],
+    }
+}
+
 /// Bakes the ambient visibility of every vertex of `geometry` (a chunk of a world with `cell`
 /// metres between samples) into its colour's alpha (255 sees the whole sky), the lattice's
-/// heights from `height` (the world's height at a point).
-pub fn bake(geometry: &mut Geometry, cell: f64, height: &impl Fn(f64, f64) -> f32) {
+/// heights from `heights` (see [`world_lattice`]).
+pub fn bake(
+    geometry: &mut Geometry,
+    cell: f64,
+    heights: &impl Fn([i64; 2], usize, usize, f64) -> Vec<f32>,
+) {
     if geometry.vertices.is_empty() {
         return;
     }
@@ -125,7 +138,7 @@ pub fn bake(geometry: &mut Geometry, cell: f64, height: &impl Fn(f64, f64) -> f3
         (o.x + f64::from(lo.x), o.x + f64::from(hi.x)),
         (o.z + f64::from(lo.z), o.z + f64::from(hi.z)),
         cell,
-        height,
+        heights,
     );
     for v in &mut geometry.vertices {
         let (x, z, y) = place(v.position);
@@ -139,6 +152,21 @@ mod tests {
     use super::*;
     use crate::geometry::GpuVertex;
     use glam::{DVec3, Vec3};
+
+    /// A lattice sampler from a height function.
+    fn from(h: impl Fn(f64, f64) -> f32) -> impl Fn([i64; 2], usize, usize, f64) -> Vec<f32> {
+        move |first, width, rows, spacing| {
+            (0..rows)
+                .flat_map(|r| (0..width).map(move |c| (c, r)))
+                .map(|(c, r)| {
+                    h(
+                        (first[0] + c as i64) as f64 * spacing,
+                        (first[1] + r as i64) as f64 * spacing,
+                    )
+                })
+                .collect()
+        }
+    }
 
     fn strip(points: &[[f32; 3]], origin: DVec3) -> Geometry {
         let vertices: Vec<GpuVertex> = points
@@ -172,12 +200,12 @@ mod tests {
         let cell = 4.0;
         let flat = |_: f64, _: f64| 10.0f32;
         let mut g = strip(&[[0.0, 10.0, 0.0]], DVec3::ZERO);
-        bake(&mut g, cell, &flat);
+        bake(&mut g, cell, &from(flat));
         assert_eq!(g.vertices[0].color[3], 255);
         let valley = |slope: f32| move |x: f64, _: f64| (x.abs() as f32) * slope;
         let seen = |slope: f32, x: f32| {
             let mut g = strip(&[[x, x.abs() * slope, 0.0]], DVec3::ZERO);
-            bake(&mut g, cell, &valley(slope));
+            bake(&mut g, cell, &from(valley(slope)));
             g.vertices[0].color[3]
         };
         let (floor, rim) = (seen(0.5, 0.0), seen(0.5, 200.0));
@@ -201,8 +229,8 @@ mod tests {
             &[(p - b_origin).as_vec3().to_array(), [400.0, 0.0, 0.0]],
             b_origin,
         );
-        bake(&mut a, 4.0, &height);
-        bake(&mut b, 4.0, &height);
+        bake(&mut a, 4.0, &from(height));
+        bake(&mut b, 4.0, &from(height));
         assert_eq!(a.vertices[0].color[3], b.vertices[0].color[3]);
         assert!(a.vertices[0].color[3] < 255);
     }

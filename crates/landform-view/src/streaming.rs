@@ -118,9 +118,11 @@ impl WorldState {
             first,
             world.config().cell,
         );
-        crate::occlusion::bake(&mut geometry, world.config().cell, &|x, z| {
-            world.height_at(x, z)
-        });
+        crate::occlusion::bake(
+            &mut geometry,
+            world.config().cell,
+            &crate::occlusion::world_lattice(world),
+        );
         let plants = job
             .plants
             .then(|| ChunkPlants::new(geometry.origin, chunk.instances(), self.species.len()));

@@ -230,7 +230,7 @@ fn the_sky_and_the_light_follow_the_time_of_day() {
 fn ambient_occlusion_joins_across_a_chunk_edge() {
     use landform::join::{Chunk, ChunkCoord, ErosionTiles};
     use landform::mesh::MeshOptions;
-    use landform_view::occlusion::bake;
+    use landform_view::occlusion::{bake, world_lattice};
     let world = crate::render::world();
     let tiles = ErosionTiles::new(&world, landform_view::streaming::EROSION_TILE, 16);
     let cell = world.config().cell;
@@ -241,7 +241,7 @@ fn ambient_occlusion_joins_across_a_chunk_edge() {
         };
         let chunk = Chunk::eroded(&world, coord, &options, &tiles).expect("chunk");
         let mut g = Geometry::from(chunk.mesh());
-        bake(&mut g, cell, &|x, z| world.height_at(x, z));
+        bake(&mut g, cell, &world_lattice(&world));
         g
     };
     let (west, east) = (

@@ -361,8 +361,10 @@ fn screenshot_and_bench_frames_from_the_command_line() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
     for line in [
-        "vegetation on : frame ms p50",
-        "vegetation off: frame ms p50",
+        "vegetation on, shadows on  : frame ms p50",
+        "vegetation off, shadows on : frame ms p50",
+        "vegetation on, shadows off : frame ms p50",
+        "shadows cost",
         "fully eroded",
         "eroded p50",
     ] {

@@ -34,7 +34,7 @@ use pipelines::{DepthTarget, PipelineSpec};
 
 /// Plants cast shadows into the cascades that begin nearer than this, metres (beyond it a
 /// plant's shadow is under a texel of the map).
-const PLANT_SHADOW_DISTANCE: f32 = 600.0;
+const PLANT_SHADOW_DISTANCE: f32 = 300.0;
 
 /// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -739,14 +739,7 @@ impl Renderer {
                         store: wgpu::StoreOp::Store,
                     },
                 })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
+                depth_stencil_attachment: Some(pipelines::cleared_depth(depth_view)),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
@@ -799,14 +792,7 @@ impl Renderer {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow cascade"),
             color_attachments: &[],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &self.shadow.layer_views[c],
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(pipelines::cleared_depth(&self.shadow.layer_views[c])),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,
