@@ -551,3 +551,53 @@ fn plants_sway_in_the_wind_and_stand_still_without_it() {
         "the ground does not sway"
     );
 }
+
+/// Plants cast shadows on the ground: in a forest at walk height with a low sun, ground that
+/// the plants do not hide (the same pixel with and without plants, shadows off) is darker with
+/// plants than without them where shadows are on, and only there.
+#[test]
+fn plants_cast_shadows_on_the_ground() {
+    let Some(mut r) = renderer() else { return };
+    let w = world();
+    r.set_species(&species_draws(&w.species(), None).0);
+    let cam = walker(&w, "mountains");
+    let on = VegetationSettings::default();
+    let bare = VegetationSettings {
+        enabled: false,
+        ..on
+    };
+    let (_, _, s) = shot(&r, &w, StreamSettings::default(), &cam, on);
+    let frame = |vegetation: VegetationSettings, shadows: bool| {
+        let look = Look {
+            sun_elevation: 20.0,
+            shadows,
+            ..Look::default()
+        };
+        let scene = s.scene(vegetation);
+        r.scene_to_image(SIZE, &cam, &look, &scene).unwrap().0
+    };
+    let (a, b) = (frame(on, true), frame(on, false));
+    let (c, d) = (frame(bare, true), frame(bare, false));
+    let mut ground = 0;
+    let mut shaded = 0;
+    let mut shaded_without_shadows = 0;
+    for i in (0..a.len()).step_by(4) {
+        let luma = |img: &[u8]| img[i..i + 3].iter().map(|&v| f32::from(v)).sum::<f32>() / 3.0;
+        if b[i..i + 4] != d[i..i + 4] {
+            continue; // a plant covers this pixel
+        }
+        ground += 1;
+        if luma(&a) < luma(&c) - 10.0 {
+            shaded += 1;
+        }
+        if luma(&b) < luma(&d) - 10.0 {
+            shaded_without_shadows += 1;
+        }
+    }
+    assert!(ground > 1000, "ground in view: {ground} pixels");
+    assert!(
+        shaded * 100 > ground,
+        "plants shade {shaded} of {ground} ground pixels"
+    );
+    assert_eq!(shaded_without_shadows, 0);
+}

@@ -32,8 +32,9 @@ use crate::ground::GroundLayers;
 use crate::vegetation::{ChunkPlants, SpeciesDraw, VegetationSettings};
 use pipelines::{DepthTarget, PipelineSpec};
 
-/// Plants cast shadows into the cascades that begin nearer than this, metres (beyond it a
-/// plant's shadow is under a texel of the map).
+/// Plants cast shadows into the cascades that begin nearer than this, metres (the first two
+/// at a 4 km view, out to about 440 m: beyond, a plant's shadow is a few texels of the map and
+/// drawing the plants again would cost more than it shows).
 const PLANT_SHADOW_DISTANCE: f32 = 300.0;
 
 /// The colour format of offscreen frames (sRGB, so lighting happens in linear light).
@@ -683,14 +684,33 @@ impl Renderer {
             *depth = Some(DepthTarget::new(&self.device, size));
         }
         let depth_view = &depth.as_ref().expect("made above").view;
-        let gathered = plants::gather(
-            &self.models,
-            &scene.plants,
-            &scene.vegetation,
-            origin,
-            eye,
-            &frustum,
-        );
+        let gather = |f: &Frustum| {
+            plants::gather(
+                &self.models,
+                &scene.plants,
+                &scene.vegetation,
+                origin,
+                eye,
+                f,
+            )
+        };
+        let mut gathered = gather(&frustum);
+        let in_view = 0..gathered.batches.len();
+        // Each near cascade's plant casters: the plants its box holds, in view or not (a tree
+        // behind the camera shades the ground ahead of it).
+        let plant_casters: Vec<std::ops::Range<usize>> = if shadowed && !in_view.is_empty() {
+            (0..CASCADES)
+                .map(|c| {
+                    if c == 0 || cascades[c - 1].end < PLANT_SHADOW_DISTANCE {
+                        gathered.append(gather(&Frustum::from_matrix(cascades[c].view_proj)))
+                    } else {
+                        0..0
+                    }
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let mut instance_buffer = self
             .instances
             .lock()
@@ -717,13 +737,14 @@ impl Renderer {
         if shadowed {
             self.shadow.write(&self.queue, &cascades);
             for (c, list) in casters.iter().enumerate() {
-                let plants = (c == 0 || cascades[c - 1].end < PLANT_SHADOW_DISTANCE)
-                    && !gathered.batches.is_empty();
+                let batches = plant_casters
+                    .get(c)
+                    .map_or(&[][..], |r| &gathered.batches[r.clone()]);
                 self.cast_shadows(
                     &mut encoder,
                     c,
                     list.iter().map(|&i| scene.meshes[i]),
-                    plants.then_some((&gathered, instances)),
+                    (batches, instances),
                 );
             }
         }
@@ -763,10 +784,14 @@ impl Renderer {
                 stats.draw_calls += 1;
                 stats.triangles += u64::from(m.triangles());
             }
-            if !gathered.batches.is_empty() {
+            if !in_view.is_empty() {
                 pass.set_pipeline(&self.plant);
-                let (calls, count, triangles) =
-                    plants::draw(&mut pass, &self.models, &gathered, instances);
+                let (calls, count, triangles) = plants::draw(
+                    &mut pass,
+                    &self.models,
+                    &gathered.batches[in_view],
+                    instances,
+                );
                 stats.plant_draw_calls = calls;
                 stats.plants = count;
                 stats.plant_triangles = triangles;
@@ -780,14 +805,14 @@ impl Renderer {
         stats
     }
 
-    /// Draws the casters of cascade `c` into its depth map: `meshes`, and the plants of
-    /// `plants` (the view's gathered instances) where given.
+    /// Draws the casters of cascade `c` into its depth map: `meshes`, and the plant batches
+    /// of `plants` (their instances in its buffer).
     fn cast_shadows<'m>(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         c: usize,
         meshes: impl Iterator<Item = &'m GpuMesh>,
-        plants: Option<(&plants::Gathered, &wgpu::Buffer)>,
+        plants: (&[plants::Batch], &wgpu::Buffer),
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow cascade"),
@@ -806,10 +831,11 @@ impl Renderer {
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..m.index_count, 0, 0..1);
         }
-        if let Some((gathered, instances)) = plants {
+        let (batches, instances) = plants;
+        if !batches.is_empty() {
             pass.set_pipeline(&self.cast_plant);
             pass.set_bind_group(0, &self.shadow.caster_group, &offset);
-            plants::draw(&mut pass, &self.models, gathered, instances);
+            plants::draw(&mut pass, &self.models, batches, instances);
         }
     }
 

@@ -61,6 +61,22 @@ pub(super) struct Gathered {
     pub batches: Vec<Batch>,
 }
 
+impl Gathered {
+    /// Appends `other`'s instances and batches (one buffer for all of a frame's draws); the
+    /// range of `self.batches` they now are.
+    pub fn append(&mut self, other: Gathered) -> Range<usize> {
+        let shift = self.plants.len() as u32;
+        let first = self.batches.len();
+        self.plants.extend(other.plants);
+        self.batches
+            .extend(other.batches.into_iter().map(|b| Batch {
+                instances: b.instances.start + shift..b.instances.end + shift,
+                ..b
+            }));
+        first..self.batches.len()
+    }
+}
+
 /// Uploads the models of `draws`, each with its texture (white where it has none).
 pub(super) fn upload_models(
     device: &wgpu::Device,
@@ -165,16 +181,16 @@ pub(super) fn gather(
     out
 }
 
-/// Records the draws of `gathered` (its instances already in `instances`) into `pass`;
+/// Records the draws of `batches` (their instances already in `instances`) into `pass`;
 /// returns draw calls, instances and triangles.
 pub(super) fn draw(
     pass: &mut wgpu::RenderPass<'_>,
     models: &[GpuModel],
-    gathered: &Gathered,
+    batches: &[Batch],
     instances: &wgpu::Buffer,
 ) -> (u32, u64, u64) {
     let (mut calls, mut count, mut triangles) = (0, 0, 0);
-    for b in &gathered.batches {
+    for b in batches {
         let model = &models[b.species];
         let lod = &model.lods[b.lod];
         pass.set_bind_group(2, &model.texture, &[]);
