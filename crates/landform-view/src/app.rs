@@ -390,9 +390,12 @@ impl App {
             || f64::from(self.world.height_at(p.x, p.z)),
             |g| g.streamer.ground_height(p.x, p.z),
         );
-        let floor = ground + EYE_HEIGHT;
-        if self.walk || self.camera.position.y < floor {
-            self.camera.position.y = floor;
+        let (walk_floor, fly_floor) =
+            crate::camera::eye_floors(ground, self.look.water_level, EYE_HEIGHT);
+        if self.walk {
+            self.camera.position.y = walk_floor;
+        } else if self.camera.position.y < fly_floor {
+            self.camera.position.y = fly_floor;
         }
     }
 

@@ -177,9 +177,26 @@ pub fn clear_spot(
     None
 }
 
+/// The lowest eye heights over `ground` (metres) with water at `water` (the sea level, if
+/// any), `eye` metres above what is underfoot: walking, the eyes stay above the water as on a
+/// shore (wading out over the sea keeps them at its surface); flying, only the ground stops
+/// the camera (it may look at the sea floor from under the surface).
+#[must_use]
+pub fn eye_floors(ground: f64, water: Option<f64>, eye: f64) -> (f64, f64) {
+    let underfoot = water.map_or(ground, |w| ground.max(w));
+    (underfoot + eye, ground + eye)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn walking_keeps_the_eyes_above_the_water() {
+        assert_eq!(eye_floors(10.0, Some(0.0), 1.8), (11.8, 11.8));
+        assert_eq!(eye_floors(-20.0, Some(0.0), 1.8), (1.8, -18.2));
+        assert_eq!(eye_floors(-20.0, None, 1.8), (-18.2, -18.2));
+    }
 
     #[test]
     fn yaw_zero_looks_north_and_pitch_is_clamped() {
