@@ -390,8 +390,16 @@ impl App {
             || f64::from(self.world.height_at(p.x, p.z)),
             |g| g.streamer.ground_height(p.x, p.z),
         );
-        let (walk_floor, fly_floor) =
-            crate::camera::eye_floors(ground, self.look.water_level, EYE_HEIGHT);
+        // The sea, or a lake where one is underfoot (rivers are waded).
+        let inland = self
+            .gpu
+            .as_ref()
+            .and_then(|g| g.streamer.lake_level(p.x, p.z));
+        let water = match (self.look.water_level, inland) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        let (walk_floor, fly_floor) = crate::camera::eye_floors(ground, water, EYE_HEIGHT);
         if self.walk {
             self.camera.position.y = walk_floor;
         } else if self.camera.position.y < fly_floor {

@@ -18,3 +18,4 @@ pub mod panels;
 pub mod renderer;
 pub mod streaming;
 pub mod vegetation;
+pub mod water;

@@ -23,6 +23,7 @@ use crate::camera::{self, Camera};
 use crate::ground::GroundLayers;
 use crate::renderer::{Geometry, GpuMesh, Renderer, Scene};
 use crate::vegetation::{ChunkPlants, SpeciesDraw, VegetationSettings};
+use crate::water::WaterTiles;
 
 /// Erosion tile side, cells (the CLI's `tiles` uses the same, so both erode alike).
 pub const EROSION_TILE: usize = 256;
@@ -81,6 +82,8 @@ struct WorldState {
     tiles: ErosionTiles<'static>,
     species: Vec<Species>,
     ground: Arc<GroundLayers>,
+    /// Rivers and lakes, routed on world-anchored water tiles.
+    water: WaterTiles,
 }
 
 impl WorldState {
@@ -92,6 +95,7 @@ impl WorldState {
         Self {
             tiles: ErosionTiles::shared(world.clone(), EROSION_TILE, (across * across).min(400)),
             species: world.species(),
+            water: WaterTiles::of_world(world.clone()),
             world,
             ground,
         }
@@ -123,13 +127,36 @@ impl WorldState {
             world.config().cell,
             &crate::occlusion::world_lattice(world),
         );
-        let plants = job
-            .plants
-            .then(|| ChunkPlants::new(geometry.origin, chunk.instances(), self.species.len()));
+        // Plants stand on dry ground: none under a river or a lake.
+        let plants = job.plants.then(|| {
+            let dry: Vec<_> = chunk
+                .instances()
+                .iter()
+                .filter(|i| !self.water.is_wet(i.position[0], i.position[2]))
+                .copied()
+                .collect();
+            ChunkPlants::new(geometry.origin, &dry, self.species.len())
+        });
+        // The chunk's rivers and lakes, over its cells.
+        let n = world.chunk_size() as i64;
+        let heights = chunk.grid().heights();
+        let side = n + 1;
+        let drawn = |x: i64, z: i64| {
+            let (c, r) = (x - first[0], z - first[1]);
+            ((0..side).contains(&c) && (0..side).contains(&r))
+                .then(|| heights[(r * side + c) as usize])
+        };
+        let water = self.water.surface(
+            (first[0], first[0] + n),
+            (first[1], first[1] + n),
+            geometry.origin,
+            &drawn,
+        );
         Ok(Built {
             geometry,
             plants,
             heights: chunk.grid().heights().to_vec(),
+            water,
         })
     }
 }
@@ -147,6 +174,7 @@ struct Job {
 struct Built {
     geometry: Geometry,
     plants: Option<ChunkPlants>,
+    water: Option<Geometry>,
     heights: Vec<f32>,
 }
 
@@ -212,6 +240,8 @@ struct Loaded {
     mesh: GpuMesh,
     plants: Option<ChunkPlants>,
     heights: Vec<f32>,
+    /// Its rivers and lakes.
+    water: Option<GpuMesh>,
 }
 
 /// Streams chunks of one world.
@@ -496,6 +526,7 @@ impl Streamer {
                             mesh: renderer.upload_geometry(&built.geometry),
                             plants: built.plants,
                             heights: built.heights,
+                            water: built.water.as_ref().map(|g| renderer.upload_geometry(g)),
                         },
                     );
                     if key.eroded == self.settings.erosion {
@@ -544,8 +575,20 @@ impl Streamer {
                 .values()
                 .filter_map(|l| l.plants.as_ref())
                 .collect(),
+            water: self
+                .loaded
+                .values()
+                .filter_map(|l| l.water.as_ref())
+                .collect(),
             vegetation,
         }
+    }
+
+    /// The level of the lake at world `(x, z)`, if there is one (the sea is the world's
+    /// `sea_level`; rivers are waded).
+    #[must_use]
+    pub fn lake_level(&self, x: f64, z: f64) -> Option<f64> {
+        self.state.water.lake_level_at(x, z)
     }
 
     /// Chunks loaded and jobs queued or in flight.

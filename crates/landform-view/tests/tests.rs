@@ -10,3 +10,4 @@ mod light;
 mod panels;
 mod plants;
 mod render;
+mod water;

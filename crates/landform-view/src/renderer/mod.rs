@@ -143,6 +143,8 @@ pub struct Scene<'a> {
     pub plants: Vec<&'a ChunkPlants>,
     /// How plants are drawn.
     pub vegetation: VegetationSettings,
+    /// Rivers and lakes: water surfaces over the chunks, drawn at their own level.
+    pub water: Vec<&'a GpuMesh>,
 }
 
 /// Counts of the last frame.
@@ -175,6 +177,8 @@ pub struct Renderer {
     sky: wgpu::RenderPipeline,
     terrain: wgpu::RenderPipeline,
     water: wgpu::RenderPipeline,
+    /// Rivers' and lakes' surfaces (meshes, over the chunks).
+    water_mesh: wgpu::RenderPipeline,
     plant: wgpu::RenderPipeline,
     /// The sun's shadow maps and the depth-only pipelines that draw casters into them.
     shadow: shadows::ShadowMap,
@@ -389,6 +393,20 @@ impl Renderer {
                 ..spec("water", &sky_layout, "vs_water", "fs_water")
             },
         );
+        let water_mesh = pipelines::pipeline(
+            &device,
+            &PipelineSpec {
+                buffers: &[Some(GpuVertex::LAYOUT)],
+                depth_compare: wgpu::CompareFunction::Less,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                ..spec(
+                    "water surfaces",
+                    &terrain_layout,
+                    "vs_water_mesh",
+                    "fs_water",
+                )
+            },
+        );
         let plant = pipelines::pipeline(
             &device,
             &PipelineSpec {
@@ -446,6 +464,7 @@ impl Renderer {
             sky,
             terrain,
             water,
+            water_mesh,
             skybox: None,
             depth: Mutex::new(None),
             globals_layout,
@@ -669,6 +688,23 @@ impl Renderer {
                 bytemuck::bytes_of(&[shift.x, shift.y, shift.z, 0.0]),
             );
         }
+        let water: Vec<&GpuMesh> = scene
+            .water
+            .iter()
+            .copied()
+            .filter(|m| {
+                let shift = (m.origin - origin).as_vec3();
+                let inside = frustum.intersects(m.bounds.0 + shift, m.bounds.1 + shift);
+                if inside {
+                    self.queue.write_buffer(
+                        &m.offset,
+                        0,
+                        bytemuck::bytes_of(&[shift.x, shift.y, shift.z, 0.0]),
+                    );
+                }
+                inside
+            })
+            .collect();
         let visible: Vec<&GpuMesh> = scene
             .meshes
             .iter()
@@ -684,25 +720,25 @@ impl Renderer {
             *depth = Some(DepthTarget::new(&self.device, size));
         }
         let depth_view = &depth.as_ref().expect("made above").view;
-        let gather = |f: &Frustum| {
+        let gather = |f: &Frustum, casters: bool| {
             plants::gather(
                 &self.models,
                 &scene.plants,
-                &scene.vegetation,
+                (&scene.vegetation, casters),
                 origin,
                 eye,
                 f,
             )
         };
-        let mut gathered = gather(&frustum);
+        let mut gathered = gather(&frustum, false);
         let in_view = 0..gathered.batches.len();
         // Each near cascade's plant casters: the plants its box holds, in view or not (a tree
-        // behind the camera shades the ground ahead of it).
+        // behind the camera shades the ground ahead of it), grass left out.
         let plant_casters: Vec<std::ops::Range<usize>> = if shadowed && !in_view.is_empty() {
             (0..CASCADES)
                 .map(|c| {
                     if c == 0 || cascades[c - 1].end < PLANT_SHADOW_DISTANCE {
-                        gathered.append(gather(&Frustum::from_matrix(cascades[c].view_proj)))
+                        gathered.append(gather(&Frustum::from_matrix(cascades[c].view_proj), true))
                     } else {
                         0..0
                     }
@@ -796,8 +832,18 @@ impl Renderer {
                 stats.plants = count;
                 stats.plant_triangles = triangles;
             }
+            if !water.is_empty() {
+                pass.set_pipeline(&self.water_mesh);
+                for m in &water {
+                    pass.set_bind_group(1, &m.bind_group, &[]);
+                    pass.set_vertex_buffer(0, m.vertices.slice(..));
+                    pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..m.index_count, 0, 0..1);
+                }
+            }
             if look.water_level.is_some() {
                 pass.set_pipeline(&self.water);
+                pass.set_bind_group(0, &self.globals_group, &[]);
                 pass.draw(0..6, 0..1);
             }
         }

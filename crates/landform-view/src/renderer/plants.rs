@@ -124,11 +124,12 @@ fn box_distance(p: Vec3, lo: Vec3, hi: Vec3) -> f32 {
 }
 
 /// The visible instances of `chunks` for a camera at `eye` (relative to `origin`, the render
-/// origin), grouped into one batch per species and level of detail.
+/// origin), grouped into one batch per species and level of detail; for shadow `casters`,
+/// without grass (its shadows are a texel or two and its blades the most instances).
 pub(super) fn gather(
     models: &[GpuModel],
     chunks: &[&ChunkPlants],
-    settings: &VegetationSettings,
+    (settings, casters): (&VegetationSettings, bool),
     origin: DVec3,
     eye: Vec3,
     frustum: &Frustum,
@@ -138,6 +139,9 @@ pub(super) fn gather(
         return out;
     }
     for (s, model) in models.iter().enumerate() {
+        if casters && model.draw.grass {
+            continue;
+        }
         let far = model.draw.max_distance(settings);
         let near = far * 0.8;
         let reach = model.draw.model.height * 2.5;

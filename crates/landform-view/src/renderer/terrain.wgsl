@@ -294,11 +294,31 @@ fn vs_water(@builtin(vertex_index) i: u32) -> VertexOut {
     return out;
 }
 
+// Rivers and lakes: a chunk's water surface, at its own level.
+@vertex
+fn vs_water_mesh(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    let world = v.position + chunk.offset.xyz;
+    out.clip = g.view_proj * vec4<f32>(world, 1.0);
+    out.world = world;
+    out.normal = vec3<f32>(0.0, 1.0, 0.0);
+    out.albedo = srgb_to_linear(v.color.rgb);
+    out.sky_seen = 1.0;
+    return out;
+}
+
+// Water: its own colour lit by the sun and sky, mirroring the sky by Fresnel's law (Schlick:
+// little looking down into it, nearly all at grazing angles), more opaque where it mirrors.
 @fragment
 fn fs_water(in: VertexOut) -> @location(0) vec4<f32> {
     let up = vec3<f32>(0.0, 1.0, 0.0);
-    let lit = shade(in.albedo, up, in.world, 96.0, 1.0, sunlight(in.world, up), 1.0);
-    return vec4<f32>(fog(lit, in.world), 0.82);
+    let sun = sunlight(in.world, up);
+    let lit = shade(in.albedo, up, in.world, 96.0, 1.0, sun, 1.0);
+    let v = normalize(g.camera.xyz - in.world);
+    let fresnel = 0.02 + 0.98 * pow(1.0 - max(dot(v, up), 0.0), 5.0);
+    let mirrored = sky_colour(reflect(-v, up));
+    let colour = mix(lit, mirrored, fresnel);
+    return vec4<f32>(fog(colour, in.world), mix(0.8, 1.0, fresnel));
 }
 
 // Sky: the analytic daylight sky along the view ray, with the sun's disc.

@@ -27,6 +27,13 @@ pub const LAKE_MIN_DEPTH: f64 = 0.1;
 /// Fewest cells of a lake; smaller hollows are puddles and left dry.
 pub const LAKE_MIN_CELLS: usize = 8;
 
+/// The largest share of its catchment a lake covers where water is balanced
+/// ([`water_balanced`]): a basin whose lake at its spill level would cover more loses more to
+/// evaporation than its catchment brings, and holds a terminal lake of that share at a lower
+/// level. (Lakes fed through the year cover a few per cent of their catchments: Geneva 7 %,
+/// Constance 4 %; a tenth is a humid climate's bound.)
+pub const LAKE_CATCHMENT_SHARE: f64 = 0.1;
+
 /// One lake: a closed basin of the heights, filled to where it spills.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lake {
@@ -40,6 +47,11 @@ pub struct Lake {
     pub volume: f64,
     /// The cell of its deepest water, `(column, row)`.
     pub deepest: (usize, usize),
+    /// Square metres that drain into it.
+    pub catchment: f64,
+    /// Whether it does not reach its basin's spill level (a terminal lake: its catchment cannot
+    /// keep the basin full; only with [`water_balanced`]).
+    pub terminal: bool,
 }
 
 /// The water of a height field.
@@ -49,6 +61,8 @@ pub struct Water {
     pub depth: Vec<f32>,
     /// The lakes, largest first.
     pub lakes: Vec<Lake>,
+    /// Whether each cell lies in a lake (the rest of the water is rivers), row-major.
+    pub lake: Vec<bool>,
     /// Cells a river runs through.
     pub river_cells: usize,
 }
@@ -61,21 +75,53 @@ pub struct Water {
 /// If `heights` does not hold `w * h` values.
 #[must_use]
 pub fn water(heights: &[f32], w: usize, h: usize, cell: f64, sea_level: Option<f32>) -> Water {
+    water_with(heights, (w, h), cell, sea_level, None)
+}
+
+/// [`water`] with water balanced against evaporation: a basin whose lake at its spill level
+/// would cover more than `share` of the area draining into it (`share(i)` at the basin's
+/// lowest cell `i`: for example [`LAKE_CATCHMENT_SHARE`] times the humidity there, so that
+/// dry land keeps small lakes) holds a terminal lake instead, its lowest cells up to that share, at the level of
+/// the highest of them; a basin whose share is under [`LAKE_MIN_CELLS`] cells is dry. Rivers
+/// end where the spill-level lake would begin. For un-eroded or noise terrain, whose closed
+/// basins are many and deep: filled to spill, they drown much of the land.
+///
+/// # Panics
+/// If `heights` does not hold `w * h` values.
+#[must_use]
+pub fn water_balanced(
+    heights: &[f32],
+    (w, h): (usize, usize),
+    cell: f64,
+    sea_level: Option<f32>,
+    share: &dyn Fn(usize) -> f64,
+) -> Water {
+    water_with(heights, (w, h), cell, sea_level, Some(share))
+}
+
+fn water_with(
+    heights: &[f32],
+    (w, h): (usize, usize),
+    cell: f64,
+    sea_level: Option<f32>,
+    share: Option<&dyn Fn(usize) -> f64>,
+) -> Water {
     let drainage = Drainage::route(heights, w, h, cell, sea_level);
     let filled = drainage.filled();
     let n = w * h;
     let mut depth = vec![0.0f32; n];
     let flooded = |i: usize| filled[i] - f64::from(heights[i]) >= LAKE_MIN_DEPTH;
     let mut seen = vec![false; n];
-    let mut lakes = Vec::new();
     let mut queue = VecDeque::new();
-    let mut members = Vec::new();
+    // The basins big enough for a lake, each its flooded cells, breadth first.
+    const NONE: u32 = u32::MAX;
+    let mut label = vec![NONE; n];
+    let mut basins: Vec<Vec<usize>> = Vec::new();
     for start in 0..n {
         if seen[start] || !flooded(start) {
             continue;
         }
-        // One basin's flooded cells, breadth first.
-        members.clear();
+        let mut members = Vec::new();
         seen[start] = true;
         queue.push_back(start);
         while let Some(i) = queue.pop_front() {
@@ -87,12 +133,74 @@ pub fn water(heights: &[f32], w: usize, h: usize, cell: f64, sea_level: Option<f
                 }
             }
         }
-        if members.len() < LAKE_MIN_CELLS {
-            continue;
+        if members.len() >= LAKE_MIN_CELLS {
+            for &i in &members {
+                label[i] = basins.len() as u32;
+            }
+            basins.push(members);
         }
+    }
+    // Each basin's catchment: the cells whose flow reaches it first, by their receivers (each
+    // path walked once, then remembered).
+    let receivers = drainage.receivers();
+    let mut reach = vec![NONE - 1; n];
+    let mut path = Vec::new();
+    let mut catchment = vec![0.0f64; basins.len()];
+    for i in 0..n {
+        let mut at = i;
+        let found = loop {
+            if label[at] != NONE {
+                break label[at];
+            }
+            if reach[at] != NONE - 1 {
+                break reach[at];
+            }
+            path.push(at);
+            let next = receivers[at] as usize;
+            if next == at {
+                break NONE;
+            }
+            at = next;
+        };
+        for &p in &path {
+            reach[p] = found;
+        }
+        path.clear();
+        let own = if label[i] != NONE { label[i] } else { found };
+        if own != NONE {
+            catchment[own as usize] += cell * cell;
+        }
+    }
+    let in_basin: Vec<bool> = label.iter().map(|&l| l != NONE).collect();
+    let mut lakes = Vec::new();
+    for (b, mut members) in basins.into_iter().enumerate() {
         // The filled surface rises by a hair a cell towards the spill point: its highest cell
         // in the basin is the level.
-        let level = members.iter().map(|&i| filled[i]).fold(f64::MIN, f64::max);
+        let mut level = members.iter().map(|&i| filled[i]).fold(f64::MIN, f64::max);
+        let catchment = catchment[b];
+        let mut terminal = false;
+        if let Some(share) = share {
+            let lowest = members
+                .iter()
+                .copied()
+                .min_by(|&a, &b| heights[a].total_cmp(&heights[b]))
+                .expect("a basin has cells");
+            let cells = (share(lowest).max(0.0) * catchment / (cell * cell)).floor() as usize;
+            if cells < members.len() {
+                terminal = true;
+                if cells < LAKE_MIN_CELLS {
+                    continue;
+                }
+                // The lowest `cells` cells hold the water, up to the highest of them.
+                let mut floor: Vec<f32> = members.iter().map(|&i| heights[i]).collect();
+                floor.sort_unstable_by(f32::total_cmp);
+                level = f64::from(floor[cells - 1]) + LAKE_MIN_DEPTH;
+                members.retain(|&i| level - f64::from(heights[i]) >= LAKE_MIN_DEPTH);
+                if members.len() < LAKE_MIN_CELLS {
+                    continue;
+                }
+            }
+        }
         let (mut volume, mut deepest, mut max_depth) = (0.0, members[0], 0.0f64);
         for &i in &members {
             let d = level - f64::from(heights[i]);
@@ -108,11 +216,16 @@ pub fn water(heights: &[f32], w: usize, h: usize, cell: f64, sea_level: Option<f
             max_depth,
             volume,
             deepest: (deepest % w, deepest / w),
+            catchment,
+            terminal,
         });
     }
     lakes.sort_by(|a, b| b.cells.cmp(&a.cells).then(a.deepest.cmp(&b.deepest)));
     let sea = sea_level.map_or(f64::NEG_INFINITY, f64::from);
-    let in_lake: Vec<bool> = depth.iter().map(|&d| d > 0.0).collect();
+    // Rivers do not run across a lake, nor across a basin's spill-level flat (which leads to
+    // the spill point, not into a terminal lake).
+    let lake: Vec<bool> = depth.iter().map(|&d| d > 0.0).collect();
+    let in_lake: Vec<bool> = lake.iter().zip(&in_basin).map(|(&l, &b)| l || b).collect();
     let mut river_cells = 0;
     for i in 0..n {
         let area = drainage.area()[i];
@@ -147,6 +260,7 @@ pub fn water(heights: &[f32], w: usize, h: usize, cell: f64, sea_level: Option<f
     Water {
         depth,
         lakes,
+        lake,
         river_cells,
     }
 }
@@ -183,6 +297,26 @@ mod tests {
         );
         assert!((f64::from(water.depth[10 * w + 10]) - (lake.level - centre)).abs() < 1e-4);
         assert_eq!(water.depth[0], 0.0, "the plane is dry");
+    }
+
+    /// Balanced against evaporation, a basin whose catchment is small for its lake holds a
+    /// terminal lake of a tenth of its catchment, lower than its spill level; one whose
+    /// catchment is large keeps the spill-level lake.
+    #[test]
+    fn a_basin_with_too_small_a_catchment_holds_a_lower_terminal_lake() {
+        let (w, h) = (21, 21);
+        let heights = bowl(w, h);
+        let full = water(&heights, w, h, 10.0, None);
+        let balanced = water_balanced(&heights, (w, h), 10.0, None, &|_| LAKE_CATCHMENT_SHARE);
+        let (f, b) = (&full.lakes[0], &balanced.lakes[0]);
+        assert!(!f.terminal && b.terminal, "{f:?} {b:?}");
+        assert!(b.level < f.level && b.cells < f.cells, "{f:?} {b:?}");
+        let area = b.cells as f64 * 100.0;
+        assert!(area <= LAKE_CATCHMENT_SHARE * b.catchment + 1e-6, "{b:?}");
+        // With all the catchment's water kept (a share of 1), the lake is the spill-level one.
+        let wet = water_balanced(&heights, (w, h), 10.0, None, &|_| 1.0);
+        assert_eq!(wet.lakes[0].level, f.level);
+        assert!(!wet.lakes[0].terminal);
     }
 
     #[test]
