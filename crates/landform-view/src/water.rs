@@ -43,7 +43,7 @@ pub const CORE: i64 = 256;
 /// Samples routed around a core, each side.
 pub const MARGIN: i64 = 128;
 
-/// Tiles kept (about 0.5 MB each).
+/// Tiles kept (about 0.8 MB each).
 const CACHE_TILES: usize = 64;
 
 /// Water's colour in the vertex colours (sRGB).
