@@ -93,7 +93,7 @@ fn a_lake_is_drawn_at_its_level_and_reads_as_water() {
 
 /// How well rivers continue across the water tiles' edges, against lines inside the tiles: of
 /// the river points on one side of a line, the share with river or lake water across it (the
-/// three points facing it). Measured over the 16 tiles around the origin (16 km square).
+/// three points facing it). Measured over the 36 tiles around the origin (24 km square).
 #[test]
 fn rivers_continue_across_tile_edges() {
     use landform_view::water::{CORE, STEP};
@@ -110,7 +110,7 @@ fn rivers_continue_across_tile_edges() {
     let across = |lines: &[i64]| {
         let (mut rivers, mut continued) = (0usize, 0usize);
         for &l in lines {
-            for k in -2 * CORE..2 * CORE {
+            for k in -3 * CORE..3 * CORE {
                 for (a, b) in [((l - 1, k), (l, k)), ((k, l - 1), (k, l))] {
                     if river(a.0, a.1) {
                         rivers += 1;
@@ -128,8 +128,8 @@ fn rivers_continue_across_tile_edges() {
         }
         (rivers, continued)
     };
-    let edges: Vec<i64> = (-1..=1).map(|t| t * CORE).collect();
-    let inside: Vec<i64> = (-2..=1).map(|t| t * CORE + CORE / 2).collect();
+    let edges: Vec<i64> = (-2..=2).map(|t| t * CORE).collect();
+    let inside: Vec<i64> = (-3..=2).map(|t| t * CORE + CORE / 2).collect();
     let (re, ce) = across(&edges);
     let (ri, ci) = across(&inside);
     let (edge, interior) = (ce as f64 / re.max(1) as f64, ci as f64 / ri.max(1) as f64);
