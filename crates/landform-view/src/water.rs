@@ -6,18 +6,22 @@
 //! filling, D8 flow accumulation: [`landform::analyze::water::water_balanced`], the rivers
 //! `landform generate` writes to `water.png`, and lakes balanced against evaporation: a basin
 //! whose catchment is too small to keep it full holds a lower, terminal lake) over its core
-//! and a [`MARGIN`] of samples around it, the margin's water thrown away. A tile is made once, on the first chunk worker
-//! that needs it, and cached. A lattice point's water is its tile's, so every chunk draws the
-//! same water at a point, whatever its order or level of detail, and chunk edges join exactly.
+//! and a [`MARGIN`] of samples around it, the margin's water thrown away but for a [`BAND`]
+//! beside the core. A tile is made once, on the first chunk worker that needs it, and cached.
+//! A lattice point's water is its tile's (and, within [`BAND`] samples of a tile edge, the
+//! neighbouring tiles' rivers too), so every chunk draws the same water at a point, whatever
+//! its order or level of detail, and chunk edges join exactly.
 //!
 //! What is exact and what is not: a lake or a river whose whole catchment lies within a tile's
 //! core and margin is exactly the finite routing's; a catchment reaching beyond the margin
 //! (more than `MARGIN x STEP` cells, 2 km at the default 4 m cell) is cut, so a river can be
-//! narrower than its true area makes it, or start at a tile edge; across a tile edge two
-//! neighbouring points come from two tiles' routings, and a river's width and level there may
-//! step. The heights routed are the world's un-eroded heights (the ranges' valleys are in them);
-//! the chunks drawn are eroded, so the water's level follows the land before erosion, and the
-//! ground drawn over it (the depth test) decides where the shore is.
+//! narrower than its true area makes it, or start at a tile edge; near a tile edge the two
+//! tiles' rivers are united, so a river one of them has goes on for [`BAND`] samples past
+//! the edge, but where the other routing has it elsewhere or not at all it may still stop or
+//! double (measured in `tests/water.rs`: 14 of 31 river points beside tile edges have water
+//! across them, against 14 of 17 inside tiles; 5 of 23 without the band). The heights routed are
+//! the world's un-eroded heights; lakes lie at their level and the ground drawn over them (the
+//! depth test) decides where the shore is; rivers follow the ground each chunk draws.
 //!
 //! A surface: lattice points in a lake carry its level; points on a river its depth (at least
 //! [`RIVER_SHOWN_DEPTH`]) over the ground the chunk draws there, so a river follows the eroded
@@ -43,8 +47,13 @@ pub const CORE: i64 = 256;
 /// Samples routed around a core, each side.
 pub const MARGIN: i64 = 128;
 
-/// Tiles kept (about 0.8 MB each).
-const CACHE_TILES: usize = 64;
+/// Samples beside a tile's edge that also take the neighbouring tile's water (its routing holds
+/// them in its margin), so a river one routing has and the other has not yet goes on across the
+/// edge.
+pub const BAND: i64 = 32;
+
+/// Tiles kept (about 1.2 MB each).
+const CACHE_TILES: usize = 48;
 
 /// Water's colour in the vertex colours (sRGB).
 const WATER_COLOUR: [u8; 4] = [8, 52, 80, 255];
@@ -66,7 +75,7 @@ enum Wet {
     River(f32),
 }
 
-/// One tile's core: each point's water and un-eroded ground.
+/// One tile's core and band: each point's water and un-eroded ground.
 #[derive(Debug)]
 struct Tile {
     wet: Vec<Wet>,
@@ -150,7 +159,7 @@ impl WaterTiles {
         t
     }
 
-    /// Routes tile `key`: its core and margin, the margin's water dropped.
+    /// Routes tile `key`: its core and margin, the margin's water dropped but for a band.
     fn route(&self, key: [i64; 2]) -> Tile {
         let side = (CORE + 2 * MARGIN) as usize;
         let first = [key[0] * CORE - MARGIN, key[1] * CORE - MARGIN];
@@ -165,12 +174,13 @@ impl WaterTiles {
                     * f64::from(humidity[i].clamp(0.0, 1.0))
             },
         );
-        let core = CORE as usize;
-        let m = MARGIN as usize;
-        let mut wet = Vec::with_capacity(core * core);
-        let mut ground = Vec::with_capacity(core * core);
-        for r in m..m + core {
-            for c in m..m + core {
+        // The core and a band of BAND samples around it, kept for the neighbours' seams.
+        let kept = (CORE + 2 * BAND) as usize;
+        let m = (MARGIN - BAND) as usize;
+        let mut wet = Vec::with_capacity(kept * kept);
+        let mut ground = Vec::with_capacity(kept * kept);
+        for r in m..m + kept {
+            for c in m..m + kept {
                 let i = r * side + c;
                 let d = water.depth[i];
                 wet.push(if d <= 0.0 {
@@ -186,13 +196,51 @@ impl WaterTiles {
         Tile { wet, ground }
     }
 
-    /// Lattice point `(i, j)`'s water and un-eroded ground, from its tile.
-    fn point(&self, i: i64, j: i64) -> (Wet, f32) {
-        let key = [i.div_euclid(CORE), j.div_euclid(CORE)];
+    /// Lattice point `(i, j)` as tile `key` routed it (within its core and band).
+    fn routed(&self, key: [i64; 2], i: i64, j: i64) -> (Wet, f32) {
         let cell = self.tile(key);
         let tile = cell.get_or_init(|| self.route(key));
-        let k = (j.rem_euclid(CORE) * CORE + i.rem_euclid(CORE)) as usize;
+        let kept = CORE + 2 * BAND;
+        let (c, r) = (i - key[0] * CORE + BAND, j - key[1] * CORE + BAND);
+        let k = (r * kept + c) as usize;
         (tile.wet[k], tile.ground[k])
+    }
+
+    /// Lattice point `(i, j)`'s water and un-eroded ground: its tile's, and within [`BAND`]
+    /// samples of the tile's edge also the neighbouring tiles' rivers (their routings hold the
+    /// point in their margins): a river where any of them has one and its own tile no lake.
+    fn point(&self, i: i64, j: i64) -> (Wet, f32) {
+        let key = [i.div_euclid(CORE), j.div_euclid(CORE)];
+        let own = self.routed(key, i, j);
+        let (u, v) = (i.rem_euclid(CORE), j.rem_euclid(CORE));
+        let side = |t: i64| {
+            if t < BAND {
+                -1
+            } else if t >= CORE - BAND {
+                1
+            } else {
+                0
+            }
+        };
+        let (du, dv) = (side(u), side(v));
+        if du == 0 && dv == 0 {
+            return own;
+        }
+        let mut wet = own.0;
+        for (a, b) in [(du, 0), (0, dv), (du, dv)] {
+            if (a, b) == (0, 0) {
+                continue;
+            }
+            let other = self.routed([key[0] + a, key[1] + b], i, j).0;
+            // Rivers only: a lake is its own tile's (a neighbour's other lake would end in a
+            // straight line at the band's edge).
+            wet = match (wet, other) {
+                (Wet::River(x), Wet::River(y)) => Wet::River(x.max(y)),
+                (Wet::Dry, Wet::River(y)) => Wet::River(y),
+                (w, _) => w,
+            };
+        }
+        (wet, own.1)
     }
 
     /// The water surface over the world cells `[x0, x1] x [z0, z1]` (cell indices, multiples
