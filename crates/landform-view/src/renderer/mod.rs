@@ -399,12 +399,9 @@ impl Renderer {
                 buffers: &[Some(GpuVertex::LAYOUT)],
                 depth_compare: wgpu::CompareFunction::Less,
                 blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                ..spec(
-                    "water surfaces",
-                    &terrain_layout,
-                    "vs_water_mesh",
-                    "fs_water",
-                )
+                // A chunk's water surface is a chunk mesh (normals up, alpha 255: the whole sky
+                // seen), placed as terrain is and shaded as water.
+                ..spec("water surfaces", &terrain_layout, "vs_terrain", "fs_water")
             },
         );
         let plant = pipelines::pipeline(

@@ -294,19 +294,6 @@ fn vs_water(@builtin(vertex_index) i: u32) -> VertexOut {
     return out;
 }
 
-// Rivers and lakes: a chunk's water surface, at its own level.
-@vertex
-fn vs_water_mesh(v: VertexIn) -> VertexOut {
-    var out: VertexOut;
-    let world = v.position + chunk.offset.xyz;
-    out.clip = g.view_proj * vec4<f32>(world, 1.0);
-    out.world = world;
-    out.normal = vec3<f32>(0.0, 1.0, 0.0);
-    out.albedo = srgb_to_linear(v.color.rgb);
-    out.sky_seen = 1.0;
-    return out;
-}
-
 // Water: its own colour lit by the sun and sky, mirroring the sky by Fresnel's law (Schlick:
 // little looking down into it, nearly all at grazing angles), more opaque where it mirrors.
 @fragment
