@@ -31,8 +31,9 @@
 //! on a chunk's edge may take a slightly different level in its two chunks where a river's
 //! neighbour across the edge differs between the eroded ground and the un-eroded one.
 
-use std::collections::{HashMap, VecDeque};
-use std::sync::{Arc, Mutex, OnceLock, PoisonError};
+use std::sync::Arc;
+
+use landform::memo::Memo;
 
 use glam::{DVec3, Vec3};
 
@@ -82,17 +83,14 @@ struct Tile {
     ground: Vec<f32>,
 }
 
-/// Routed tiles by key (each made once, by the first thread that asks), and the keys in the
-/// order they came, for dropping the oldest.
-type Cache = (HashMap<[i64; 2], Arc<OnceLock<Tile>>>, VecDeque<[i64; 2]>);
-
 /// The water tiles of one world, made on demand and cached.
 pub struct WaterTiles {
     heights: Box<LatticeHeights>,
     /// Metres between water samples.
     spacing: f64,
     sea_level: Option<f32>,
-    tiles: Mutex<Cache>,
+    /// Routed tiles by key, each made once by the first thread that asks.
+    tiles: Memo<[i64; 2], Arc<Tile>>,
 }
 
 impl std::fmt::Debug for WaterTiles {
@@ -113,7 +111,7 @@ impl WaterTiles {
             heights,
             spacing: cell * STEP as f64,
             sea_level: sea_level.map(|s| s as f32),
-            tiles: Mutex::default(),
+            tiles: Memo::new(CACHE_TILES),
         }
     }
 
@@ -140,23 +138,6 @@ impl WaterTiles {
             cell,
             sea,
         )
-    }
-
-    fn tile(&self, key: [i64; 2]) -> Arc<OnceLock<Tile>> {
-        let mut guard = self.tiles.lock().unwrap_or_else(PoisonError::into_inner);
-        let (map, order) = &mut *guard;
-        if let Some(t) = map.get(&key) {
-            return t.clone();
-        }
-        if order.len() >= CACHE_TILES {
-            if let Some(old) = order.pop_front() {
-                map.remove(&old);
-            }
-        }
-        let t = Arc::new(OnceLock::new());
-        map.insert(key, t.clone());
-        order.push_back(key);
-        t
     }
 
     /// Routes tile `key`: its core and margin, the margin's water dropped but for a band.
@@ -198,8 +179,7 @@ impl WaterTiles {
 
     /// Lattice point `(i, j)` as tile `key` routed it (within its core and band).
     fn routed(&self, key: [i64; 2], i: i64, j: i64) -> (Wet, f32) {
-        let cell = self.tile(key);
-        let tile = cell.get_or_init(|| self.route(key));
+        let tile = self.tiles.get_or_make(key, || Arc::new(self.route(key)));
         let kept = CORE + 2 * BAND;
         let (c, r) = (i - key[0] * CORE + BAND, j - key[1] * CORE + BAND);
         let k = (r * kept + c) as usize;
@@ -440,7 +420,7 @@ mod tests {
         };
         assert!((wet_level(&west) - level).abs() < 1e-3);
         // The shared edge at cell x = 160 (640 m): where both have a vertex, the same height.
-        let edge = |g: &Geometry| -> HashMap<i64, f32> {
+        let edge = |g: &Geometry| -> std::collections::HashMap<i64, f32> {
             g.vertices
                 .iter()
                 .filter(|v| (g.origin.x + f64::from(v.position[0]) - 640.0).abs() < 1e-6)

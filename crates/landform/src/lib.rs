@@ -57,6 +57,7 @@
 //! ```
 
 pub mod limits;
+pub mod memo;
 pub mod seed;
 pub mod simd;
 mod slot;

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 /// Modules of one layer may import each other only where this list orders them within it
 /// (`layout` before `biome`).
 const LAYERS: &[&[&str]] = &[
-    &["limits", "seed", "simd", "slot"],
+    &["limits", "memo", "seed", "simd", "slot"],
     &["curve", "noise"],
     &["config"],
     &["grid"],

@@ -19,14 +19,15 @@
 //! A sample reads the nodes around it by a cubic B-spline (continuous slope), from a
 //! [`ReliefNodes`] prepared for the region it lies in; points prepare the 4x4 they read.
 
-use std::collections::{HashMap, VecDeque};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::collections::HashMap;
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use super::World;
 use crate::config::{LayoutMap, Shape, WorldConfig};
 use crate::erosion::uplift::{steady_state, UpliftGrid, UpliftParams};
+use crate::memo::Memo;
 use crate::noise::{FbmGrid, NoiseSettings};
 use crate::seed::{derive_seed, mix64, unit_f64};
 use crate::simd::Kernel;
@@ -92,8 +93,6 @@ impl Windows {
 /// reads four, a 100 km square sampled at random about seventy.
 const CACHED_WINDOWS: usize = 128;
 
-type Solved = Arc<OnceLock<Arc<Vec<f32>>>>;
-
 /// A window of one relief: the text of what the relief depends on, and the window.
 type Key = (Arc<str>, [i64; 2]);
 
@@ -101,10 +100,7 @@ type Key = (Arc<str>, [i64; 2]);
 /// (the same layout, rules, uplift biomes and `[uplift]`: a blend method or an erosion setting
 /// changed in the explorer's editor solves nothing again). A pure function's memo: what it
 /// holds never changes a result.
-static SOLVED: Mutex<Option<Cache>> = Mutex::new(None);
-
-/// The solved windows and the order they came in (the first to go when it is full).
-type Cache = (HashMap<Key, Solved>, VecDeque<Key>);
+static SOLVED: Memo<Key, Arc<Vec<f32>>> = Memo::new(CACHED_WINDOWS);
 
 /// The uplift biomes' evolution for one world.
 pub(crate) struct Ranges {
@@ -199,30 +195,11 @@ impl Ranges {
 
     /// Window `key`'s relief, solved once and kept.
     fn window(&self, world: &World, key: [i64; 2]) -> Arc<Vec<f32>> {
-        let slot = {
-            let mut cache = SOLVED
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner);
-            let (map, order) = cache.get_or_insert_with(Default::default);
-            let key: Key = (self.source.clone(), key);
-            if let Some(s) = map.get(&key) {
-                s.clone()
-            } else {
-                if order.len() >= CACHED_WINDOWS {
-                    if let Some(old) = order.pop_front() {
-                        map.remove(&old);
-                    }
-                }
-                let s: Solved = Arc::default();
-                map.insert(key.clone(), s.clone());
-                order.push_back(key);
-                s
-            }
-        };
         // One thread solves; others asking for the same window wait (the solve itself runs
         // on the calling thread alone, so a waiting rayon worker holds nothing it needs).
-        slot.get_or_init(|| Arc::new(self.solve(world, key)))
-            .clone()
+        SOLVED.get_or_make((self.source.clone(), key), || {
+            Arc::new(self.solve(world, key))
+        })
     }
 
     /// Window `key` solved: the relief above the ranges' base at each of its nodes (empty
