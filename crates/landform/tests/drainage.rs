@@ -151,11 +151,12 @@ fn a_cone_is_one_peak_of_its_own_height() {
 /// Issue 34's goals on the `ranges` preset, two seeds, 32 km at 32 m, as `landform analyze`
 /// measures them (channels from 10^5 m², biomes where their weight is at least 0.5). What
 /// holds is held here. Measured 2026-12-24 (seeds 2026 and 7): the `ranges` biome's Hack h
-/// 0.43 and 0.50, θ 0.31 (R² 0.65) and 0.29 (0.72), HI 0.31 and 0.30; the whole map's θ 0.38
-/// (0.83) and 0.30 (0.81), 1.9 % and 2.0 % of cells with 1 km² upstream. Missed, and not
-/// held: the whole map's Hack h (0.27, 0.22) and HI (0.26, 0.25), which the valleys' flat
-/// floors pull down (water crosses them by the filled routing's straight paths), and the
-/// issue's lower bounds of 0.45 for h and 0.3 for θ on some seeds.
+/// 0.45 and 0.52, θ 0.44 (R² 0.98) and 0.42 (0.97), χ θ 0.35 (0.90) and 0.40 (0.96), HI
+/// 0.30 and 0.29; the whole map's θ 0.41 (0.96) and 0.37 (0.94), 1.9 % of cells with 1 km²
+/// upstream on both. Missed, and not held: the whole map's Hack h (0.28, 0.24), χ θ (0.15,
+/// 0.10) and HI (0.25 both), which the valleys' noise floors pull down (water crosses them by
+/// the filled routing's straight paths; they are the ranges' base level, not shaped by
+/// rivers).
 #[test]
 fn the_ranges_preset_drains_like_real_ranges() {
     use landform::{Region, World, WorldConfig};
@@ -176,18 +177,23 @@ fn the_ranges_preset_drains_like_real_ranges() {
         let (map, ranges) = (figures[0], figures[1]);
         let hack = ranges.hack.expect("a Hack fit").slope;
         assert!(
-            (0.4..=0.65).contains(&hack),
+            (0.44..=0.65).contains(&hack),
             "seed {seed}: ranges' Hack h {hack}"
         );
-        for (what, f, least) in [("map", map, 0.28), ("ranges", ranges, 0.25)] {
+        for (what, f) in [("map", map), ("ranges", ranges)] {
             let sa = f.slope_area.expect("a slope-area fit");
             assert!(
-                (least..=0.7).contains(&-sa.slope) && sa.r2 >= 0.6,
+                (0.3..=0.7).contains(&-sa.slope) && sa.r2 >= 0.6,
                 "seed {seed}: {what}'s concavity {} (R² {})",
                 -sa.slope,
                 sa.r2
             );
         }
+        let (chi, chi_r2) = ranges.chi.expect("a χ fit");
+        assert!(
+            (0.3..=0.6).contains(&chi) && chi_r2 >= 0.8,
+            "seed {seed}: ranges' χ θ {chi} (R² {chi_r2}), the model's 0.45"
+        );
         let hi = ranges.hypsometric_integral;
         assert!((0.28..=0.6).contains(&hi), "seed {seed}: ranges' HI {hi}");
         assert!(
@@ -196,4 +202,46 @@ fn the_ranges_preset_drains_like_real_ranges() {
             map.stream_share
         );
     }
+}
+
+/// The uplift solver's steady state under uniform uplift, measured like any DEM: its channels
+/// show the concavity it was made with, by slope-area and by χ alike, hillslope smoothing and
+/// all (it rounds the hillslopes, not the channels).
+#[test]
+fn the_uplift_solvers_steady_state_shows_its_concavity() {
+    use landform::erosion::uplift::{steady_state, UpliftGrid, UpliftParams};
+    let (n, cell) = (256, 32.0);
+    let cells = n * n;
+    let mut rng = SplitMix64::new(11);
+    let jitter: Vec<f64> = (0..cells).map(|_| rng.next_f64() * 2.0 - 1.0).collect();
+    let grid = UpliftGrid {
+        w: n,
+        h: n,
+        cell,
+        uplift: &vec![600.0; cells],
+        base: &vec![0.0; cells],
+        outlet: &vec![false; cells],
+        jitter: &jitter,
+    };
+    let params = UpliftParams {
+        concavity: 0.45,
+        channel_area: 4e3,
+        max_slope: 1.0,
+        jitter: 1.6,
+        rounds: 6,
+        smoothing: 4,
+    };
+    let s = steady_state(&grid, &params);
+    let heights: Vec<f32> = s.heights.iter().map(|&z| z as f32).collect();
+    let f = Drainage::route(&heights, n, n, cell, None).figures(&heights, None);
+    let sa = f.slope_area.expect("a slope-area fit");
+    let (chi_theta, chi_r2) = f.chi.expect("a χ fit");
+    assert!(
+        (-sa.slope - 0.45).abs() < 0.05,
+        "slope-area θ {}",
+        -sa.slope
+    );
+    assert!(sa.r2 > 0.95, "slope-area R² {}", sa.r2);
+    assert!((chi_theta - 0.45).abs() <= 0.1, "χ θ {chi_theta}");
+    assert!(chi_r2 > 0.9, "χ R² {chi_r2}");
 }

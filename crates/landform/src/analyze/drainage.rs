@@ -69,33 +69,11 @@ impl Fit {
     /// no spread in `x`.
     #[must_use]
     pub fn of(points: impl IntoIterator<Item = (f64, f64)>) -> Option<Self> {
-        let (mut n, mut sx, mut sy, mut sxx, mut sxy, mut syy) = (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut sums = LineSums::default();
         for (x, y) in points {
-            n += 1.0;
-            sx += x;
-            sy += y;
-            sxx += x * x;
-            sxy += x * y;
-            syy += y * y;
+            sums.add(x, y);
         }
-        let vx = sxx - sx * sx / n;
-        let vy = syy - sy * sy / n;
-        let cxy = sxy - sx * sy / n;
-        if n < 3.0 || vx <= 0.0 || !vx.is_finite() {
-            return None;
-        }
-        let slope = cxy / vx;
-        let r2 = if vy > 0.0 {
-            (cxy * cxy) / (vx * vy)
-        } else {
-            1.0
-        };
-        Some(Self {
-            slope,
-            intercept: (sy - slope * sx) / n,
-            r2: r2.clamp(0.0, 1.0),
-            points: n as usize,
-        })
+        sums.fit()
     }
 }
 
@@ -107,10 +85,11 @@ pub struct DrainageFigures {
     /// Hack's law, `L ~ A^h` over channel cells: `slope` is the Hack exponent `h`.
     pub hack: Option<Fit>,
     /// The slope-area law in channels, `S ~ A^-θ`, fitted to the median slope of each tenth of
-    /// a decade of area (as slope-area plots are read; `points` counts the channel cells):
-    /// `-slope` is the concavity `θ`.
+    /// a decade of area (as slope-area plots are read), each median weighted by its bin's cells
+    /// (`points` counts the channel cells): `-slope` is the concavity `θ`.
     pub slope_area: Option<Fit>,
-    /// The concavity `θ` whose χ makes channel heights the straightest line, and that line's R².
+    /// The concavity `θ` whose χ makes each basin's channel heights the straightest line, and
+    /// the basins' pooled R² (see [`Drainage::figures_of`]'s χ analysis).
     pub chi: Option<(f64, f64)>,
     /// Share of cells with at least [`STREAM_AREA`] upstream.
     pub stream_share: f64,
@@ -233,8 +212,15 @@ impl Drainage {
         self.figures_of(heights, &[mask]).remove(0)
     }
 
-    /// [`Self::figures`] for each of `masks`: χ, whose passes over the network do not depend
-    /// on the mask, is worked out once for all of them.
+    /// [`Self::figures`] for each of `masks`: χ's increments, which do not depend on the mask,
+    /// are worked out once for all of them.
+    ///
+    /// χ analysis (Perron and Royden 2013, by basins as Mudd et al. 2018 do): a mask's basins
+    /// end where its channels leave it (a channel cell draining to itself, or out of the mask),
+    /// and each basin's χ and heights count from its own outlet, `χ = Σ (A0 / A)^θ dx` up the
+    /// channels. For each `θ` from 0.05 to 1 every basin of at least [`MIN_CHI_BASIN_CELLS`]
+    /// channel cells gets its own line of height on χ; the `θ` whose lines leave the least of
+    /// the basins' summed variance wins, and that share explained is its R².
     ///
     /// # Panics
     /// If `heights` or a mask is not the field's size.
@@ -320,45 +306,76 @@ impl Drainage {
         }
     }
 
-    /// χ analysis (Perron and Royden 2013): for a concavity `θ`, `χ = Σ (A0 / A)^θ dx` along
-    /// each channel from its outlet; the `θ` at which the channels' heights above their outlets
-    /// lie closest to one straight line in χ is the network's concavity. Tried from 0.05 to
-    /// 1.0 in steps of 0.05; `None` without enough channel cells. χ runs through the whole
-    /// network; each mask's fit takes the channel cells it holds for.
+    /// Each mask's χ concavity and pooled R² (see [`Self::figures_of`]): a basin that its
+    /// channels leave the mask through ends there, at a range front, not at the map's edge
+    /// across the plains beyond; `None` without a basin of [`MIN_CHI_BASIN_CELLS`].
     fn chi_concavities(&self, masks: &[Option<&[bool]>]) -> Vec<Option<(f64, f64)>> {
         const A0: f64 = 1e6;
         let n = self.w * self.h;
-        // Each cell's outlet height, outlets first.
-        let mut base = vec![0.0f64; n];
-        for &i in &self.order {
-            let (i, r) = (i as usize, self.receiver[i as usize] as usize);
-            base[i] = if r == i { self.filled[i] } else { base[r] };
-        }
+        let channel = |i: usize| self.area[i] >= CHANNEL_AREA;
+        // Each mask's basins: the outlet of each channel cell it holds (u32::MAX elsewhere),
+        // numbered densely, and the outlet's height.
+        let basins: Vec<(Vec<u32>, Vec<f64>)> = masks
+            .iter()
+            .map(|mask| {
+                let inside = |i: usize| mask.is_none_or(|m| m[i]);
+                let mut basin = vec![u32::MAX; n];
+                let mut base = Vec::new();
+                for &i in &self.order {
+                    let (i, r) = (i as usize, self.receiver[i as usize] as usize);
+                    if !inside(i) || !channel(i) {
+                        continue;
+                    }
+                    basin[i] = if r == i || basin[r] == u32::MAX {
+                        base.push(self.filled[i]);
+                        (base.len() - 1) as u32
+                    } else {
+                        basin[r]
+                    };
+                }
+                (basin, base)
+            })
+            .collect();
+        let mut step_chi = vec![0.0f64; n];
         let mut chi = vec![0.0f64; n];
         let mut best: Vec<Option<(f64, f64)>> = vec![None; masks.len()];
         for step in 1..=20 {
             let theta = f64::from(step) * 0.05;
-            for &i in &self.order {
-                let (i, r) = (i as usize, self.receiver[i as usize] as usize);
-                chi[i] = if r == i || self.area[r] < CHANNEL_AREA {
-                    0.0
+            for (i, d) in step_chi.iter_mut().enumerate() {
+                let r = self.receiver[i] as usize;
+                *d = if channel(i) && r != i {
+                    (A0 / self.area[i]).powf(theta) * self.cell * distance(i, r, self.w)
                 } else {
-                    chi[r] + (A0 / self.area[i]).powf(theta) * self.cell * distance(i, r, self.w)
+                    0.0
                 };
             }
-            for (mask, best) in masks.iter().zip(&mut best) {
-                let fit = Fit::of(
-                    (0..n)
-                        .filter(|&i| {
-                            mask.is_none_or(|m| m[i])
-                                && self.area[i] >= CHANNEL_AREA
-                                && chi[i] > 0.0
-                        })
-                        .map(|i| (chi[i], self.filled[i] - base[i])),
-                );
-                if let Some(fit) = fit {
-                    if best.is_none_or(|(_, r2)| fit.r2 > r2) {
-                        *best = Some((theta, fit.r2));
+            for ((basin, base), best) in basins.iter().zip(&mut best) {
+                let mut sums = vec![LineSums::default(); base.len()];
+                for &i in &self.order {
+                    let (i, r) = (i as usize, self.receiver[i as usize] as usize);
+                    let b = basin[i];
+                    if b == u32::MAX {
+                        continue;
+                    }
+                    // An outlet's χ is 0; a cell upstream adds its own step to its receiver's.
+                    chi[i] = if r == i || basin[r] != b {
+                        0.0
+                    } else {
+                        chi[r] + step_chi[i]
+                    };
+                    sums[b as usize].add(chi[i], self.filled[i] - base[b as usize]);
+                }
+                let (mut residual, mut total) = (0.0, 0.0);
+                for s in sums.iter().filter(|s| s.points >= MIN_CHI_BASIN_CELLS) {
+                    if let Some((res, tot)) = s.residual_and_total() {
+                        residual += res;
+                        total += tot;
+                    }
+                }
+                if total > 0.0 {
+                    let r2 = (1.0 - residual / total).clamp(0.0, 1.0);
+                    if best.is_none_or(|(_, b)| r2 > b) {
+                        *best = Some((theta, r2));
                     }
                 }
             }
@@ -367,28 +384,103 @@ impl Drainage {
     }
 }
 
+/// Channel cells a basin needs before χ's fit counts it (at 32 m, a few kilometres of
+/// channel: a trunk with tributaries, whose collinearity is what tells the concavity).
+pub const MIN_CHI_BASIN_CELLS: usize = 50;
+
+/// Running sums of `(x, y)` points for a least-squares line.
+#[derive(Debug, Clone, Copy, Default)]
+struct LineSums {
+    /// Points added.
+    points: usize,
+    /// Their summed weight.
+    n: f64,
+    sx: f64,
+    sy: f64,
+    sxx: f64,
+    sxy: f64,
+    syy: f64,
+}
+
+impl LineSums {
+    fn add(&mut self, x: f64, y: f64) {
+        self.add_weighted(x, y, 1.0);
+    }
+
+    fn add_weighted(&mut self, x: f64, y: f64, weight: f64) {
+        self.points += 1;
+        self.n += weight;
+        self.sx += weight * x;
+        self.sy += weight * y;
+        self.sxx += weight * x * x;
+        self.sxy += weight * x * y;
+        self.syy += weight * y * y;
+    }
+
+    /// `(variance of x, variance of y, covariance)`, each times the points' summed weight.
+    fn moments(&self) -> (f64, f64, f64) {
+        let n = self.n;
+        (
+            self.sxx - self.sx * self.sx / n,
+            self.syy - self.sy * self.sy / n,
+            self.sxy - self.sx * self.sy / n,
+        )
+    }
+
+    /// The best line's summed squared residual and the summed squared deviation of `y` from
+    /// its mean; `None` for fewer than three points or no spread in `x`.
+    fn residual_and_total(&self) -> Option<(f64, f64)> {
+        let (vx, vy, cxy) = self.moments();
+        (self.points >= 3 && vx > 0.0 && vx.is_finite())
+            .then(|| ((vy - cxy * cxy / vx).max(0.0), vy.max(0.0)))
+    }
+
+    fn fit(&self) -> Option<Fit> {
+        let (vx, vy, cxy) = self.moments();
+        if self.points < 3 || vx <= 0.0 || !vx.is_finite() {
+            return None;
+        }
+        let slope = cxy / vx;
+        let r2 = if vy > 0.0 {
+            (cxy * cxy) / (vx * vy)
+        } else {
+            1.0
+        };
+        Some(Fit {
+            slope,
+            intercept: (self.sy - slope * self.sx) / self.n,
+            r2: r2.clamp(0.0, 1.0),
+            points: self.points,
+        })
+    }
+}
+
 /// Channel cells in a bin of area before its median counts.
 const MIN_BIN_CELLS: usize = 5;
 
 /// The line through the medians of `(log A, log S)` points binned by a tenth of a decade of
-/// `log A`, bins of fewer than [`MIN_BIN_CELLS`] left out; `points` is the cells fitted.
+/// `log A`, bins of fewer than [`MIN_BIN_CELLS`] left out, each median weighted by its bin's
+/// cells (a median's variance goes as one over its count: the few cells of the largest areas
+/// are one or two trunk streams, not many independent channels, and must not pull the line as
+/// hard as the thousands near the channel threshold); `points` is the cells fitted.
 fn binned_fit(mut points: Vec<(f64, f64)>) -> Option<Fit> {
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut medians = Vec::new();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut sums = LineSums::default();
     let mut used = 0;
     let mut start = 0;
     while start < points.len() {
         let bin = (points[start].0 * 10.0).floor();
         let end = start + points[start..].partition_point(|p| (p.0 * 10.0).floor() == bin);
-        if end - start >= MIN_BIN_CELLS {
+        let cells = end - start;
+        if cells >= MIN_BIN_CELLS {
             let mut slopes: Vec<f64> = points[start..end].iter().map(|p| p.1).collect();
-            slopes.sort_by(f64::total_cmp);
-            medians.push(((bin + 0.5) / 10.0, slopes[slopes.len() / 2]));
-            used += end - start;
+            let median = *slopes.select_nth_unstable_by(cells / 2, f64::total_cmp).1;
+            sums.add_weighted((bin + 0.5) / 10.0, median, cells as f64);
+            used += cells;
         }
         start = end;
     }
-    Fit::of(medians).map(|f| Fit { points: used, ..f })
+    sums.fit().map(|f| Fit { points: used, ..f })
 }
 
 fn outlet(height: f32, sea_level: Option<f32>) -> bool {

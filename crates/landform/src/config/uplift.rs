@@ -61,7 +61,8 @@ pub struct UpliftConfig {
     /// By default 384.
     pub window: u32,
     /// Passes of hillslope diffusion over the steady state, 0 to 32: they round the ridges and
-    /// open the valley floors, which the lattice alone leaves a node wide. By default 4.
+    /// hillslopes, which the lattice alone leaves as sharp facets; channels (from
+    /// `channel_area`) keep their stream-power slopes. By default 4.
     pub smoothing: u32,
 }
 

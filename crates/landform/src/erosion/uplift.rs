@@ -10,8 +10,9 @@
 //! multiplier times its uplift pattern) and `c` ([`RELIEF_SCALE`]) the constant that makes a
 //! range of a few kilometres about `U` high. Below the channel area `A_c` a cell is hillslope:
 //! it takes the slope of the channel head (`A = A_c`), and no slope exceeds `max_slope`.
-//! A few passes of hillslope diffusion (`smoothing`) then round the ridges and open the valley
-//! floors, which the lattice alone leaves one node wide.
+//! A few passes of hillslope diffusion (`smoothing`) then round the ridges and hillslopes,
+//! which the lattice alone leaves as sharp facets; channel cells (from `A_c`) hold still, so
+//! the channels keep the concavity the law gives them.
 //!
 //! The network depends on the heights and the heights on the network, so the solver goes in
 //! rounds: route (a Priority-Flood from the outlets, each cell draining to its steepest
@@ -137,11 +138,15 @@ pub fn steady_state(grid: &UpliftGrid<'_>, params: &UpliftParams) -> SteadyState
         }
         climb(grid, params, &network, &mut heights);
     }
-    // (The solver's outlets hold the lattice's edge.)
+    // Hillslope diffusion, on hillslopes: channels keep their stream-power slopes. (The
+    // solver's outlets hold the lattice's edge.)
+    let fixed: Vec<bool> = (0..n)
+        .map(|i| network.outlet[i] || network.area[i] >= params.channel_area)
+        .collect();
     jacobi_diffusion(
         &mut heights,
         grid.w,
-        &network.outlet,
+        &fixed,
         SMOOTHING_RATE,
         params.smoothing as usize,
     );
