@@ -156,7 +156,7 @@ fn a_cone_is_one_peak_of_its_own_height() {
 /// upstream on both. Missed, and not held: the whole map's Hack h (0.28, 0.24), χ θ (0.15,
 /// 0.10) and HI (0.25 both), which the valleys' noise floors pull down (water crosses them by
 /// the filled routing's straight paths; they are the ranges' base level, not shaped by
-/// rivers).
+/// rivers). Eroded (seed 2026), the ranges' θ reads 0.40 (0.98) and χ θ 0.35.
 #[test]
 fn the_ranges_preset_drains_like_real_ranges() {
     use landform::{Region, World, WorldConfig};
@@ -201,6 +201,23 @@ fn the_ranges_preset_drains_like_real_ranges() {
             "seed {seed}: {} of cells with 1 km² upstream",
             map.stream_share
         );
+        if seed == 2026 {
+            // Eroded (droplets of 20 m brushes and 120 m runs, the preset's lengths on the
+            // ground), the ranges keep their channels' concavity.
+            let mut grid = grid;
+            world.erode(&mut grid, &|_| {}).unwrap();
+            let heights = grid.heights();
+            let d = Drainage::route(heights, 1024, 1024, 32.0, None);
+            let ranges = d.figures(heights, Some(&mask));
+            let sa = ranges.slope_area.expect("a slope-area fit");
+            let (chi, _) = ranges.chi.expect("a χ fit");
+            assert!(
+                (0.3..=0.7).contains(&-sa.slope) && sa.r2 >= 0.6 && (0.3..=0.6).contains(&chi),
+                "eroded: ranges' concavity {} (R² {}), χ θ {chi}",
+                -sa.slope,
+                sa.r2
+            );
+        }
     }
 }
 

@@ -365,6 +365,7 @@ fn meshes_keep_their_bytes() {
         }
     }
     // Changed from 0xfbba_df02_59b4_2dc5 when the default preset's mountains became an uplift
-    // biome (issue 34).
-    assert_eq!(h, 0x8659_4d39_7807_d322, "mesh bytes changed: {h:016x}");
+    // biome (issue 34), and from 0x8659_4d39_7807_d322 when the uplift's smoothing left the
+    // channels alone (issue 34).
+    assert_eq!(h, 0x1738_e18b_19f8_2fe7, "mesh bytes changed: {h:016x}");
 }

@@ -161,8 +161,10 @@ fn default_world_golden_hash() {
     let got = grid_hash(&default_world(), &region);
     // Changed from 0x75ee_9653_0ee9_a8eb when the preset's blend became `adaptive` (issue 13:
     // blend zones widened where a tall biome meets a low one), and from 0xdc27_ac15_315c_61c5
-    // when the preset's mountains became an uplift biome (issue 34: ranges carved by rivers).
-    let expected = 0x1920_a184_efe0_8ecf_u64;
+    // when the preset's mountains became an uplift biome (issue 34: ranges carved by rivers),
+    // and from 0x1920_a184_efe0_8ecf when the uplift's smoothing left the channels alone
+    // (issue 34: channels keep their concavity).
+    let expected = 0x2276_ee06_0acd_091e_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
 }
 

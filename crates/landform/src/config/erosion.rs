@@ -49,14 +49,14 @@ pub struct ErosionConfig {
     /// p99; at 5, 3.4x and 2.2x, for 1.4x the droplets' time).
     pub radius: u32,
     /// The brush radius in metres, replacing `radius` where set: the field's cell size turns it
-    /// into cells (rounded, 1 to 16), so the brush keeps its size on the ground at any
-    /// resolution (`generate --cell 2` with `radius_m = 20` erodes through 10 cells). By
-    /// default not set.
+    /// into cells (rounded; at least 1, and a length over 16 cells is refused), so the brush
+    /// keeps its size on the ground at any resolution (`generate --cell 2` with `radius_m = 20`
+    /// erodes through 10 cells, `--cell 32` through 1). By default not set.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radius_m: Option<f64>,
     /// How far a droplet runs before it dies, metres, replacing `max_lifetime` where set (a
-    /// droplet moves one cell a step: the field's cell size turns it into steps, rounded, 1 to
-    /// 1024). By default not set.
+    /// droplet moves one cell a step: the field's cell size turns it into steps, rounded; at
+    /// least 1, and over 1024 is refused). By default not set.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lifetime_m: Option<f64>,
     /// How strongly the humidity map scales rainfall, in [0, 1]: 0 rains evenly, 1 makes a
@@ -342,15 +342,16 @@ impl ErosionConfig {
     }
 
     /// These settings for a field of `cell` metres: `radius_m` and `lifetime_m`, where set,
-    /// turned into `radius` (cells) and `max_lifetime` (steps of one cell).
+    /// turned into `radius` (cells) and `max_lifetime` (steps of one cell), rounded; a length
+    /// under half a cell comes to one cell, the least the field can hold.
     ///
     /// # Errors
-    /// The field whose length comes to too few or too many cells at this cell size.
+    /// The field whose length comes to too many cells at this cell size.
     pub(crate) fn in_cells(&self, cell: f64) -> Result<Self, FieldError> {
         let mut out = self.clone();
         let cells = |name: &'static str, metres: f64, most: f64, unit: &str| {
-            let n = (metres / cell).round();
-            if (1.0..=most).contains(&n) {
+            let n = (metres / cell).round().max(1.0);
+            if n <= most {
                 Ok(n)
             } else {
                 Err((
