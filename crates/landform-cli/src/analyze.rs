@@ -115,15 +115,25 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
 
 /// `landform analyze --dem FILE`: the drainage and relief of a height field from a file.
 fn run_dem(args: &AnalyzeArgs, path: &Path) -> Result<(), Failure> {
-    let cell = args.world.cell.ok_or_else(|| {
+    let no_cell = |why: &str| {
         Failure::input(anyhow!(
-            "--cell: give the DEM's metres between samples (a 3-arc-second DEM: about 90)"
+            "--cell: give the DEM's metres between samples (a 3-arc-second DEM: about 90){why}"
         ))
-    })?;
-    if !(cell.is_finite() && cell > 0.0) {
-        return Err(Failure::input(anyhow!(
-            "--cell: metres between samples must be above 0, got {cell}"
-        )));
+    };
+    let tiff = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("tif") || e.eq_ignore_ascii_case("tiff"));
+    // Only a GeoTIFF can say its own cell size.
+    if args.world.cell.is_none() && !tiff {
+        return Err(no_cell(""));
+    }
+    if let Some(cell) = args.world.cell {
+        if !(cell.is_finite() && cell > 0.0) {
+            return Err(Failure::input(anyhow!(
+                "--cell: metres between samples must be above 0, got {cell}"
+            )));
+        }
     }
     let range = args
         .height_range
@@ -150,6 +160,29 @@ fn run_dem(args: &AnalyzeArgs, path: &Path) -> Result<(), Failure> {
         .transpose()?;
     let dem = landform_io::read_dem(path, args.dem_size.map(|(w, h)| [w, h]), range)
         .map_err(|e| Failure::input(anyhow!("--dem {e}")))?;
+    let (dem, cell) = match args.world.cell {
+        Some(cell) => (dem, cell),
+        None => match dem.on_square_cells() {
+            Some(Ok((square, side))) => {
+                let cells = dem.cells.as_ref().expect("a DEM on square cells has cells");
+                let resampled = if (square.width, square.height) == (dem.width, dem.height) {
+                    String::new()
+                } else {
+                    format!(
+                        ", resampled from {}x{} to square cells of {side:.1} m",
+                        dem.width, dem.height
+                    )
+                };
+                println!(
+                    "cells from the GeoTIFF's tags: {}, {:.1} m x {:.1} m{resampled}",
+                    cells.source, cells.x, cells.y
+                );
+                (square, side)
+            }
+            Some(Err(e)) => return Err(Failure::input(anyhow!("--dem {}: {e}", path.display()))),
+            None => return Err(no_cell(", which its GeoTIFF tags do not give in metres")),
+        },
+    };
     let bytes = (dem.width * dem.height) as u64 * (4 + crate::drainage::BYTES_PER_SAMPLE) as u64;
     crate::budget::check_memory("measuring the DEM", bytes, args.world.force)?;
     println!(

@@ -126,7 +126,9 @@ pub struct AnalyzeArgs {
     pub erosion: bool,
     /// Measure the drainage and relief of a height field read from a file instead of a world:
     /// a real DEM or a Landform heightmap (greyscale PNG, `.r16`, `.raw`, or a single-band
-    /// GeoTIFF `.tif`); needs `--cell` (square cells, metres).
+    /// GeoTIFF `.tif`); needs `--cell` (square cells, metres), except a GeoTIFF whose tags
+    /// give its pixel size (projected metres or feet, or degrees, which become metres at its
+    /// latitude; cells that are not square are resampled to square ones).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["method", "erosion", "config", "preset"])]
     pub dem: Option<PathBuf>,
     /// The DEM's samples a side, `WxH`, for a RAW file that is not square.

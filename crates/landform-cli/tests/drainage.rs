@@ -88,6 +88,79 @@ fn analyze_measures_drainage_per_biome_and_reads_its_own_heightmap_back_as_a_dem
     assert!(printed.contains("256x256 samples of 32 m"), "{printed}");
 }
 
+/// A GeoTIFF in degrees (3 arc-seconds at 36.6° N, the tags SRTM files carry) needs no
+/// `--cell`: its tags give 74.6 m x 92.5 m cells, resampled to squares of 74.6 m; one without
+/// a pixel scale is refused naming `--cell`.
+#[test]
+fn a_geotiff_in_degrees_is_measured_on_square_cells_from_its_tags() {
+    use tiff::encoder::{colortype, TiffEncoder};
+    use tiff::tags::Tag;
+    let dir = tempfile::tempdir().unwrap();
+    let (w, h) = (64u32, 80u32);
+    // A cone, 600 m high, for channels to drain.
+    let values: Vec<f32> = (0..w * h)
+        .map(|i| {
+            let (c, r) = ((i % w) as f32 - 32.0, (i / w) as f32 - 40.0);
+            (600.0 - 12.0 * (c * c + r * r).sqrt()).max(0.0)
+        })
+        .collect();
+    let write = |path: &std::path::Path, tagged: bool| {
+        let mut tiff = TiffEncoder::new(std::fs::File::create(path).unwrap()).unwrap();
+        let mut image = tiff.new_image::<colortype::Gray32Float>(w, h).unwrap();
+        if tagged {
+            let arc = 1.0 / 1200.0;
+            let e = image.encoder();
+            e.write_tag(Tag::ModelPixelScaleTag, &[arc, arc, 0.0][..])
+                .unwrap();
+            let lat = 36.6 + 39.5 * arc;
+            e.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, -84.2, lat, 0.0][..])
+                .unwrap();
+            // Version 1.1.0, two keys: a geographic model (1024 = 2) in degrees (2054 = 9102).
+            e.write_tag(
+                Tag::GeoKeyDirectoryTag,
+                &[1u16, 1, 0, 2, 1024, 0, 1, 2, 2054, 0, 1, 9102][..],
+            )
+            .unwrap();
+        }
+        image.write_data(&values).unwrap();
+    };
+    let tagged = dir.path().join("srtm.tif");
+    write(&tagged, true);
+    let out = dir.path().join("an");
+    let o = landform(&[
+        "analyze",
+        "--dem",
+        tagged.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        printed.contains("cells from the GeoTIFF's tags: 3\" x 3\" at 36.6° N, 74.6 m x 92.5 m, resampled from 64x80 to square cells of 74.6 m"),
+        "{printed}"
+    );
+    let report = json(&out.join("analyze.json"));
+    let cell = report["cell"].as_f64().unwrap();
+    assert!((cell - 74.6).abs() < 0.05, "cell {cell}");
+    // 79 rows of 92.5 m are 98 of 74.6 m.
+    assert_eq!(report["size"], serde_json::json!([64, 99]));
+    let bare = dir.path().join("bare.tif");
+    write(&bare, false);
+    let refused = dir.path().join("refused");
+    assert_refused(
+        &[
+            "analyze",
+            "--dem",
+            bare.to_str().unwrap(),
+            "--out",
+            refused.to_str().unwrap(),
+        ],
+        "--cell: give the DEM's metres between samples",
+        &refused,
+    );
+}
+
 #[test]
 fn a_bad_dem_is_refused_naming_what_is_wrong() {
     let dir = tempfile::tempdir().unwrap();
