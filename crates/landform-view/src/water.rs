@@ -19,7 +19,12 @@
 //! tiles' rivers are united, so a river one of them has goes on for [`BAND`] samples past
 //! the edge, but where the other routing has it elsewhere or not at all it may still stop or
 //! double (measured in `tests/water.rs`: 14 of 31 river points beside tile edges have water
-//! across them, against 14 of 17 inside tiles; 5 of 23 without the band). The heights routed are
+//! across them, against 14 of 17 inside tiles, 5 of 23 without the band; the two misses looked
+//! at closely, 7 of the 17 points, are rivers that run along the edge and end by it in both
+//! routings alike). The two routings
+//! agree on 42 % of the river points in the bands (the unit test
+//! `neighbouring_routings_agree_on_rivers_by_their_edges`), and 46 % of one routing's river
+//! points at a band's far side, where the other takes over, go on in it. The heights routed are
 //! the world's un-eroded heights; lakes lie at their level and the ground drawn over them (the
 //! depth test) decides where the shore is; rivers follow the ground each chunk draws.
 //!
@@ -441,5 +446,65 @@ mod tests {
         assert!(tiles
             .surface((1024, 1056), (1024, 1056), DVec3::ZERO, &|_, _| None)
             .is_none());
+    }
+
+    /// How the two routings of neighbouring tiles agree on rivers where both hold a point (the
+    /// band each side of their shared edge), over the 36 tiles around the origin of the default
+    /// world (24 km square), and where a river of one routing ends because the other takes
+    /// over: at the band's far side, the share of one routing's river points the other has too.
+    /// Measured: 656 of 1555 (42 %) and 13 of 28 (46 %); with a margin of 256 samples, 517 of 860
+    /// (60 %) and 15 of 17 (88 %), for 2.25x the samples routed a tile. The two routings differ
+    /// where a catchment reaches past one of them (its rivers there are short of area) and where
+    /// a closed basin near one's edge drains out of it instead of filling.
+    #[test]
+    fn neighbouring_routings_agree_on_rivers_by_their_edges() {
+        let world = std::sync::Arc::new(
+            landform::World::new(&landform::WorldConfig::preset("default").unwrap()).unwrap(),
+        );
+        let tiles = WaterTiles::of_world(world);
+        let river =
+            |key: [i64; 2], i: i64, j: i64| matches!(tiles.routed(key, i, j).0, Wet::River(_));
+        let (mut both, mut either, mut far, mut far_kept) = (0usize, 0usize, 0usize, 0usize);
+        for tx in -3..3i64 {
+            for tz in -3..3i64 {
+                let a = [tx, tz];
+                // The edge east of `a` (to `b`) and the edge south of it (to `c`).
+                for (b, east) in [([tx + 1, tz], true), ([tx, tz + 1], false)] {
+                    if b[0] >= 3 || b[1] >= 3 {
+                        continue;
+                    }
+                    for along in 0..CORE {
+                        for across in -BAND..BAND {
+                            let (i, j) = if east {
+                                ((tx + 1) * CORE + across, tz * CORE + along)
+                            } else {
+                                (tx * CORE + along, (tz + 1) * CORE + across)
+                            };
+                            let (ra, rb) = (river(a, i, j), river(b, i, j));
+                            both += usize::from(ra && rb);
+                            either += usize::from(ra || rb);
+                            // The band's far sides: `a`'s rivers deepest into `b`'s core, and
+                            // `b`'s deepest into `a`'s.
+                            if across == BAND - 1 && ra || across == -BAND && rb {
+                                far += 1;
+                                far_kept += usize::from(ra && rb);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let (agree, kept) = (both as f64 / either as f64, far_kept as f64 / far as f64);
+        eprintln!(
+            "neighbouring routings: {both} of {either} river points in the bands agree ({:.0} %); at the bands' far sides {far_kept} of {far} go on in the other routing ({:.0} %)",
+            agree * 100.0,
+            kept * 100.0
+        );
+        assert!(
+            either > 1000 && far > 20,
+            "rivers in the bands: {either}, {far}"
+        );
+        // What the design gives today, held so that it does not fall.
+        assert!(agree > 0.38 && kept > 0.4, "{agree} {kept}");
     }
 }
