@@ -498,7 +498,11 @@ fn assert_drains_without_pitting(
 /// 768x768 from the origin (issue 34): there the plains and the desert read 2.16x and 2.26x
 /// with the fluvial pass alone (1.38x and 1.68x without it), which lowers the desert's hills by
 /// up to 20 m and fills its hollows by up to 15 m, and the mountains' flow p99 falls from 357
-/// to 331.
+/// to 331. Not the extent's doing: the 1024 world's own desert cells inside that square read
+/// 2.52x too (its other desert cells 0.82x, hence 1.65x in all; read off the 16-bit heightmaps
+/// of `generate`); the fluvial pass cuts a valley 15 to 20 m deep through that desert patch
+/// beside the volcanic biome (smooth, in its relief picture), and the droplets after it carve
+/// rows of short gullies into the steepened walls, which neither stage makes alone.
 #[test]
 fn erosion_drains_the_default_world_without_pitting_it() {
     assert_drains_without_pitting(ErosionConfig::default(), &[1024], 2.0, 2.0);
