@@ -213,7 +213,7 @@ fn configs_that_cost_too_much_are_refused_by_field() {
     let life = config_file(
         dir.path(),
         "l.toml",
-        "max_lifetime = 30",
+        "lifetime_m = 120.0",
         "max_lifetime = 1024",
     );
     assert_refused(

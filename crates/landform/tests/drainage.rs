@@ -148,6 +148,36 @@ fn a_cone_is_one_peak_of_its_own_height() {
     assert_eq!(found[0].prominence, 300.0);
 }
 
+/// Issue 34's concavity goal: slope-area θ 0.3 to 0.7 with R² at least 0.6.
+fn assert_concave(what: &str, f: &landform::analyze::drainage::DrainageFigures) {
+    let sa = f.slope_area.expect("a slope-area fit");
+    assert!(
+        (0.3..=0.7).contains(&-sa.slope) && sa.r2 >= 0.6,
+        "{what}: concavity {} (R² {})",
+        -sa.slope,
+        sa.r2
+    );
+}
+
+/// Issue 34's channel goal: at least 1.5 % of cells with a square kilometre upstream.
+fn assert_drained(what: &str, f: &landform::analyze::drainage::DrainageFigures) {
+    assert!(
+        f.stream_share >= 0.015,
+        "{what}: {} of cells with 1 km² upstream",
+        f.stream_share
+    );
+}
+
+/// The world of `preset` with `seed`, and its 32 km square from the origin at 32 m.
+fn world_at_32_m(preset: &str, seed: u64) -> (landform::World, landform::WorldGrid) {
+    use landform::{Region, World, WorldConfig};
+    let mut config = WorldConfig::preset(preset).unwrap();
+    config.seed = seed;
+    let world = World::new(&config).unwrap();
+    let grid = world.generate(&Region::new([0.0, 0.0], 32.0, 1024, 1024).unwrap());
+    (world, grid)
+}
+
 /// Issue 34's goals on the `ranges` preset, two seeds, 32 km at 32 m, as `landform analyze`
 /// measures them (channels from 10^5 m², biomes where their weight is at least 0.5). What
 /// holds is held here. Measured 2026-12-24 (seeds 2026 and 7): the `ranges` biome's Hack h
@@ -159,12 +189,8 @@ fn a_cone_is_one_peak_of_its_own_height() {
 /// rivers). Eroded (seed 2026), the ranges' θ reads 0.40 (0.98) and χ θ 0.35.
 #[test]
 fn the_ranges_preset_drains_like_real_ranges() {
-    use landform::{Region, World, WorldConfig};
     for seed in [2026, 7] {
-        let mut config = WorldConfig::preset("ranges").unwrap();
-        config.seed = seed;
-        let world = World::new(&config).unwrap();
-        let grid = world.generate(&Region::new([0.0, 0.0], 32.0, 1024, 1024).unwrap());
+        let (world, grid) = world_at_32_m("ranges", seed);
         let heights = grid.heights();
         let d = Drainage::route(heights, 1024, 1024, 32.0, None);
         let b = world
@@ -180,15 +206,8 @@ fn the_ranges_preset_drains_like_real_ranges() {
             (0.44..=0.65).contains(&hack),
             "seed {seed}: ranges' Hack h {hack}"
         );
-        for (what, f) in [("map", map), ("ranges", ranges)] {
-            let sa = f.slope_area.expect("a slope-area fit");
-            assert!(
-                (0.3..=0.7).contains(&-sa.slope) && sa.r2 >= 0.6,
-                "seed {seed}: {what}'s concavity {} (R² {})",
-                -sa.slope,
-                sa.r2
-            );
-        }
+        assert_concave(&format!("seed {seed}, map"), &map);
+        assert_concave(&format!("seed {seed}, ranges"), &ranges);
         let (chi, chi_r2) = ranges.chi.expect("a χ fit");
         assert!(
             (0.3..=0.6).contains(&chi) && chi_r2 >= 0.8,
@@ -196,11 +215,7 @@ fn the_ranges_preset_drains_like_real_ranges() {
         );
         let hi = ranges.hypsometric_integral;
         assert!((0.28..=0.6).contains(&hi), "seed {seed}: ranges' HI {hi}");
-        assert!(
-            map.stream_share >= 0.015,
-            "seed {seed}: {} of cells with 1 km² upstream",
-            map.stream_share
-        );
+        assert_drained(&format!("seed {seed}, map"), &map);
         if seed == 2026 {
             // Eroded (droplets of 20 m brushes and 120 m runs, the preset's lengths on the
             // ground), the ranges keep their channels' concavity.
@@ -209,14 +224,9 @@ fn the_ranges_preset_drains_like_real_ranges() {
             let heights = grid.heights();
             let d = Drainage::route(heights, 1024, 1024, 32.0, None);
             let ranges = d.figures(heights, Some(&mask));
-            let sa = ranges.slope_area.expect("a slope-area fit");
+            assert_concave("eroded ranges", &ranges);
             let (chi, _) = ranges.chi.expect("a χ fit");
-            assert!(
-                (0.3..=0.7).contains(&-sa.slope) && sa.r2 >= 0.6 && (0.3..=0.6).contains(&chi),
-                "eroded: ranges' concavity {} (R² {}), χ θ {chi}",
-                -sa.slope,
-                sa.r2
-            );
+            assert!((0.3..=0.6).contains(&chi), "eroded: ranges' χ θ {chi}");
         }
     }
 }
@@ -261,4 +271,22 @@ fn the_uplift_solvers_steady_state_shows_its_concavity() {
     assert!(sa.r2 > 0.95, "slope-area R² {}", sa.r2);
     assert!((chi_theta - 0.45).abs() <= 0.1, "χ θ {chi_theta}");
     assert!(chi_r2 > 0.9, "χ R² {chi_r2}");
+}
+
+/// Issue 34's goals on the default preset, eroded (`generate --erosion`, its droplets' lengths
+/// in metres), two seeds, 32 km at 32 m, over the whole map. Measured 2026-12-24 (seeds 2026
+/// and 7): θ 0.33 (R² 0.84) and 0.37 (0.87), 1.8 % and 1.7 % of cells with 1 km² upstream, held
+/// here; missed, and not held: Hack h 0.38 and 0.44 (goal 0.45-0.65), HI 0.27 and 0.25 (goal
+/// 0.3-0.6). Un-eroded the map reads θ 0.17 (0.70), and eroded with the droplets' lengths in
+/// cells (a 160 m brush at 32 m) 0.21 (0.59).
+#[test]
+fn the_default_preset_eroded_drains_with_a_concavity() {
+    for seed in [2026, 7] {
+        let (world, mut grid) = world_at_32_m("default", seed);
+        world.erode(&mut grid, &|_| {}).unwrap();
+        let heights = grid.heights();
+        let map = Drainage::route(heights, 1024, 1024, 32.0, None).figures(heights, None);
+        assert_concave(&format!("seed {seed}"), &map);
+        assert_drained(&format!("seed {seed}"), &map);
+    }
 }

@@ -198,9 +198,11 @@ fn eroded_default_world_golden_hash() {
     // a cubic B-spline instead of Catmull-Rom (issue 14: the desert's creases and narrow
     // troughs), and from 0xfc6c_de28_ff09_775e when the preset's mountains became an uplift
     // biome (issue 34), and from 0xe870_7362_bd48_308a when the uplift's smoothing left the
-    // channels alone (issue 34: channels keep their concavity); the droplets' own bytes are
+    // channels alone (issue 34: channels keep their concavity), and from 0x6f6f_cf48_2dea_7e98
+    // when the preset's droplet lengths became metres (issue 34: 20 m and 120 m, at this 8 m
+    // cell a brush of 3 cells and runs of 15 steps, not 5 and 30); the droplets' own bytes are
     // held below.
-    let expected = 0x6f6f_cf48_2dea_7e98_u64;
+    let expected = 0x16ec_9ec3_c268_3844_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets, settling and thermal erosion alone, as the explorer's and `tiles`' erosion
     // tiles run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
@@ -213,10 +215,11 @@ fn eroded_default_world_golden_hash() {
     // and from 0x021e_7e6c_f81e_786f when the sediment laid down began to settle (issue 14),
     // and from 0x591c_4747_abae_89ee when the biomes' soil began to creep with it (issue 14),
     // and from 0x3558_07de_ba04_7f1e when the mountains became an uplift biome (issue 34), and
-    // from 0xeab5_2c67_c1c4_3559 when the uplift's smoothing left the channels alone (issue 34).
+    // from 0xeab5_2c67_c1c4_3559 when the uplift's smoothing left the channels alone (issue 34),
+    // and from 0x20a2_36a9_eb3a_0bac when the preset's droplet lengths became metres (issue 34).
     config.erosion = droplets_only(config.erosion);
     let got = eroded_hash(&config);
-    let expected = 0x20a2_36a9_eb3a_0bac_u64;
+    let expected = 0xa2c6_68c6_33e2_2b4a_u64;
     assert_eq!(
         got, expected,
         "droplets only: expected {expected:#018x}, got {got:#018x}"
@@ -228,11 +231,11 @@ fn bad_erosion_parameters_name_their_field() {
     let text = WorldConfig::preset_text("default").unwrap();
     for (from, to, field) in [
         (
-            "max_lifetime = 30",
-            "max_lifetime = 0",
-            "erosion.max_lifetime",
+            "lifetime_m = 120.0",
+            "lifetime_m = 0.0",
+            "erosion.lifetime_m",
         ),
-        ("radius = 5", "radius = 17", "erosion.radius"),
+        ("radius_m = 20.0", "radius_m = -20.0", "erosion.radius_m"),
         (
             "talus_angle = 40.0",
             "talus_angle = 90.0",
@@ -289,6 +292,17 @@ fn bad_erosion_parameters_name_their_field() {
         match WorldConfig::from_toml_str(&text.replacen(from, to, 1)) {
             Err(ConfigError::Invalid { field: f, .. }) => assert_eq!(f, field),
             other => panic!("{to}: expected an error on {field}, got {other:?}"),
+        }
+    }
+    // The lengths in cells, which the preset leaves to the metres, are checked too.
+    for (line, field) in [
+        ("max_lifetime = 0", "erosion.max_lifetime"),
+        ("radius = 17", "erosion.radius"),
+    ] {
+        let cells = text.replacen("[erosion]\n", &format!("[erosion]\n{line}\n"), 1);
+        match WorldConfig::from_toml_str(&cells) {
+            Err(ConfigError::Invalid { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("{line}: expected an error on {field}, got {other:?}"),
         }
     }
 }
@@ -560,14 +574,20 @@ fn filling_pits_drains_every_cell_to_the_edge_and_never_lowers_the_ground() {
 
 /// Lengths in metres (issue 14): `radius_m` and `lifetime_m` become cells and steps at the
 /// field's cell size, so 20 m and 120 m at 4 m cells erode exactly as 5 cells and 30 steps do,
-/// a 2 m field gets 10 cells and 60 steps, and a length that comes to too many cells is refused
-/// naming its field.
+/// a 2 m field gets 10 cells and 60 steps, a 64 m field one cell and 2 steps (20 m is under
+/// half a cell), and a length that comes to too many cells is refused naming its field.
 #[test]
 fn lengths_in_metres_follow_the_cell_size() {
-    let base = WorldConfig::preset("default").unwrap();
-    let mut metres = base.clone();
-    metres.erosion.radius_m = Some(20.0);
-    metres.erosion.lifetime_m = Some(120.0);
+    // The preset's lengths are in metres; the same in cells.
+    let metres = WorldConfig::preset("default").unwrap();
+    assert_eq!(
+        (metres.erosion.radius_m, metres.erosion.lifetime_m),
+        (Some(20.0), Some(120.0))
+    );
+    let mut base = metres.clone();
+    (base.erosion.radius_m, base.erosion.lifetime_m) = (None, None);
+    (base.erosion.radius, base.erosion.max_lifetime) = (5, 30);
+    let mut metres = metres;
     // The cell settings they replace, set to something else.
     metres.erosion.radius = 1;
     metres.erosion.max_lifetime = 3;
@@ -581,6 +601,9 @@ fn lengths_in_metres_follow_the_cell_size() {
     assert_eq!(eroded(&base, &region), eroded(&metres, &region));
     let fine = metres.erosion.resolved(2.0).unwrap();
     assert_eq!((fine.radius, fine.max_lifetime), (10, 60));
+    // Under half a cell comes to one cell: the least a field holds.
+    let coarse = metres.erosion.resolved(64.0).unwrap();
+    assert_eq!((coarse.radius, coarse.max_lifetime), (1, 2));
     let half = Region::new([300.0, -200.0], 2.0, 96, 80).unwrap();
     assert_ne!(eroded(&metres, &half), eroded(&base, &half));
     let err = metres.erosion.resolved(0.5).unwrap_err().to_string();
