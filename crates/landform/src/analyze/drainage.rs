@@ -113,7 +113,7 @@ impl Drainage {
             w > 0 && h > 0 && heights.len() == w * h,
             "heights are w x h"
         );
-        let filled = flood(heights, w, h, sea_level);
+        let (filled, order) = flood(heights, w, h, sea_level);
         let n = w * h;
         let mut receiver: Vec<u32> = (0..n as u32).collect();
         for i in 0..n {
@@ -132,13 +132,7 @@ impl Drainage {
             receiver[i] = best.1 as u32;
         }
         // Receivers are strictly lower (the filling leaves every inland cell a lower
-        // neighbour), so ascending height puts each receiver before its donors.
-        let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by(|&a, &b| {
-            filled[a as usize]
-                .total_cmp(&filled[b as usize])
-                .then(a.cmp(&b))
-        });
+        // neighbour), so the flood's order, lowest first, puts each receiver before its donors.
         let mut area = vec![cell * cell; n];
         let mut length = vec![0.0f64; n];
         for &i in order.iter().rev() {
@@ -524,10 +518,14 @@ impl PartialOrd for Waiting {
 }
 
 /// The heights with every closed basin filled to its spill point, each filled cell
-/// [`FILL_EPSILON`] above the one the flood reached it from (Barnes et al. 2014).
-fn flood(heights: &[f32], w: usize, h: usize, sea_level: Option<f32>) -> Vec<f64> {
+/// [`FILL_EPSILON`] above the one the flood reached it from (Barnes et al. 2014), and the
+/// cells in the order the flood took them: lowest filled height first (every cell is taken
+/// at a height no lower than the one before it), so every cell comes after any strictly lower
+/// one.
+fn flood(heights: &[f32], w: usize, h: usize, sea_level: Option<f32>) -> (Vec<f64>, Vec<u32>) {
     let mut filled: Vec<f64> = heights.iter().map(|&z| f64::from(z)).collect();
     let mut done = vec![false; w * h];
+    let mut order = Vec::with_capacity(w * h);
     let mut queue = BinaryHeap::new();
     for i in 0..w * h {
         let (c, r) = (i % w, i / w);
@@ -537,6 +535,7 @@ fn flood(heights: &[f32], w: usize, h: usize, sea_level: Option<f32>) -> Vec<f64
         }
     }
     while let Some(Waiting(z, i)) = queue.pop() {
+        order.push(i as u32);
         for j in neighbours_within(i, w, h) {
             if !done[j] {
                 done[j] = true;
@@ -545,7 +544,7 @@ fn flood(heights: &[f32], w: usize, h: usize, sea_level: Option<f32>) -> Vec<f64
             }
         }
     }
-    filled
+    (filled, order)
 }
 
 #[cfg(test)]
