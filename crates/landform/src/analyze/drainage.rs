@@ -421,19 +421,21 @@ impl LineSums {
         )
     }
 
+    /// [`Self::moments`] where a line can be fitted: three points or more, and spread in `x`.
+    fn fittable_moments(&self) -> Option<(f64, f64, f64)> {
+        let (vx, vy, cxy) = self.moments();
+        (self.points >= 3 && vx > 0.0 && vx.is_finite()).then_some((vx, vy, cxy))
+    }
+
     /// The best line's summed squared residual and the summed squared deviation of `y` from
     /// its mean; `None` for fewer than three points or no spread in `x`.
     fn residual_and_total(&self) -> Option<(f64, f64)> {
-        let (vx, vy, cxy) = self.moments();
-        (self.points >= 3 && vx > 0.0 && vx.is_finite())
-            .then(|| ((vy - cxy * cxy / vx).max(0.0), vy.max(0.0)))
+        let (vx, vy, cxy) = self.fittable_moments()?;
+        Some(((vy - cxy * cxy / vx).max(0.0), vy.max(0.0)))
     }
 
     fn fit(&self) -> Option<Fit> {
-        let (vx, vy, cxy) = self.moments();
-        if self.points < 3 || vx <= 0.0 || !vx.is_finite() {
-            return None;
-        }
+        let (vx, vy, cxy) = self.fittable_moments()?;
         let slope = cxy / vx;
         let r2 = if vy > 0.0 {
             (cxy * cxy) / (vx * vy)
