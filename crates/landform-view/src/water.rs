@@ -212,10 +212,14 @@ impl WaterTiles {
             return own;
         }
         let mut wet = own.0;
-        for (a, b) in [(du, 0), (0, dv), (du, dv)] {
-            if (a, b) == (0, 0) {
-                continue;
-            }
+        // The tiles across the edges the point is near, each once: one beside an edge, three
+        // by a corner.
+        let neighbours = [
+            (du, 0, du != 0),
+            (0, dv, dv != 0),
+            (du, dv, du != 0 && dv != 0),
+        ];
+        for (a, b, _) in neighbours.into_iter().filter(|n| n.2) {
             let other = self.routed([key[0] + a, key[1] + b], i, j).0;
             // Rivers only: a lake is its own tile's (a neighbour's other lake would end in a
             // straight line at the band's edge).
