@@ -120,12 +120,8 @@ fn run_dem(args: &AnalyzeArgs, path: &Path) -> Result<(), Failure> {
             "--cell: give the DEM's metres between samples (a 3-arc-second DEM: about 90){why}"
         ))
     };
-    let tiff = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("tif") || e.eq_ignore_ascii_case("tiff"));
     // Only a GeoTIFF can say its own cell size.
-    if args.world.cell.is_none() && !tiff {
+    if args.world.cell.is_none() && !landform_io::may_give_cell_size(path) {
         return Err(no_cell(""));
     }
     if let Some(cell) = args.world.cell {

@@ -55,34 +55,48 @@ impl Dem {
             return Some(Ok((self.clone(), 0.5 * (x + y))));
         }
         let side = x.min(y);
-        let along = |n: usize, spacing: f64| ((n - 1) as f64 * spacing / side).round() as usize + 1;
-        let (w, h) = if y > x {
-            (self.width, along(self.height, y))
-        } else {
-            (along(self.width, x), self.height)
+        let square = GroundCells {
+            x: side,
+            y: side,
+            source: cells.source.clone(),
         };
-        if let Err(e) = check_samples(w, h) {
-            return Some(Err(format!("on square cells of {side:.2} m: {e}")));
-        }
-        // Position `k` of the new axis in cells of the old one, and the two samples it lies
-        // between.
-        let (old, spacing) = if y > x {
+        // The axis of the longer spacing is resampled: the rows where they lie further apart
+        // than the columns, else the columns.
+        let rows = y > x;
+        let (old, spacing) = if rows {
             (self.height, y)
         } else {
             (self.width, x)
         };
+        if old < 2 {
+            // One sample across: nothing to resample.
+            let dem = Dem {
+                cells: Some(square),
+                ..self.clone()
+            };
+            return Some(Ok((dem, side)));
+        }
+        let new = ((old - 1) as f64 * spacing / side).round() as usize + 1;
+        let (w, h) = if rows {
+            (self.width, new)
+        } else {
+            (new, self.height)
+        };
+        if let Err(e) = check_samples(w, h) {
+            return Some(Err(format!("on square cells of {side:.2} m: {e}")));
+        }
+        // Position `k` of the new axis in samples of the old one: the sample before it and the
+        // share of the way to the next.
         let at = |k: usize| {
             let t = (k as f64 * side / spacing).min((old - 1) as f64);
-            let i = (t.floor() as usize).min(old.saturating_sub(2));
+            let i = (t.floor() as usize).min(old - 2);
             (i, (t - i as f64) as f32)
         };
         let z = |c: usize, r: usize| self.heights[r * self.width + c];
         let mut heights = Vec::with_capacity(w * h);
         for r in 0..h {
             for c in 0..w {
-                heights.push(if old < 2 {
-                    z(c.min(self.width - 1), r.min(self.height - 1))
-                } else if y > x {
+                heights.push(if rows {
                     let (i, f) = at(r);
                     z(c, i) + f * (z(c, i + 1) - z(c, i))
                 } else {
@@ -91,20 +105,14 @@ impl Dem {
                 });
             }
         }
-        Some(Ok((
-            Dem {
-                width: w,
-                height: h,
-                heights,
-                missing: self.missing,
-                cells: Some(GroundCells {
-                    x: side,
-                    y: side,
-                    source: cells.source.clone(),
-                }),
-            },
-            side,
-        )))
+        let dem = Dem {
+            width: w,
+            height: h,
+            heights,
+            missing: self.missing,
+            cells: Some(square),
+        };
+        Some(Ok((dem, side)))
     }
 }
 
@@ -150,11 +158,7 @@ pub fn read_dem(
         path: path.to_path_buf(),
         message,
     };
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let extension = extension(path);
     let bytes = std::fs::read(path).map_err(|source| DemError::Io {
         path: path.to_path_buf(),
         source,
@@ -244,6 +248,21 @@ pub fn read_dem(
         missing: 0,
         cells: None,
     })
+}
+
+/// `path`'s extension, lower case ("" without one): what [`read_dem`] reads it as.
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default()
+}
+
+/// Whether [`read_dem`] reads `path` in a format that can give its cells' size (a GeoTIFF's
+/// tags, [`Dem::cells`]); the others need it from the user.
+#[must_use]
+pub fn may_give_cell_size(path: &Path) -> bool {
+    matches!(extension(path).as_str(), "tif" | "tiff")
 }
 
 /// A single-band TIFF (a GeoTIFF DEM) as metres: unsigned samples mapped by `range` where

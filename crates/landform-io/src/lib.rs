@@ -20,7 +20,7 @@ mod output;
 mod preview;
 mod splat;
 
-pub use dem::{read_dem, Dem, DemError, MAX_DEM_SAMPLES};
+pub use dem::{may_give_cell_size, read_dem, Dem, DemError, GroundCells, MAX_DEM_SAMPLES};
 pub use error::IoError;
 pub use glb::{glb_bytes, glb_size, gltf_json, write_glb, MAX_GLB_BYTES};
 pub use heightmap::{quantize_heights, write_exr_heights, write_png16, write_r16, HeightRange};
