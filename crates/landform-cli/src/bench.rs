@@ -112,6 +112,7 @@ pub fn landform_erosion(field: &landform::HeightField, config: &WorldConfig, dro
         thermal_iterations: 0,
         settle_iterations: 0,
         fill_after: false,
+        breach_depth: 0.0,
         ..config.erosion.clone()
     };
     settings.fluvial.enabled = false;
@@ -132,6 +133,7 @@ pub fn landform_fluvial(field: &landform::HeightField, config: &WorldConfig) -> 
         thermal_iterations: 0,
         settle_iterations: 0,
         fill_after: false,
+        breach_depth: 0.0,
         ..config.erosion.clone()
     };
     settings.fluvial.enabled = true;
@@ -225,9 +227,10 @@ fn chunks(repeat: usize) {
         .generate_lattice([0, 0], config.cell, n, n)
         .expect("valid region");
     // What the tiles run: the droplets, settling and thermal steps, without the finite field's
-    // fluvial pass and last filling.
+    // breach, fluvial pass and last filling.
     let mut droplets_only = config.clone();
     droplets_only.erosion.fill_after = false;
+    droplets_only.erosion.breach_depth = 0.0;
     droplets_only.erosion.fluvial.enabled = false;
     World::new(&droplets_only)
         .expect("valid settings")

@@ -29,6 +29,7 @@ fn noisy_field(w: usize, h: usize, cell: f64, relief: f32) -> HeightField {
 fn droplets_only(mut config: ErosionConfig) -> ErosionConfig {
     config.fluvial.enabled = false;
     config.fill_after = false;
+    config.breach_depth = 0.0;
     config
 }
 
@@ -287,6 +288,11 @@ fn bad_erosion_parameters_name_their_field() {
             "biome[1].soil_depth",
         ),
         ("hardness = 2.0", "hardness = 0.0", "biome[2].hardness"),
+        (
+            "hardness = 2.0",
+            "hardness = 2.0\nbreach_depth = -5.0",
+            "biome[2].breach_depth",
+        ),
     ] {
         assert_eq!(text.matches(from).count(), 1, "{from}");
         match WorldConfig::from_toml_str(&text.replacen(from, to, 1)) {
@@ -298,6 +304,8 @@ fn bad_erosion_parameters_name_their_field() {
     for (line, field) in [
         ("max_lifetime = 0", "erosion.max_lifetime"),
         ("radius = 17", "erosion.radius"),
+        ("breach_depth = -1.0", "erosion.breach_depth"),
+        ("breach_depth = nan", "erosion.breach_depth"),
     ] {
         let cells = text.replacen("[erosion]\n", &format!("[erosion]\n{line}\n"), 1);
         match WorldConfig::from_toml_str(&cells) {
@@ -363,6 +371,7 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             // A fluvial pass on every third set, over the whole range of its exponents.
             fill_after: c.0 % 2 == 0,
             fill_depth: 0.5 * c.5,
+            breach_depth: 0.0,
             fluvial: FluvialConfig {
                 enabled: c.0 % 3 == 0,
                 cell: 3.0 * f64::from(c.0),

@@ -84,6 +84,11 @@ pub struct BiomeConfig {
     /// keeps its texture. By default `erosion.soil_depth`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soil_depth: Option<f64>,
+    /// The deepest cut, metres, 0 to 10^6, by which erosion breaches a closed basin's rim here
+    /// (`erosion.breach_depth`): 0 keeps the biome's basins closed (a dune field's interdune
+    /// hollows, a desert's playas). By default `erosion.breach_depth`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub breach_depth: Option<f64>,
     /// How the rules combine. By default `multiply`.
     #[serde(default)]
     pub combine: Combine,

@@ -98,6 +98,16 @@ pub struct ErosionConfig {
     /// The deepest depression `fill_after` fills, metres, 0 to 10^6 (10^6 fills every one).
     /// By default 2 m.
     pub fill_depth: f64,
+    /// The deepest cut, metres, 0 to 10^6 (0: none), by which the outlet of a closed basin
+    /// is lowered before the fluvial pass, as a lake's outflow incises its sill until it
+    /// drains (breaching: Soille 2004, Lindsay 2016): each basin drains through a valley cut
+    /// in its rim from its lowest point, and one that needs a deeper cut keeps a lake behind a
+    /// sill lowered this far. Without it the low ground between a world's ranges and hills is
+    /// a chain of closed basins, lakes at their spill level. For finite fields (`generate`,
+    /// `export`); the explorer's and `tiles`' erosion tiles leave it out. By default 0 (off):
+    /// at 50 m the default world's Hack exponent comes to real land's, but the cut valleys,
+    /// a cell wide, roughen its plains and desert past issue 14's bound.
+    pub breach_depth: f64,
     /// Stream-power fluvial erosion on a coarse grid before the droplets
     /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
     /// fields (`generate`, `export`) and tiled ranges (`tiles`, through
@@ -221,6 +231,7 @@ impl Default for ErosionConfig {
             fill_pits: false,
             fill_after: true,
             fill_depth: 2.0,
+            breach_depth: 0.0,
             fluvial: FluvialConfig::default(),
         }
     }
@@ -267,8 +278,9 @@ impl ErosionConfig {
     pub(crate) fn check(&self) -> Result<(), FieldError> {
         // Upper bounds keep the droplet physics finite in f32; `true` includes the bound.
         const BIG: f64 = 1e6;
-        let ranges: [(&'static str, f64, Bound, Bound); 21] = [
+        let ranges: [(&'static str, f64, Bound, Bound); 22] = [
             ("fill_depth", self.fill_depth, (0.0, true), (BIG, true)),
+            ("breach_depth", self.breach_depth, (0.0, true), (BIG, true)),
             (
                 "droplets_per_cell",
                 self.droplets_per_cell,

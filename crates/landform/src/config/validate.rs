@@ -96,6 +96,9 @@ fn biome(field: &str, b: &BiomeConfig, before: &[BiomeConfig]) -> Result<(), Con
     if let Some(soil) = b.soil_depth {
         within(&format!("{field}.soil_depth"), soil, SOIL_RANGE, " m")?;
     }
+    if let Some(depth) = b.breach_depth {
+        within(&format!("{field}.breach_depth"), depth, (0.0, 1e6), " m")?;
+    }
     if let Some(keys) = &b.curve {
         curve(&format!("{field}.curve"), keys, None)?;
     }

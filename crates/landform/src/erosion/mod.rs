@@ -46,6 +46,10 @@ pub struct Climate<'a> {
     /// [`ErosionConfig::soil_depth`], used where this is `None`). [`crate::World::erode`]
     /// makes it from the biomes' `soil_depth`.
     pub soil: Option<&'a [f32]>,
+    /// Metres each cell may be cut to breach a closed basin (see
+    /// [`ErosionConfig::breach_depth`], used where this is `None`). [`crate::World::erode`]
+    /// makes it from the biomes' `breach_depth`.
+    pub breach: Option<&'a [f32]>,
     /// Sea level in metres, base level: droplets reaching it lay their sediment there, and the
     /// fluvial pass takes ground at or below it as sea (an outlet whose height stays).
     pub sea_level: Option<f64>,
@@ -157,6 +161,7 @@ pub fn erode(
         ("humidity", climate.humidity),
         ("erodibility", climate.erodibility),
         ("soil", climate.soil),
+        ("breach", climate.breach),
     ] {
         if plane.is_some_and(|p| p.len() != n) {
             return Err(ErosionError::ClimateSize(name));
@@ -173,6 +178,22 @@ pub fn erode(
         fill::fill_depressions_to(field.data_mut(), w, h, FILL_EPSILON, sea);
     }
     let before = field.data().to_vec();
+    // No cell is cut deeper than its breach depth below the ground it started from.
+    let depth = |i: usize| {
+        climate
+            .breach
+            .map_or(config.breach_depth, |b| f64::from(b[i]))
+    };
+    let breaches =
+        config.breach_depth > 0.0 || climate.breach.is_some_and(|b| b.iter().any(|&d| d > 0.0));
+    let lowest: Vec<f64> = before
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| f64::from(v) - depth(i))
+        .collect();
+    if breaches {
+        breach(field, config.fluvial.cell, &lowest, climate.sea_level);
+    }
     if config.fluvial.enabled {
         fluvial_pass(field, &config.fluvial, config.humidity_rainfall, climate);
     }
@@ -189,6 +210,13 @@ pub fn erode(
         climate,
         Inset::Whole,
     );
+    // Again at the end: what the droplets and slides laid in the cut valleys would dam them.
+    // (On the coarse grid too: cut at the field's own cells, the valleys would be slots a cell
+    // wide that roughen flat ground; the last filling drains the hollows the detail below the
+    // grid leaves.)
+    if breaches {
+        breach(field, config.fluvial.cell, &lowest, climate.sea_level);
+    }
     // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
     if config.fill_after && field.data() != before.as_slice() {
         fill::fill_shallow(
@@ -346,31 +374,117 @@ pub(crate) fn crop(
     (w, h)
 }
 
-/// The fluvial pass over `field`: its heights averaged onto a grid of `config.cell` metres
-/// (at least the field's cell) whose nodes sit every `cell` metres from the field's first
-/// sample, [`fluvial::stream_power`] on that grid, and the change in height carried back to
-/// every cell of the field by cubic B-spline interpolation, so the field keeps its own detail.
-/// Detail finer than the coarse cell still holds hollows along the cut channels' floors: the
-/// last filling (`fill_after`) drains them. A pass that changes nothing (flat ground without
-/// uplift) leaves the field as it was, bit for bit.
-fn fluvial_pass(
-    field: &mut HeightField,
-    config: &crate::config::FluvialConfig,
-    humidity_rainfall: f64,
-    climate: &Climate<'_>,
-) {
-    let (w, h) = (field.region().width(), field.region().height());
-    if w < 3 || h < 3 {
+/// Drains `field`'s closed basins through their rims on the grid of `cell` metres the fluvial
+/// pass uses: the field averaged onto it, [`fill::breach_depressions`] there (the edge and the
+/// sea as outlets, no node below `lowest`, the field's lowest allowed heights averaged too),
+/// and the cuts carried back by the cubic B-spline, with node values that make the spline
+/// read each cut node at its cut ([`spline_cuts`]). A valley so cut is about three coarse
+/// cells wide and smooth, where one cut at the field's own cells would be a slot a cell wide
+/// that roughens flat ground.
+fn breach(field: &mut HeightField, cell: f64, lowest: &[f64], sea_level: Option<f64>) {
+    let Some(coarse) = Coarse::over(field, cell) else {
+        return;
+    };
+    let data = field.data();
+    let before = coarse.average(&|i| f64::from(data[i]));
+    let floor = coarse.average(&|i| lowest[i]);
+    let sea = sea_level.unwrap_or(f64::NEG_INFINITY);
+    let outlet: Vec<bool> = before.iter().map(|&v| v <= sea).collect();
+    let mut after = before.clone();
+    if fill::breach_depressions(
+        &mut after,
+        coarse.cw,
+        coarse.ch,
+        &outlet,
+        &floor,
+        BREACH_FALL,
+    ) == 0
+    {
         return;
     }
-    let fine = field.region().cell();
-    let step = (config.cell / fine).max(1.0);
-    let (cw, ch) = (
-        ((w - 1) as f64 / step).ceil() as usize + 1,
-        ((h - 1) as f64 / step).ceil() as usize + 1,
-    );
-    // The mean of the field's cells within half a coarse cell of each node.
-    let average = |plane: &dyn Fn(usize) -> f64| -> Vec<f64> {
+    if coarse.step == 1.0 {
+        // The field's own cells: the cuts as they are.
+        for (v, &a) in field.data_mut().iter_mut().zip(&after) {
+            *v = v.min(a as f32);
+        }
+        return;
+    }
+    let want: Vec<f64> = after.iter().zip(&before).map(|(a, b)| a - b).collect();
+    let delta = spline_cuts(&want, coarse.cw, coarse.ch);
+    coarse.carry_back(&delta, field.data_mut());
+}
+
+/// Node values for the cuts `want` (metres, 0 or below, `w x h` row-major) such that the cubic
+/// B-spline read of them gives each cut node its cut. The read weighs a node's 3x3
+/// neighbourhood (`[1 4 1] / 6` each way), so cuts read as they are would come up short
+/// wherever the ground they cut is not a plane (a one-node valley by a third of its depth) and
+/// leave sills that dam it. Solved on the cut nodes alone (the rest stay 0) by Jacobi
+/// iteration, never raising a node.
+fn spline_cuts(want: &[f64], w: usize, h: usize) -> Vec<f64> {
+    const ROUNDS: usize = 24;
+    const WEIGHT: [f64; 3] = [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0];
+    let cut: Vec<usize> = (0..want.len()).filter(|&k| want[k] < 0.0).collect();
+    let mut value = want.to_vec();
+    let mut next = value.clone();
+    for _ in 0..ROUNDS {
+        for &k in &cut {
+            let (c, r) = ((k % w) as isize, (k / w) as isize);
+            let mut read = 0.0;
+            for (dr, wr) in (-1..=1isize).zip(WEIGHT) {
+                // The field's edge clamps, as the carry-back's taps do.
+                let rr = (r + dr).clamp(0, h as isize - 1) as usize;
+                for (dc, wc) in (-1..=1isize).zip(WEIGHT) {
+                    let cc = (c + dc).clamp(0, w as isize - 1) as usize;
+                    read += wr * wc * value[rr * w + cc];
+                }
+            }
+            next[k] = (value[k] + want[k] - read).min(0.0);
+        }
+        for &k in &cut {
+            value[k] = next[k];
+        }
+    }
+    value
+}
+
+/// Metres a breached valley's floor falls from one cell to the next downstream.
+const BREACH_FALL: f64 = 1e-3;
+
+/// A coarse grid over a field: nodes every `step` samples from its first, `cw x ch` of them,
+/// enough to cover its last row and column.
+#[derive(Debug, Clone, Copy)]
+struct Coarse {
+    /// The field's size.
+    w: usize,
+    h: usize,
+    /// Samples between nodes (at least 1).
+    step: f64,
+    /// The grid's size.
+    cw: usize,
+    ch: usize,
+}
+
+impl Coarse {
+    /// The grid of `cell` metres (at least the field's own) over `field`; `None` for a field
+    /// under 3 samples a side.
+    fn over(field: &HeightField, cell: f64) -> Option<Self> {
+        let (w, h) = (field.region().width(), field.region().height());
+        if w < 3 || h < 3 {
+            return None;
+        }
+        let step = (cell / field.region().cell()).max(1.0);
+        Some(Self {
+            w,
+            h,
+            step,
+            cw: ((w - 1) as f64 / step).ceil() as usize + 1,
+            ch: ((h - 1) as f64 / step).ceil() as usize + 1,
+        })
+    }
+
+    /// The mean of the field's cells within half a coarse cell of each node, of `plane`.
+    fn average(&self, plane: &dyn Fn(usize) -> f64) -> Vec<f64> {
+        let Self { w, h, step, cw, ch } = *self;
         let mut out = Vec::with_capacity(cw * ch);
         let span = |k: usize, len: usize| {
             let centre = k as f64 * step;
@@ -391,17 +505,64 @@ fn fluvial_pass(
             }
         }
         out
+    }
+
+    /// Adds the grid's change `delta` to every cell of `data` by cubic B-spline interpolation
+    /// in both directions: the carried change is smooth across the coarse cells' edges
+    /// (bilinear interpolation would crease the ground along every one of them).
+    fn carry_back(&self, delta: &[f64], data: &mut [f32]) {
+        let Self { w, h, step, cw, ch } = *self;
+        let column_taps: Vec<[(usize, f64); 4]> = (0..w)
+            .map(|c| {
+                let fx = c as f64 / step;
+                let c0 = (fx.floor() as usize).min(cw - 2);
+                bspline_taps(fx - c0 as f64, c0, cw)
+            })
+            .collect();
+        let mut row = vec![0.0f64; cw];
+        for r in 0..h {
+            let fz = r as f64 / step;
+            let r0 = (fz.floor() as usize).min(ch - 2);
+            let rows = bspline_taps(fz - r0 as f64, r0, ch);
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = rows.iter().map(|&(rr, wt)| wt * delta[rr * cw + c]).sum();
+            }
+            for (c, taps) in column_taps.iter().enumerate() {
+                let d: f64 = taps.iter().map(|&(cc, wt)| wt * row[cc]).sum();
+                data[r * w + c] += d as f32;
+            }
+        }
+    }
+}
+
+/// The fluvial pass over `field`: its heights averaged onto a grid of `config.cell` metres
+/// (at least the field's cell) whose nodes sit every `cell` metres from the field's first
+/// sample, [`fluvial::stream_power`] on that grid, and the change in height carried back to
+/// every cell of the field by cubic B-spline interpolation, so the field keeps its own detail.
+/// Detail finer than the coarse cell still holds hollows along the cut channels' floors: the
+/// last filling (`fill_after`) drains them. A pass that changes nothing (flat ground without
+/// uplift) leaves the field as it was, bit for bit.
+fn fluvial_pass(
+    field: &mut HeightField,
+    config: &crate::config::FluvialConfig,
+    humidity_rainfall: f64,
+    climate: &Climate<'_>,
+) {
+    let Some(coarse) = Coarse::over(field, config.cell) else {
+        return;
     };
     let data = field.data();
-    let before = average(&|i| f64::from(data[i]));
-    let erodibility = climate.erodibility.map(|e| average(&|i| f64::from(e[i])));
+    let before = coarse.average(&|i| f64::from(data[i]));
+    let erodibility = climate
+        .erodibility
+        .map(|e| coarse.average(&|i| f64::from(e[i])));
     let rainfall = climate
         .humidity
-        .map(|hum| average(&|i| fluvial_rain(humidity_rainfall, hum[i])));
+        .map(|hum| coarse.average(&|i| fluvial_rain(humidity_rainfall, hum[i])));
     let mut grid = fluvial::FluvialGrid {
-        w: cw,
-        h: ch,
-        cell: step * fine,
+        w: coarse.cw,
+        h: coarse.ch,
+        cell: coarse.step * field.region().cell(),
         heights: before.clone(),
     };
     fluvial::stream_power(
@@ -422,30 +583,7 @@ fn fluvial_pass(
     if delta.iter().all(|&d| d == 0.0) {
         return;
     }
-    // A cubic B-spline in both directions: the carried change is smooth across the coarse
-    // cells' edges (bilinear interpolation would crease the ground along every one of them).
-    let taps = bspline_taps;
-    let column_taps: Vec<[(usize, f64); 4]> = (0..w)
-        .map(|c| {
-            let fx = c as f64 / step;
-            let c0 = (fx.floor() as usize).min(cw - 2);
-            taps(fx - c0 as f64, c0, cw)
-        })
-        .collect();
-    let data = field.data_mut();
-    let mut row = vec![0.0f64; cw];
-    for r in 0..h {
-        let fz = r as f64 / step;
-        let r0 = (fz.floor() as usize).min(ch - 2);
-        let rows = taps(fz - r0 as f64, r0, ch);
-        for (c, v) in row.iter_mut().enumerate() {
-            *v = rows.iter().map(|&(rr, wt)| wt * delta[rr * cw + c]).sum();
-        }
-        for (c, taps) in column_taps.iter().enumerate() {
-            let d: f64 = taps.iter().map(|&(cc, wt)| wt * row[cc]).sum();
-            data[r * w + c] += d as f32;
-        }
-    }
+    coarse.carry_back(&delta, field.data_mut());
 }
 
 /// The fluvial pass's rain on ground of `humidity` (mean about 1): even rain where
@@ -771,6 +909,7 @@ fn hydraulic(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Region;
 
     /// A rough field (steps of metres between neighbours, steeper than the talus almost
     /// everywhere) and the rock under it: with its sediment and soil, a cell's loose layer is
@@ -888,5 +1027,129 @@ mod tests {
                 last_reach: THERMAL_REACH,
             }
         );
+    }
+
+    /// The B-spline read of `values` (`w x h`) at node `k`, the edge clamped.
+    fn spline_read(values: &[f64], w: usize, h: usize, k: usize) -> f64 {
+        let weight = [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0];
+        let (c, r) = ((k % w) as isize, (k / w) as isize);
+        let mut read = 0.0;
+        for (dr, wr) in (-1..=1isize).zip(weight) {
+            for (dc, wc) in (-1..=1isize).zip(weight) {
+                let (cc, rr) = (
+                    (c + dc).clamp(0, w as isize - 1) as usize,
+                    (r + dr).clamp(0, h as isize - 1) as usize,
+                );
+                read += wr * wc * values[rr * w + cc];
+            }
+        }
+        read
+    }
+
+    #[test]
+    fn cuts_read_back_by_the_spline_keep_their_depth() {
+        // A valley one node wide, 10 m deep, crossing a 24 x 20 grid on a bend.
+        let (w, h) = (24, 20);
+        let mut want = vec![0.0f64; w * h];
+        for c in 0..w {
+            let r = 6 + c / 3;
+            want[r * w + c] = -10.0 + 0.01 * c as f64;
+        }
+        let read_as_is: Vec<f64> = (0..w * h).map(|k| spline_read(&want, w, h, k)).collect();
+        let values = spline_cuts(&want, w, h);
+        assert!(values.iter().all(|&v| v <= 0.0), "never raises");
+        for k in (0..w * h).filter(|&k| want[k] < 0.0) {
+            let read = spline_read(&values, w, h, k);
+            assert!(
+                (read - want[k]).abs() < 0.2,
+                "node {k}: {read} for {}",
+                want[k]
+            );
+            // Read as it is, the valley keeps about half its depth.
+            assert!(read_as_is[k] > 0.8 * want[k] + 1.0, "{}", read_as_is[k]);
+        }
+    }
+
+    /// A 64 x 64 bowl of 4 m cells: a floor near 0, a rounded rim 12 m high 76 m from the
+    /// middle, ground falling outside it to the edge.
+    fn bowl_field() -> HeightField {
+        let n = 64usize;
+        let data = (0..n * n)
+            .map(|i| {
+                let (x, z) = ((i % n) as f64 - 31.5, (i / n) as f64 - 31.5);
+                let d = (x * x + z * z).sqrt().min(32.0);
+                let rim = (-((d - 19.0) / 5.0).powi(2)).exp();
+                (12.0 * rim + 0.02 * x + 0.01 * d) as f32
+            })
+            .collect();
+        HeightField::new(Region::new([0.0, 0.0], 4.0, n, n).unwrap(), data).unwrap()
+    }
+
+    /// How many cells of `field` lie in a closed basin deeper than 1 cm, and the deepest one's
+    /// depth below its spill, metres.
+    fn basins(field: &HeightField) -> (usize, f32) {
+        let mut filled = field.data().to_vec();
+        let (w, h) = (field.region().width(), field.region().height());
+        fill::fill_depressions(&mut filled, w, h, 0.0);
+        let depth: Vec<f32> = filled
+            .iter()
+            .zip(field.data())
+            .map(|(f, v)| f - v)
+            .collect();
+        (
+            depth.iter().filter(|&&d| d > 0.01).count(),
+            depth.iter().copied().fold(0.0, f32::max),
+        )
+    }
+
+    #[test]
+    fn erosion_breaches_a_basin_within_its_depth_and_a_plane_of_zeros_keeps_it() {
+        let only_breach = ErosionConfig {
+            droplets: Some(0),
+            thermal_iterations: 0,
+            settle_iterations: 0,
+            breach_depth: 20.0,
+            fluvial: crate::config::FluvialConfig {
+                enabled: false,
+                cell: 8.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let before = bowl_field();
+        let (lake, depth) = basins(&before);
+        assert!(lake > 600 && depth > 11.0, "{lake} cells, {depth} m");
+        let mut field = before.clone();
+        erode(&mut field, &only_breach, 1, &Climate::default(), &|_| {}).unwrap();
+        // What stays closed is what the detail below the coarse grid leaves along the cut:
+        // a few hollows of a metre or two (the last filling, `fill_depth`, takes the rest).
+        let (left, depth) = basins(&field);
+        assert!(
+            left * 20 < lake && depth < 3.0,
+            "{left} of {lake} cells, {depth} m"
+        );
+        let deepest = field
+            .data()
+            .iter()
+            .zip(before.data())
+            .map(|(a, b)| b - a)
+            .fold(0.0f32, f32::max);
+        assert!(deepest > 5.0 && deepest <= 20.0 + 0.5, "cut {deepest} m");
+        // Most of the rim stands: one valley, not a lowered ring.
+        let rim: Vec<usize> = (0..64 * 64).filter(|&i| before.data()[i] > 11.0).collect();
+        let cut = rim
+            .iter()
+            .filter(|&&i| field.data()[i] < before.data()[i] - 1.0)
+            .count();
+        assert!(cut * 5 < rim.len(), "{cut} of {} rim cells cut", rim.len());
+        // A biome plane that allows no cut leaves the field as it was.
+        let zeros = vec![0.0f32; 64 * 64];
+        let closed = Climate {
+            breach: Some(&zeros),
+            ..Climate::default()
+        };
+        let mut kept = before.clone();
+        erode(&mut kept, &only_breach, 1, &closed, &|_| {}).unwrap();
+        assert!(kept.data() == before.data());
     }
 }

@@ -322,6 +322,7 @@ impl<'w> ErosionTiles<'w> {
         settings.fluvial.enabled = false;
         settings.fill_pits = false;
         settings.fill_after = false;
+        settings.breach_depth = 0.0;
         // What a window's edge changes travels as far as its steps reach.
         let exact = exact_margin(&settings) as i64;
         let ring = 8;

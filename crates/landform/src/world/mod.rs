@@ -714,6 +714,13 @@ impl World {
     ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
         let soil = self.soil(grid, settings.soil_depth);
+        // The biomes' breach depths, where any breaches.
+        let breach = (settings.breach_depth > 0.0
+            || self
+                .biomes()
+                .iter()
+                .any(|b| b.breach_depth.is_some_and(|d| d > 0.0)))
+        .then(|| self.breach_depths(grid, settings.breach_depth));
         let region = *grid.region();
         // The heights move into the field and back: no copy of the largest plane.
         let heights = std::mem::take(grid.heights_vec());
@@ -724,6 +731,7 @@ impl World {
                 humidity: Some(&grid.layout()[LayoutMap::Humidity.index()]),
                 erodibility: Some(&erodibility),
                 soil: Some(&soil),
+                breach: breach.as_deref(),
                 sea_level: self.config.sea_level,
             };
             erosion::erode(&mut field, settings, seed, &climate, progress)
@@ -743,6 +751,13 @@ impl World {
     #[must_use]
     pub fn soil(&self, grid: &WorldGrid, default: f64) -> Vec<f32> {
         self.blend_per_biome(grid, |biome| biome.soil_depth.unwrap_or(default) as f32)
+    }
+
+    /// Metres erosion may cut at each sample of `grid` to breach a closed basin: its biomes'
+    /// `breach_depth` (`default` where a biome sets none), weight-blended.
+    #[must_use]
+    pub fn breach_depths(&self, grid: &WorldGrid, default: f64) -> Vec<f32> {
+        self.blend_per_biome(grid, |biome| biome.breach_depth.unwrap_or(default) as f32)
     }
 
     /// A value per biome, blended by `grid`'s weights at each of its samples (summed in config

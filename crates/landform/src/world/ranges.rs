@@ -317,6 +317,7 @@ fn relief_source(config: &WorldConfig) -> String {
         b.baseline = 0.0;
         b.hardness = 1.0;
         b.soil_depth = None;
+        b.breach_depth = None;
         b.species.clear();
         b.texture = None;
         if b.shape != Shape::Uplift {
