@@ -35,7 +35,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
             })?;
     }
     let erosion_bytes = if args.erosion {
-        crate::generate::EROSION_BYTES_PER_SAMPLE
+        crate::generate::erosion_bytes_per_sample(&config)
     } else {
         0
     };

@@ -33,6 +33,22 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
 /// Bytes a sample erosion needs beside the grid (see [`run`]).
 pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
 
+/// Bytes a sample the breach of closed basins (`erosion.breach_depth`) needs besides: its
+/// floor (f64) and the biomes' depths (f32), and at a field as coarse as the fluvial grid the
+/// Priority-Flood's heights, floors, copy and parents (f64 each) and its flags.
+pub const BREACH_BYTES_PER_SAMPLE: usize = 48;
+
+/// Bytes a sample erosion with `config`'s settings needs beside the grid.
+#[must_use]
+pub fn erosion_bytes_per_sample(config: &landform::WorldConfig) -> usize {
+    let breaches = config.erosion.breach_depth > 0.0
+        || config
+            .biomes
+            .iter()
+            .any(|b| b.breach_depth.is_some_and(|d| d > 0.0));
+    EROSION_BYTES_PER_SAMPLE + if breaches { BREACH_BYTES_PER_SAMPLE } else { 0 }
+}
+
 /// Runs `landform generate`.
 ///
 /// # Errors
@@ -40,10 +56,10 @@ pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
 pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     let config = args.world.config()?;
     // Erosion adds a working copy of the heights, the heights before, the erosion and
-    // deposition masks, the flow map and the erodibility plane: 24 bytes a sample; its lakes
-    // and rivers the water's routing.
+    // deposition masks, the flow map and the erodibility plane: 24 bytes a sample (and the
+    // breach's planes where it breaches); its lakes and rivers the water's routing.
     let erosion_bytes = if args.erosion {
-        EROSION_BYTES_PER_SAMPLE + crate::drainage::ROUTING_BYTES_PER_SAMPLE
+        erosion_bytes_per_sample(&config) + crate::drainage::ROUTING_BYTES_PER_SAMPLE
     } else {
         0
     };

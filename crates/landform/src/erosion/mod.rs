@@ -186,13 +186,16 @@ pub fn erode(
     };
     let breaches =
         config.breach_depth > 0.0 || climate.breach.is_some_and(|b| b.iter().any(|&d| d > 0.0));
-    let lowest: Vec<f64> = before
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| f64::from(v) - depth(i))
-        .collect();
-    if breaches {
-        breach(field, config.fluvial.cell, &lowest, climate.sea_level);
+    // (Made only for a breach: a plane of f64 the size of the field.)
+    let lowest: Option<Vec<f64>> = breaches.then(|| {
+        before
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| f64::from(v) - depth(i))
+            .collect()
+    });
+    if let Some(lowest) = &lowest {
+        breach(field, config.fluvial.cell, lowest, climate.sea_level);
     }
     if config.fluvial.enabled {
         fluvial_pass(field, &config.fluvial, config.humidity_rainfall, climate);
@@ -214,8 +217,8 @@ pub fn erode(
     // (On the coarse grid too: cut at the field's own cells, the valleys would be slots a cell
     // wide that roughen flat ground; the last filling drains the hollows the detail below the
     // grid leaves.)
-    if breaches {
-        breach(field, config.fluvial.cell, &lowest, climate.sea_level);
+    if let Some(lowest) = &lowest {
+        breach(field, config.fluvial.cell, lowest, climate.sea_level);
     }
     // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
     if config.fill_after && field.data() != before.as_slice() {
