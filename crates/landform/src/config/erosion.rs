@@ -99,14 +99,16 @@ pub struct ErosionConfig {
     /// By default 2 m.
     pub fill_depth: f64,
     /// The deepest cut, metres, 0 to 10^6 (0: none), by which the outlet of a closed basin
-    /// is lowered before the fluvial pass, as a lake's outflow incises its sill until it
-    /// drains (breaching: Soille 2004, Lindsay 2016): each basin drains through a valley cut
-    /// in its rim from its lowest point, and one that needs a deeper cut keeps a lake behind a
-    /// sill lowered this far. Without it the low ground between a world's ranges and hills is
-    /// a chain of closed basins, lakes at their spill level. For finite fields (`generate`,
-    /// `export`); the explorer's and `tiles`' erosion tiles leave it out. By default 0 (off):
-    /// at 50 m the default world's Hack exponent comes to real land's, but the cut valleys,
-    /// a cell wide, roughen its plains and desert past issue 14's bound.
+    /// is lowered, as a lake's outflow incises its sill until it drains (breaching: Soille
+    /// 2004, Lindsay 2016): on the fluvial pass's grid (`fluvial.cell`), before the fluvial
+    /// pass and again after the thermal steps, each basin drains through a valley cut in its
+    /// rim from its lowest point, and one that needs a deeper cut keeps a lake behind a sill
+    /// lowered this far (per biome: `[[biome]] breach_depth`). Without it the low ground
+    /// between a world's ranges and hills is a chain of closed basins, lakes at their spill
+    /// level. For finite fields (`generate`, `export`); the explorer's and `tiles`' erosion
+    /// tiles leave it out. By default 0 (off): at 50 m the default world's Hack exponent comes
+    /// to real land's (0.48 and 0.51 at 32 km), but at 4 m the rivers it lets through the
+    /// desert roughen it past issue 14's bound.
     pub breach_depth: f64,
     /// Stream-power fluvial erosion on a coarse grid before the droplets
     /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
