@@ -33,19 +33,15 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
 /// Bytes a sample erosion needs beside the grid (see [`run`]).
 pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
 
-/// Bytes a sample the breach of closed basins (`erosion.breach_depth`) needs besides: its
-/// floor (f64) and the biomes' depths (f32), and at a field as coarse as the fluvial grid the
-/// Priority-Flood's heights, floors, copy and parents (f64 each) and its flags.
+/// Bytes a sample the breach of closed basins (`erosion.breach_depth`) needs besides: the
+/// biomes' depths (f32), and on a field as coarse as the fluvial grid (one node a sample) the
+/// breach's floors, heights, copy and parents (f64 each) and its flags.
 pub const BREACH_BYTES_PER_SAMPLE: usize = 48;
 
 /// Bytes a sample erosion with `config`'s settings needs beside the grid.
 #[must_use]
 pub fn erosion_bytes_per_sample(config: &landform::WorldConfig) -> usize {
-    let breaches = config.erosion.breach_depth > 0.0
-        || config
-            .biomes
-            .iter()
-            .any(|b| b.breach_depth.is_some_and(|d| d > 0.0));
+    let breaches = config.breaches(config.erosion.breach_depth);
     EROSION_BYTES_PER_SAMPLE + if breaches { BREACH_BYTES_PER_SAMPLE } else { 0 }
 }
 

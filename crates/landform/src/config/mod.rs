@@ -116,6 +116,17 @@ pub const PRESETS: &[(&str, &str)] = &[
 ];
 
 impl WorldConfig {
+    /// Whether erosion with a breach depth of `breach_depth` (`erosion.breach_depth` or an
+    /// override of it) breaches closed basins anywhere: it does, or a biome's own does.
+    #[must_use]
+    pub fn breaches(&self, breach_depth: f64) -> bool {
+        breach_depth > 0.0
+            || self
+                .biomes
+                .iter()
+                .any(|b| b.breach_depth.is_some_and(|d| d > 0.0))
+    }
+
     /// Parses and validates a TOML config.
     ///
     /// # Errors

@@ -186,16 +186,15 @@ pub fn erode(
     };
     let breaches =
         config.breach_depth > 0.0 || climate.breach.is_some_and(|b| b.iter().any(|&d| d > 0.0));
-    // (Made only for a breach: a plane of f64 the size of the field.)
-    let lowest: Option<Vec<f64>> = breaches.then(|| {
-        before
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| f64::from(v) - depth(i))
-            .collect()
-    });
-    if let Some(lowest) = &lowest {
-        breach(field, config.fluvial.cell, lowest, climate.sea_level);
+    // The grid the breach cuts on, and the lowest each of its nodes may go (both passes').
+    let floor = Coarse::over(field, config.fluvial.cell)
+        .filter(|_| breaches)
+        .map(|coarse| {
+            let floor = coarse.average(&|i| f64::from(before[i]) - depth(i));
+            (coarse, floor)
+        });
+    if let Some((coarse, floor)) = &floor {
+        breach(field, *coarse, floor, climate.sea_level);
     }
     if config.fluvial.enabled {
         fluvial_pass(field, &config.fluvial, config.humidity_rainfall, climate);
@@ -217,8 +216,8 @@ pub fn erode(
     // (On the coarse grid too: cut at the field's own cells, the valleys would be slots a cell
     // wide that roughen flat ground; the last filling drains the hollows the detail below the
     // grid leaves.)
-    if let Some(lowest) = &lowest {
-        breach(field, config.fluvial.cell, lowest, climate.sea_level);
+    if let Some((coarse, floor)) = &floor {
+        breach(field, *coarse, floor, climate.sea_level);
     }
     // Erosion that changed nothing (flat ground) leaves the field as it was, bit for bit.
     if config.fill_after && field.data() != before.as_slice() {
@@ -377,20 +376,15 @@ pub(crate) fn crop(
     (w, h)
 }
 
-/// Drains `field`'s closed basins through their rims on the grid of `cell` metres the fluvial
-/// pass uses: the field averaged onto it, [`fill::breach_depressions`] there (the edge and the
-/// sea as outlets, no node below `lowest`, the field's lowest allowed heights averaged too),
-/// and the cuts carried back by the cubic B-spline, with node values that make the spline
-/// read each cut node at its cut ([`spline_cuts`]). A valley so cut is about three coarse
-/// cells wide and smooth, where one cut at the field's own cells would be a slot a cell wide
-/// that roughens flat ground.
-fn breach(field: &mut HeightField, cell: f64, lowest: &[f64], sea_level: Option<f64>) {
-    let Some(coarse) = Coarse::over(field, cell) else {
-        return;
-    };
+/// Drains `field`'s closed basins through their rims on `coarse`, the grid the fluvial pass
+/// uses: the field averaged onto it, [`fill::breach_depressions`] there (the edge and the sea
+/// as outlets, no node below `floor`), and the cuts carried back by the cubic B-spline, with
+/// node values that make the spline read each cut node at its cut ([`spline_cuts`]). A valley
+/// so cut is about three coarse cells wide and smooth, where one cut at the field's own cells
+/// would be a slot a cell wide that roughens flat ground.
+fn breach(field: &mut HeightField, coarse: Coarse, floor: &[f64], sea_level: Option<f64>) {
     let data = field.data();
     let before = coarse.average(&|i| f64::from(data[i]));
-    let floor = coarse.average(&|i| lowest[i]);
     let sea = sea_level.unwrap_or(f64::NEG_INFINITY);
     let outlet: Vec<bool> = before.iter().map(|&v| v <= sea).collect();
     let mut after = before.clone();
@@ -399,7 +393,7 @@ fn breach(field: &mut HeightField, cell: f64, lowest: &[f64], sea_level: Option<
         coarse.cw,
         coarse.ch,
         &outlet,
-        &floor,
+        floor,
         BREACH_FALL,
     ) == 0
     {
@@ -425,29 +419,34 @@ fn breach(field: &mut HeightField, cell: f64, lowest: &[f64], sea_level: Option<
 /// iteration, never raising a node.
 fn spline_cuts(want: &[f64], w: usize, h: usize) -> Vec<f64> {
     const ROUNDS: usize = 24;
-    const WEIGHT: [f64; 3] = [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0];
     let cut: Vec<usize> = (0..want.len()).filter(|&k| want[k] < 0.0).collect();
     let mut value = want.to_vec();
     let mut next = value.clone();
     for _ in 0..ROUNDS {
         for &k in &cut {
-            let (c, r) = ((k % w) as isize, (k / w) as isize);
-            let mut read = 0.0;
-            for (dr, wr) in (-1..=1isize).zip(WEIGHT) {
-                // The field's edge clamps, as the carry-back's taps do.
-                let rr = (r + dr).clamp(0, h as isize - 1) as usize;
-                for (dc, wc) in (-1..=1isize).zip(WEIGHT) {
-                    let cc = (c + dc).clamp(0, w as isize - 1) as usize;
-                    read += wr * wc * value[rr * w + cc];
-                }
-            }
-            next[k] = (value[k] + want[k] - read).min(0.0);
+            next[k] = (value[k] + want[k] - spline_read(&value, w, h, k)).min(0.0);
         }
         for &k in &cut {
             value[k] = next[k];
         }
     }
     value
+}
+
+/// The cubic B-spline read of `values` (`w x h` nodes) at node `k`: its 3x3 neighbourhood
+/// weighed `[1 4 1] / 6` each way, the edge clamped as the carry-back's taps clamp it.
+fn spline_read(values: &[f64], w: usize, h: usize, k: usize) -> f64 {
+    const WEIGHT: [f64; 3] = [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0];
+    let (c, r) = ((k % w) as isize, (k / w) as isize);
+    let mut read = 0.0;
+    for (dr, wr) in (-1..=1isize).zip(WEIGHT) {
+        let rr = (r + dr).clamp(0, h as isize - 1) as usize;
+        for (dc, wc) in (-1..=1isize).zip(WEIGHT) {
+            let cc = (c + dc).clamp(0, w as isize - 1) as usize;
+            read += wr * wc * values[rr * w + cc];
+        }
+    }
+    read
 }
 
 /// Metres a breached valley's floor falls from one cell to the next downstream.
@@ -1032,23 +1031,6 @@ mod tests {
         );
     }
 
-    /// The B-spline read of `values` (`w x h`) at node `k`, the edge clamped.
-    fn spline_read(values: &[f64], w: usize, h: usize, k: usize) -> f64 {
-        let weight = [1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0];
-        let (c, r) = ((k % w) as isize, (k / w) as isize);
-        let mut read = 0.0;
-        for (dr, wr) in (-1..=1isize).zip(weight) {
-            for (dc, wc) in (-1..=1isize).zip(weight) {
-                let (cc, rr) = (
-                    (c + dc).clamp(0, w as isize - 1) as usize,
-                    (r + dr).clamp(0, h as isize - 1) as usize,
-                );
-                read += wr * wc * values[rr * w + cc];
-            }
-        }
-        read
-    }
-
     #[test]
     fn cuts_read_back_by_the_spline_keep_their_depth() {
         // A valley one node wide, 10 m deep, crossing a 24 x 20 grid on a bend.
@@ -1068,7 +1050,7 @@ mod tests {
                 "node {k}: {read} for {}",
                 want[k]
             );
-            // Read as it is, the valley keeps about half its depth.
+            // Read as it is, the valley keeps about two thirds of its depth.
             assert!(read_as_is[k] > 0.8 * want[k] + 1.0, "{}", read_as_is[k]);
         }
     }

@@ -715,12 +715,10 @@ impl World {
         let erodibility = self.erodibility(grid);
         let soil = self.soil(grid, settings.soil_depth);
         // The biomes' breach depths, where any breaches.
-        let breach = (settings.breach_depth > 0.0
-            || self
-                .biomes()
-                .iter()
-                .any(|b| b.breach_depth.is_some_and(|d| d > 0.0)))
-        .then(|| self.breach_depths(grid, settings.breach_depth));
+        let breach = self
+            .config
+            .breaches(settings.breach_depth)
+            .then(|| self.breach_depths(grid, settings.breach_depth));
         let region = *grid.region();
         // The heights move into the field and back: no copy of the largest plane.
         let heights = std::mem::take(grid.heights_vec());
