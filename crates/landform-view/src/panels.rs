@@ -449,6 +449,13 @@ fn biome_ui(
                 &at.path("hardness"),
                 DragValue::new(&mut b.hardness).speed(0.02),
             );
+            grid_value(
+                ui,
+                at,
+                "rainfall",
+                &at.path("rainfall"),
+                DragValue::new(&mut b.rainfall).speed(0.02),
+            );
             // Unticked, the biome takes the erosion settings' `soil_depth`.
             ui.label("soil depth (m)");
             optional_value(ui, &mut b.soil_depth, (1.0, "own"), 0.05);

@@ -2,7 +2,8 @@
 //! biome interior (weight at least 0.99), pits (cells lower than all 8 neighbours) per km², and
 //! D8 drainage (flow accumulation p99 on mountains, share of cells draining to the map edge).
 //!
-//! `cargo run --release -p landform --example erosion_metrics [SIZE]` (default 1024).
+//! `cargo run --release -p landform --example erosion_metrics [SIZE]` (default 1024; `CONFIG=FILE`
+//! for another world than the default preset, `EROSION=k=v,...` to override its `[erosion]`).
 
 #[path = "common/mod.rs"]
 mod common;
@@ -43,7 +44,11 @@ fn report(label: &str, grid: &WorldGrid, world: &World) -> Result<(), Box<dyn st
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let size: usize = common::first_arg(1024)?;
-    let mut config = WorldConfig::preset("default")?;
+    // `CONFIG=world.toml` measures that world in place of the default preset.
+    let mut config = match std::env::var("CONFIG") {
+        Ok(path) => WorldConfig::from_toml_str(&std::fs::read_to_string(path)?)?,
+        Err(_) => WorldConfig::preset("default")?,
+    };
     // Experiments: `EROSION=min_slope=0,radius=2,fluvial.k=1e-5` overrides [erosion] fields
     // (`fluvial.` ones in [erosion.fluvial], which the first of them turns on).
     if let Ok(overrides) = std::env::var("EROSION") {

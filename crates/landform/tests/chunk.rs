@@ -4,7 +4,7 @@
 
 use landform::mesh::MeshOptions;
 use landform::scatter::Instance;
-use landform::{Chunk, ChunkCoord, ErosionConfig, Region, World};
+use landform::{Chunk, ChunkCoord, ErosionConfig, Region, World, WorldConfig};
 
 use crate::util::{chunk_hashes, chunk_world};
 
@@ -176,6 +176,33 @@ mod eroded {
         chunk_hashes(order, threads, |c| {
             Chunk::eroded(w, c, &MeshOptions::default(), &tiles).unwrap()
         })
+    }
+
+    /// The explorer's erosion tiles take the biomes' `rainfall` too: where a fifth of the rain
+    /// falls, the droplets wear a tile's window less.
+    #[test]
+    fn erosion_tiles_rain_as_the_biomes_say() {
+        let change = |rainfall: f64| {
+            let mut config = WorldConfig::preset("default").unwrap();
+            config.chunk_size = 32;
+            for b in &mut config.biomes {
+                b.rainfall = rainfall;
+            }
+            let w = World::new(&config).unwrap();
+            let tiles = ErosionTiles::new(&w, 64, 16);
+            let t = tiles.tile_window((0, 0)).unwrap();
+            t.eroded()
+                .iter()
+                .zip(t.base())
+                .map(|(a, b)| f64::from((a - b).abs()))
+                .sum::<f64>()
+        };
+        let (wet, dry) = (change(1.0), change(0.2));
+        assert!(wet > 0.0);
+        assert!(
+            dry < 0.8 * wet,
+            "a fifth of the rain moves {dry} m against {wet} m"
+        );
     }
 
     #[test]

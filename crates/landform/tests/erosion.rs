@@ -201,9 +201,11 @@ fn eroded_default_world_golden_hash() {
     // biome (issue 34), and from 0xe870_7362_bd48_308a when the uplift's smoothing left the
     // channels alone (issue 34: channels keep their concavity), and from 0x6f6f_cf48_2dea_7e98
     // when the preset's droplet lengths became metres (issue 34: 20 m and 120 m, at this 8 m
-    // cell a brush of 3 cells and runs of 15 steps, not 5 and 30); the droplets' own bytes are
-    // held below.
-    let expected = 0x16ec_9ec3_c268_3844_u64;
+    // cell a brush of 3 cells and runs of 15 steps, not 5 and 30), and from
+    // 0x16ec_9ec3_c268_3844 when the preset's desert became arid (`rainfall = 0.2`) and its
+    // closed basins began to drain (`breach_depth = 50`; issue 34: whole-map drainage, the
+    // flats at any size); the droplets' own bytes are held below.
+    let expected = 0x695d_2c99_45ec_1b50_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets, settling and thermal erosion alone, as the explorer's and `tiles`' erosion
     // tiles run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
@@ -217,10 +219,11 @@ fn eroded_default_world_golden_hash() {
     // and from 0x591c_4747_abae_89ee when the biomes' soil began to creep with it (issue 14),
     // and from 0x3558_07de_ba04_7f1e when the mountains became an uplift biome (issue 34), and
     // from 0xeab5_2c67_c1c4_3559 when the uplift's smoothing left the channels alone (issue 34),
-    // and from 0x20a2_36a9_eb3a_0bac when the preset's droplet lengths became metres (issue 34).
+    // and from 0x20a2_36a9_eb3a_0bac when the preset's droplet lengths became metres (issue 34),
+    // and from 0xa2c6_68c6_33e2_2b4a when the preset's desert became arid (issue 34).
     config.erosion = droplets_only(config.erosion);
     let got = eroded_hash(&config);
-    let expected = 0xa2c6_68c6_33e2_2b4a_u64;
+    let expected = 0x66cd_8437_243c_82ba_u64;
     assert_eq!(
         got, expected,
         "droplets only: expected {expected:#018x}, got {got:#018x}"
@@ -293,6 +296,19 @@ fn bad_erosion_parameters_name_their_field() {
             "hardness = 2.0\nbreach_depth = -5.0",
             "biome[2].breach_depth",
         ),
+        (
+            "breach_depth = 50.0 ",
+            "breach_depth = -1.0 ",
+            "erosion.breach_depth",
+        ),
+        (
+            "breach_depth = 50.0 ",
+            "breach_depth = nan ",
+            "erosion.breach_depth",
+        ),
+        ("rainfall = 0.2 ", "rainfall = -0.5 ", "biome[1].rainfall"),
+        ("rainfall = 0.2 ", "rainfall = nan ", "biome[1].rainfall"),
+        ("rainfall = 0.2 ", "rainfall = 11.0 ", "biome[1].rainfall"),
     ] {
         assert_eq!(text.matches(from).count(), 1, "{from}");
         match WorldConfig::from_toml_str(&text.replacen(from, to, 1)) {
@@ -304,8 +320,6 @@ fn bad_erosion_parameters_name_their_field() {
     for (line, field) in [
         ("max_lifetime = 0", "erosion.max_lifetime"),
         ("radius = 17", "erosion.radius"),
-        ("breach_depth = -1.0", "erosion.breach_depth"),
-        ("breach_depth = nan", "erosion.breach_depth"),
     ] {
         let cells = text.replacen("[erosion]\n", &format!("[erosion]\n{line}\n"), 1);
         match WorldConfig::from_toml_str(&cells) {
@@ -513,29 +527,28 @@ fn assert_drains_without_pitting(
     }
 }
 
-/// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
-/// droplets, settling, thermal steps, last filling): the plains and the desert within the
-/// issue's 2x of their un-eroded |Laplacian| p99. Measured: plains 0.87x, desert 1.65x (3.6x
-/// and 4.6x before the sediment settled; the desert 4.75x before the soil crept and the
-/// fluvial change was carried back by a B-spline rather than Catmull-Rom). Not held at
-/// 768x768 from the origin (issue 34): there the plains and the desert read 2.16x and 2.26x
-/// with the fluvial pass alone (1.38x and 1.68x without it), which lowers the desert's hills by
-/// up to 20 m and fills its hollows by up to 15 m, and the mountains' flow p99 falls from 357
-/// to 331. Not the extent's doing: the 1024 world's own desert cells inside that square read
-/// 2.52x too (its other desert cells 0.82x, hence 1.65x in all; read off the 16-bit heightmaps
-/// of `generate`); the fluvial pass cuts a valley 15 to 20 m deep through that desert patch
-/// beside the volcanic biome (smooth, in its relief picture), and the droplets after it carve
-/// rows of short gullies into the steepened walls, which neither stage makes alone.
+/// Issue 14 (part 1), on the issue's own world with the preset's erosion (closed basins
+/// breached, fluvial pass, droplets, settling, thermal steps, last filling; the desert arid):
+/// the plains and the desert within the issue's 2x of their un-eroded |Laplacian| p99.
+/// Measured: plains 1.29x, desert 1.88x (0.83x and 0.94x without the breach, whose drained
+/// basins' rivers cross both; 0.86x and 1.65x before the desert became arid, 4.07x the desert
+/// breached with its full rain). Not held at 768x768 from the origin (issue 34): there the
+/// desert reads 1.32x but the plains 2.67x and the mountains' flow p99 falls from 357 to 323
+/// (2.24x and 325 without the breach, 1.33x and 385 without the fluvial pass): the fluvial
+/// pass's valleys, a few metres deep on the 32 m grid and smooth, cross plains whose own
+/// |Laplacian| p99 is 0.0021 1/m, and a valley 2 m deep over 64 m curves the ground more.
 #[test]
 fn erosion_drains_the_default_world_without_pitting_it() {
-    assert_drains_without_pitting(ErosionConfig::default(), &[1024], 2.0, 2.0);
+    let preset = WorldConfig::preset("default").unwrap().erosion;
+    assert_drains_without_pitting(preset, &[1024], 2.0, 2.0);
 }
 
 /// The droplets, settling and thermal steps alone, as the explorer's and `tiles`' erosion
 /// tiles run them, within the issue's 2x, on the issue's world and on 768x768 from the origin
-/// (issue 34: any size). Measured: plains 0.67x and desert 1.57x of their un-eroded
-/// |Laplacian| p99 at 1024, 1.38x and 1.68x at 768 (1.75x and 3.78x at 1024 before the soil
-/// crept, 3.3x and 3.9x before the sediment settled, 22x and 40x with the first droplet model).
+/// (issue 34: any size). Measured: plains 0.64x and desert 0.80x of their un-eroded
+/// |Laplacian| p99 at 1024, 1.33x and 0.86x at 768 (0.67x and 1.57x, 1.38x and 1.68x before
+/// the desert became arid; 1.75x and 3.78x at 1024 before the soil crept, 3.3x and 3.9x before
+/// the sediment settled, 22x and 40x with the first droplet model).
 #[test]
 fn droplets_alone_drain_the_mountains_and_roughen_flats_within_bounds() {
     assert_drains_without_pitting(
@@ -669,5 +682,110 @@ fn sediment_a_hair_below_zero_digs_no_hole() {
     assert!(
         low >= lo - slack,
         "lowest {low} m against the field's {lo} m"
+    );
+}
+
+/// Per-biome rainfall (`[[biome]] rainfall`, `Climate::rain`): a plane of ones is the
+/// humidity's rain as it is, bit for bit; less rain wears less, through the droplets and the
+/// fluvial pass alike; droplets with no water leave the ground as it was.
+#[test]
+fn rain_multiplier_scales_what_the_rain_wears() {
+    let (w, h) = (96, 80);
+    let humidity = vec![0.6f32; w * h];
+    // No breach: its cuts are set by the basins' rims, whatever the rain.
+    let config = ErosionConfig {
+        droplets_per_cell: 2.0,
+        settle_iterations: 0,
+        thermal_iterations: 0,
+        breach_depth: 0.0,
+        ..ErosionConfig::default()
+    };
+    let run = |config: &ErosionConfig, rain: Option<f32>| {
+        let plane = rain.map(|r| vec![r; w * h]);
+        let climate = Climate {
+            humidity: Some(&humidity),
+            rain: plane.as_deref(),
+            ..Climate::default()
+        };
+        let mut field = noisy_field(w, h, 8.0, 120.0);
+        let maps = erode(&mut field, config, 9, &climate, &|_| {}).unwrap();
+        (field, maps.stats.eroded)
+    };
+    let (plain, _) = run(&config, None);
+    let (ones, _) = run(&config, Some(1.0));
+    assert!(
+        plain.data() == ones.data(),
+        "a rain of 1 is no rain multiplier"
+    );
+    // The fluvial pass's stream power alone (its hillslope diffusion does not depend on the
+    // rain, and with it the default pass here takes off only 6 % less with a fifth of the
+    // rain).
+    let mut fluvial = config.clone();
+    fluvial.droplets = Some(0);
+    fluvial.fluvial.diffusion = 0.0;
+    for config in [config.clone(), droplets_only(config.clone()), fluvial] {
+        let (_, wet) = run(&config, Some(1.0));
+        let (_, dry) = run(&config, Some(0.2));
+        assert!(wet > 0.0, "the rain wears the field");
+        assert!(
+            dry < 0.8 * wet,
+            "a fifth of the rain wears {dry} m3 against {wet} m3"
+        );
+    }
+    let (none, eroded) = run(&droplets_only(config.clone()), Some(0.0));
+    assert_eq!(eroded, 0.0);
+    assert!(none.data() == noisy_field(w, h, 8.0, 120.0).data());
+}
+
+/// The default preset's desert is arid (`rainfall = 0.2`): its interior gets a fifth of the
+/// rain, the other biomes all of it, and at 4 m its droplets wear it less than they would with
+/// its full rain.
+#[test]
+fn the_default_desert_is_arid() {
+    let config = WorldConfig::preset("default").unwrap();
+    let world = World::new(&config).unwrap();
+    assert!(world.rains());
+    let desert = world
+        .biomes()
+        .iter()
+        .position(|b| b.name == "desert")
+        .unwrap();
+    let region = Region::new([0.0, 0.0], 4.0, 512, 512).unwrap();
+    let grid = world.generate(&region);
+    let rain = world.rain(&grid);
+    let mut seen = [false; 2];
+    for (i, &r) in rain.iter().enumerate() {
+        let d = grid.weight(desert)[i];
+        if d >= 0.999 {
+            assert!((r - 0.2).abs() < 1e-3, "desert interior rain {r}");
+            seen[0] = true;
+        } else if d <= 1e-6 {
+            assert!((r - 1.0).abs() < 1e-3, "rain {r} outside the desert");
+            seen[1] = true;
+        }
+    }
+    assert_eq!(
+        seen,
+        [true, true],
+        "the test area holds desert and other ground"
+    );
+    let mut droplets = config.clone();
+    droplets.erosion = droplets_only(droplets.erosion);
+    let arid_world = World::new(&droplets).unwrap();
+    droplets.biomes[desert].rainfall = 1.0;
+    let wet = World::new(&droplets).unwrap();
+    assert!(!wet.rains());
+    let worn = |world: &World| {
+        let mut g = world.generate(&region);
+        world.erode(&mut g, &|_| {}).unwrap();
+        (0..rain.len())
+            .filter(|&i| grid.weight(desert)[i] >= 0.99)
+            .map(|i| f64::from((g.heights()[i] - grid.heights()[i]).abs()))
+            .sum::<f64>()
+    };
+    let (arid, full) = (worn(&arid_world), worn(&wet));
+    assert!(
+        arid < 0.8 * full,
+        "desert change {arid} against {full} with full rain"
     );
 }

@@ -89,6 +89,11 @@ pub struct BiomeConfig {
     /// hollows, a desert's playas). By default `erosion.breach_depth`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub breach_depth: Option<f64>,
+    /// How much rain falls here, 0 to 10, a multiplier on the humidity map's rain (droplets'
+    /// water and the fluvial pass's drainage area): 0.2 is an arid desert whose ground rivers
+    /// from wetter land cross but its own rain hardly wears. By default 1.
+    #[serde(default = "one")]
+    pub rainfall: f64,
     /// How the rules combine. By default `multiply`.
     #[serde(default)]
     pub combine: Combine,

@@ -99,6 +99,7 @@ fn biome(field: &str, b: &BiomeConfig, before: &[BiomeConfig]) -> Result<(), Con
     if let Some(depth) = b.breach_depth {
         within(&format!("{field}.breach_depth"), depth, (0.0, 1e6), " m")?;
     }
+    within(&format!("{field}.rainfall"), b.rainfall, (0.0, 10.0), "")?;
     if let Some(keys) = &b.curve {
         curve(&format!("{field}.curve"), keys, None)?;
     }

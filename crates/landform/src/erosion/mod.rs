@@ -50,6 +50,10 @@ pub struct Climate<'a> {
     /// [`ErosionConfig::breach_depth`], used where this is `None`). [`crate::World::erode`]
     /// makes it from the biomes' `breach_depth`.
     pub breach: Option<&'a [f32]>,
+    /// How much rain falls on each cell, a multiplier on the humidity's rain (droplets' water
+    /// and the fluvial pass's drainage area): 1 everywhere where this is `None`.
+    /// [`crate::World::erode`] makes it from the biomes' `rainfall`.
+    pub rain: Option<&'a [f32]>,
     /// Sea level in metres, base level: droplets reaching it lay their sediment there, and the
     /// fluvial pass takes ground at or below it as sea (an outlet whose height stays).
     pub sea_level: Option<f64>,
@@ -162,6 +166,7 @@ pub fn erode(
         ("erodibility", climate.erodibility),
         ("soil", climate.soil),
         ("breach", climate.breach),
+        ("rain", climate.rain),
     ] {
         if plane.is_some_and(|p| p.len() != n) {
             return Err(ErosionError::ClimateSize(name));
@@ -558,9 +563,14 @@ fn fluvial_pass(
     let erodibility = climate
         .erodibility
         .map(|e| coarse.average(&|i| f64::from(e[i])));
-    let rainfall = climate
-        .humidity
-        .map(|hum| coarse.average(&|i| fluvial_rain(humidity_rainfall, hum[i])));
+    let rainfall = match (climate.humidity, climate.rain) {
+        (Some(hum), None) => Some(coarse.average(&|i| fluvial_rain(humidity_rainfall, hum[i]))),
+        (Some(hum), Some(rain)) => {
+            Some(coarse.average(&|i| fluvial_rain(humidity_rainfall, hum[i]) * f64::from(rain[i])))
+        }
+        (None, Some(rain)) => Some(coarse.average(&|i| f64::from(rain[i]))),
+        (None, None) => None,
+    };
     let mut grid = fluvial::FluvialGrid {
         w: coarse.cw,
         h: coarse.ch,
@@ -634,11 +644,11 @@ struct Area {
 
 /// `count` droplets spread evenly over `area`, drawing two numbers each from `placed`: their
 /// starts in patch coordinates (below `bounds`) and their water, `water0` scaled by the
-/// field's `humidity` with `rain` its weight.
+/// field's `humidity` with `rain` its weight and by the field's rain multiplier `wet`.
 fn starts<'a>(
     area: Area,
     bounds: Bounds,
-    humidity: Option<&'a [f32]>,
+    (humidity, wet): (Option<&'a [f32]>, Option<&'a [f32]>),
     (water0, rain): (f32, f32),
     placed: &'a mut SplitMix64,
     count: u64,
@@ -657,14 +667,12 @@ fn starts<'a>(
             ((gx - c0 as f64) as f32).min(bounds.max_x.next_down()),
             ((gz - r0 as f64) as f32).min(bounds.max_z.next_down()),
         );
+        let cell = gz as usize * width + gx as usize;
         let water = match humidity {
-            Some(hum) => {
-                let hv = hum[gz as usize * width + gx as usize];
-                water0 * ((1.0 - rain) + rain * 2.0 * hv).max(0.0)
-            }
+            Some(hum) => water0 * ((1.0 - rain) + rain * 2.0 * hum[cell]).max(0.0),
             None => water0,
         };
-        (start, water)
+        (start, wet.map_or(water, |w| water * w[cell]))
     })
 }
 
@@ -673,15 +681,21 @@ struct Shower<'a> {
     kernel: crate::simd::Kernel,
     params: Params,
     brush: Brush,
-    /// Humidity per cell of the field the areas are given in, scaling each droplet's water.
-    humidity: Option<&'a [f32]>,
+    /// Humidity and the rain multiplier per cell of the field the areas are given in, scaling
+    /// each droplet's water.
+    humidity: (Option<&'a [f32]>, Option<&'a [f32]>),
     /// Water of a droplet and the weight of humidity in it.
     water: (f32, f32),
 }
 
 impl<'a> Shower<'a> {
-    /// The rain of `config` (settings in cells) over a field with `humidity`.
-    fn new(config: &ErosionConfig, sea_level: Option<f64>, humidity: Option<&'a [f32]>) -> Self {
+    /// The rain of `config` (settings in cells) over a field with `humidity` and rain
+    /// multiplier.
+    fn new(
+        config: &ErosionConfig,
+        sea_level: Option<f64>,
+        humidity: (Option<&'a [f32]>, Option<&'a [f32]>),
+    ) -> Self {
         Self {
             kernel: crate::simd::Kernel::detect(),
             params: Params::new(config, sea_level),
@@ -720,7 +734,7 @@ impl<'a> Shower<'a> {
 
 /// One tile of an endless world's rain ([`crate::join::ErosionTiles`]): the config's droplets
 /// for the cells of the `core` of a `width x height` window (its first cell and size; the
-/// window's `hardness` and `humidity` per cell), starting in the core and running
+/// window's `hardness`, `humidity` and rain multiplier per cell), starting in the core and running
 /// on the whole window, which is larger than the core by at least a droplet's reach on every
 /// side, so none reaches the window's edge. The same droplet physics as [`erode`]'s, with one
 /// sequence of droplets drawn from `seed` (no rounds: the tile runs all its rain at once).
@@ -729,7 +743,7 @@ impl<'a> Shower<'a> {
 pub(crate) fn rain_on_window(
     heights: &mut Vec<f32>,
     hardness: Vec<f32>,
-    humidity: Option<&[f32]>,
+    humidity: (Option<&[f32]>, Option<&[f32]>),
     (width, height): (usize, usize),
     core: ((usize, usize), (usize, usize)),
     config: &ErosionConfig,
@@ -807,7 +821,7 @@ fn hydraulic(
     for t in tiles.iter_mut().take((total - assigned) as usize) {
         t.droplets += 1;
     }
-    let shower = Shower::new(config, climate.sea_level, climate.humidity);
+    let shower = Shower::new(config, climate.sea_level, (climate.humidity, climate.rain));
     let droplet_seed = mix64(seed ^ derive_seed(0, "erosion/droplets"));
     let ones;
     let erodibility = match climate.erodibility {

@@ -65,6 +65,9 @@ use crate::world::World;
 
 type TileKey = (i64, i64);
 
+/// Planes of a ground block: heights, humidity, erodibility, soil, rain multiplier.
+const GROUND_PLANES: usize = 5;
+
 /// Which stage a cached tile belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum Stage {
@@ -513,7 +516,8 @@ impl<'w> ErosionTiles<'w> {
     }
 
     /// Ground block `key`: `block x block` samples from `key * block`, the un-eroded heights
-    /// with the valleys cut, the humidity, erodibility and soil, one plane after another.
+    /// with the valleys cut, the humidity, erodibility, soil and (where a biome's `rainfall`
+    /// is not 1) rain multiplier, one plane after another.
     fn ground_block(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Ground, key.0, key.1), || {
             let d = self.block as usize;
@@ -524,22 +528,25 @@ impl<'w> ErosionTiles<'w> {
             if let Some(v) = &self.valleys {
                 v.apply(grid.heights_mut(), first, d);
             }
-            let mut planes = Vec::with_capacity(4 * d * d);
+            let mut planes = Vec::with_capacity(GROUND_PLANES * d * d);
             planes.extend_from_slice(grid.heights());
             planes.extend_from_slice(&grid.layout()[LayoutMap::Humidity.index()]);
             planes.extend_from_slice(&self.world.erodibility(&grid));
             planes.extend_from_slice(&self.world.soil(&grid, self.settings.soil_depth));
+            if self.world.rains() {
+                planes.extend_from_slice(&self.world.rain(&grid));
+            }
             Ok(Arc::new(planes))
         })
     }
 
     /// The un-eroded ground over `window` from the ground blocks under it (each sample made
-    /// once, however many windows hold it): heights (the valleys cut), humidity, erodibility
-    /// and soil.
-    fn ground(&self, window: Window) -> Result<[Vec<f32>; 4], JoinError> {
+    /// once, however many windows hold it): heights (the valleys cut), humidity, erodibility,
+    /// soil and rain multiplier (0 where the blocks hold none).
+    fn ground(&self, window: Window) -> Result<[Vec<f32>; GROUND_PLANES], JoinError> {
         let [w, h] = window.size.map(|v| v as usize);
         let d = self.block;
-        let mut out: [Vec<f32>; 4] = std::array::from_fn(|_| vec![0.0; w * h]);
+        let mut out: [Vec<f32>; GROUND_PLANES] = std::array::from_fn(|_| vec![0.0; w * h]);
         let blocks = |a: usize| {
             window.first[a].div_euclid(d)..=(window.first[a] + window.size[a] - 1).div_euclid(d)
         };
@@ -621,7 +628,7 @@ impl<'w> ErosionTiles<'w> {
     fn rained(&self, key: TileKey) -> Result<Plane, JoinError> {
         self.cached((Stage::Rain, key.0, key.1), || {
             let window = self.rain_window(key);
-            let [mut heights, humidity, erodibility, _] = self.ground(window)?;
+            let [mut heights, humidity, erodibility, _, rain] = self.ground(window)?;
             self.lay_rain(&mut heights, window, Self::earlier(key).collect())?;
             let config = self.world.config();
             let seed = mix64(
@@ -633,7 +640,7 @@ impl<'w> ErosionTiles<'w> {
             rain_on_window(
                 &mut heights,
                 erodibility,
-                Some(&humidity),
+                (Some(&humidity), self.world.rains().then_some(&rain[..])),
                 (n, n),
                 ((core, core), (self.rain as usize, self.rain as usize)),
                 &self.settings,
@@ -654,7 +661,7 @@ impl<'w> ErosionTiles<'w> {
     /// a step's reach inside the last one's, so a window's steps cost about what every step on
     /// a window half its apron wider would.
     fn settled(&self, window: Window, inset: Inset) -> Result<Settled, JoinError> {
-        let [base, _, _, soil] = self.ground(window)?;
+        let [base, _, _, soil, _] = self.ground(window)?;
         let mut heights = base.clone();
         let span = |a: usize| {
             let lo = -((self.rain + self.reach - window.first[a]).div_euclid(self.rain));

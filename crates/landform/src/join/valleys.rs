@@ -57,7 +57,8 @@ impl Valleys {
 
     /// Runs the fluvial pass of `world`'s `[erosion.fluvial]` settings over fine lattice cells
     /// `first .. first + cells` plus [`VALLEY_MARGIN`] coarse cells each side: rain from the
-    /// humidity map, wear from the biomes' hardness, the sea (if any) as base level.
+    /// humidity map and the biomes' rainfall, wear from their hardness, the sea (if any) as
+    /// base level.
     ///
     /// # Errors
     /// If the coarse lattice reaches beyond the supported coordinates.
@@ -72,9 +73,14 @@ impl Valleys {
             .iter()
             .map(|&e| f64::from(e))
             .collect();
+        let rain = world.rains().then(|| world.rain(&grid));
         let rainfall: Vec<f64> = grid.layout()[LayoutMap::Humidity.index()]
             .iter()
-            .map(|&hum| fluvial_rain(config.erosion.humidity_rainfall, hum))
+            .enumerate()
+            .map(|(i, &hum)| {
+                let r = fluvial_rain(config.erosion.humidity_rainfall, hum);
+                rain.as_ref().map_or(r, |rain| r * f64::from(rain[i]))
+            })
             .collect();
         let mut coarse = fluvial::FluvialGrid {
             w,

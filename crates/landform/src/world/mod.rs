@@ -678,7 +678,7 @@ impl World {
     }
 
     /// Erodes a generated grid in place with the config's `[erosion]` settings: rainfall follows
-    /// the humidity map and each cell wears by its biomes' hardness (weight-blended). Returns the
+    /// the humidity map and the biomes' `rainfall`, and each cell wears by its biomes' hardness (weight-blended). Returns the
     /// erosion and deposition masks and the flow map. `progress` gets droplets finished.
     ///
     /// # Errors
@@ -719,6 +719,7 @@ impl World {
             .config
             .breaches(settings.breach_depth)
             .then(|| self.breach_depths(grid, settings.breach_depth));
+        let rain = self.rains().then(|| self.rain(grid));
         let region = *grid.region();
         // The heights move into the field and back: no copy of the largest plane.
         let heights = std::mem::take(grid.heights_vec());
@@ -730,6 +731,7 @@ impl World {
                 erodibility: Some(&erodibility),
                 soil: Some(&soil),
                 breach: breach.as_deref(),
+                rain: rain.as_deref(),
                 sea_level: self.config.sea_level,
             };
             erosion::erode(&mut field, settings, seed, &climate, progress)
@@ -756,6 +758,20 @@ impl World {
     #[must_use]
     pub fn breach_depths(&self, grid: &WorldGrid, default: f64) -> Vec<f32> {
         self.blend_per_biome(grid, |biome| biome.breach_depth.unwrap_or(default) as f32)
+    }
+
+    /// How much rain falls on each sample of `grid`, a multiplier on the humidity's: its
+    /// biomes' `rainfall`, weight-blended.
+    #[must_use]
+    pub fn rain(&self, grid: &WorldGrid) -> Vec<f32> {
+        self.blend_per_biome(grid, |biome| biome.rainfall as f32)
+    }
+
+    /// Whether any biome's `rainfall` differs from 1 (else [`Self::rain`] is 1 everywhere, up
+    /// to rounding, and erosion takes the humidity's rain as it is).
+    #[must_use]
+    pub fn rains(&self) -> bool {
+        self.biomes().iter().any(|b| b.rainfall != 1.0)
     }
 
     /// A value per biome, blended by `grid`'s weights at each of its samples (summed in config
