@@ -498,13 +498,23 @@ fn a_destroyed_window_ends_the_explorer_with_a_message() {
         eprintln!("SKIPPED: Xvfb or xdotool is missing");
         return;
     }
+    /// Kills its process when dropped, so that a failed assertion leaves no Xvfb behind.
+    struct KillOnDrop(std::process::Child);
+    impl Drop for KillOnDrop {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
     let display = format!(":{}", 90 + std::process::id() % 9);
-    let mut xvfb = Command::new("Xvfb")
-        .args([display.as_str(), "-screen", "0", "640x480x24"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start Xvfb");
+    let xvfb = KillOnDrop(
+        Command::new("Xvfb")
+            .args([display.as_str(), "-screen", "0", "640x480x24"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start Xvfb"),
+    );
     std::thread::sleep(Duration::from_secs(2));
     let runtime = std::env::temp_dir().join(format!("landform-xdg-{}", std::process::id()));
     std::fs::create_dir_all(&runtime).unwrap();
@@ -517,6 +527,16 @@ fn a_destroyed_window_ends_the_explorer_with_a_message() {
         .stderr(Stdio::piped())
         .spawn()
         .expect("start landform-view");
+    // Its messages are read as they come: a pipe nobody reads would stall it once full.
+    let mut pipe = view.stderr.take().expect("piped stderr");
+    let messages = std::thread::Builder::new()
+        .name("explorer-stderr".into())
+        .spawn(move || {
+            let mut text = String::new();
+            let _ = std::io::Read::read_to_string(&mut pipe, &mut text);
+            text
+        })
+        .expect("spawn the reader");
     let find = || {
         Command::new("xdotool")
             .env("DISPLAY", &display)
@@ -531,7 +551,12 @@ fn a_destroyed_window_ends_the_explorer_with_a_message() {
         std::thread::sleep(Duration::from_millis(500));
         window = find();
     }
-    assert!(!window.is_empty(), "the explorer's window never appeared");
+    if window.is_empty() {
+        let _ = view.kill();
+        let _ = view.wait();
+        let err = messages.join().unwrap();
+        panic!("the explorer's window never appeared: {err}");
+    }
     // Let it draw a few frames, then destroy the window under it.
     std::thread::sleep(Duration::from_secs(3));
     let closed = Command::new("xdotool")
@@ -548,14 +573,13 @@ fn a_destroyed_window_ends_the_explorer_with_a_message() {
     if status.is_none() {
         let _ = view.kill();
     }
-    let _ = xvfb.kill();
-    let _ = xvfb.wait();
+    drop(xvfb);
     let _ = std::fs::remove_dir_all(&runtime);
-    let output = view.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&output.stderr);
+    let code = view.wait().unwrap().code();
+    let err = messages.join().unwrap();
     assert!(status.is_some(), "the explorer did not stop: {err}");
     assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(output.status.code(), Some(1), "{err}");
+    assert_eq!(code, Some(1), "{err}");
     assert_eq!(
         err.lines().filter(|l| l.starts_with("error")).count(),
         1,

@@ -106,8 +106,9 @@ pub struct ErosionConfig {
     /// lowered this far (per biome: `[[biome]] breach_depth`). Without it the low ground
     /// between a world's ranges and hills is a chain of closed basins, lakes at their spill
     /// level. For finite fields (`generate`, `export`); the explorer's and `tiles`' erosion
-    /// tiles leave it out. By default 50: the default world's Hack exponent comes to real
-    /// land's (0.48 and 0.51 at 32 km, 0.38 and 0.44 without).
+    /// tiles leave it out. By default 0 (off): at 50 m the default world's Hack exponent comes
+    /// to real land's (0.48 and 0.51 at 32 km, 0.38 and 0.44 without), but at 4 m the valleys
+    /// it lets rivers cut across the plains roughen them past issue 14's bound at most sizes.
     pub breach_depth: f64,
     /// Stream-power fluvial erosion on a coarse grid before the droplets
     /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
@@ -232,7 +233,7 @@ impl Default for ErosionConfig {
             fill_pits: false,
             fill_after: true,
             fill_depth: 2.0,
-            breach_depth: 50.0,
+            breach_depth: 0.0,
             fluvial: FluvialConfig::default(),
         }
     }
