@@ -34,8 +34,8 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
 pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
 
 /// Bytes a sample the breach of closed basins (`erosion.breach_depth`) needs besides: the
-/// biomes' depths (f32), and on a field as coarse as the fluvial grid (one node a sample) the
-/// breach's floors, heights, copy and parents (f64 each) and its flags.
+/// biomes' depths (f32), and on a field as coarse as the breach's grid (`erosion.breach_cell`,
+/// one node a sample) the breach's floors, heights, copy and parents (f64 each) and its flags.
 pub const BREACH_BYTES_PER_SAMPLE: usize = 48;
 
 /// Bytes a sample erosion with `config`'s settings needs beside the grid.

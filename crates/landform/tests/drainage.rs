@@ -170,19 +170,9 @@ fn assert_drained(what: &str, f: &landform::analyze::drainage::DrainageFigures) 
 
 /// The world of `preset` with `seed`, and its 32 km square from the origin at 32 m.
 fn world_at_32_m(preset: &str, seed: u64) -> (landform::World, landform::WorldGrid) {
-    world_at_32_m_with(preset, seed, |_| {})
-}
-
-/// [`world_at_32_m`] with `change` made to the preset's config.
-fn world_at_32_m_with(
-    preset: &str,
-    seed: u64,
-    change: impl FnOnce(&mut landform::WorldConfig),
-) -> (landform::World, landform::WorldGrid) {
     use landform::{Region, World, WorldConfig};
     let mut config = WorldConfig::preset(preset).unwrap();
     config.seed = seed;
-    change(&mut config);
     let world = World::new(&config).unwrap();
     let grid = world.generate(&Region::new([0.0, 0.0], 32.0, 1024, 1024).unwrap());
     (world, grid)
@@ -283,14 +273,13 @@ fn the_uplift_solvers_steady_state_shows_its_concavity() {
     assert!(chi_r2 > 0.9, "χ R² {chi_r2}");
 }
 
-/// Issue 34's goals on the default preset, eroded (`generate --erosion`, its droplets' lengths
-/// in metres; the desert arid), two seeds, 32 km at 32 m, over the whole map. Measured
-/// 2026-12-24 (seeds 2026 and 7): θ 0.34 (R² 0.86) and 0.36 (0.90), 1.8 % and 1.7 % of cells
-/// with 1 km² upstream, held here; missed, and not held: Hack h 0.37 and 0.44 (goal
-/// 0.45-0.65), HI 0.28 and 0.26 (goal 0.3-0.6). Un-eroded the map reads θ 0.17 (0.70). With its closed basins breached
-/// (`erosion.breach_depth = 50`, off by default: at 4 m the valleys it lets rivers cut roughen
-/// the plains past issue 14's bound at most sizes) Hack h 0.48 and 0.51 and θ 0.33 (0.88) and
-/// 0.36 (0.91), held here too.
+/// Issue 34's goals on the default preset, eroded (`generate --erosion`: its droplets'
+/// lengths in metres, its desert arid, its closed basins breached up to 50 m deep through
+/// valleys on a 256 m grid), two seeds, 32 km at 32 m, over the whole map. Measured 2026-12-24
+/// (seeds 2026 and 7): Hack h 0.47 and 0.48, θ 0.43 (R² 0.91) and 0.45 (0.91), 1.8 % of cells
+/// with 1 km² upstream, held here; missed, and not held: HI 0.28 and 0.25 (goal 0.3-0.6), and
+/// the χ fit's θ 0.65 and 0.70 (R² 0.37 and 0.49) against the ranges' 0.45. Without the breach
+/// (`erosion.breach_depth = 0`) Hack h 0.37 and 0.44; un-eroded the map reads θ 0.17 (0.70).
 #[test]
 fn the_default_preset_eroded_drains_with_a_concavity() {
     for seed in [2026, 7] {
@@ -298,15 +287,7 @@ fn the_default_preset_eroded_drains_with_a_concavity() {
         world.erode(&mut grid, &|_| {}).unwrap();
         let heights = grid.heights();
         let map = Drainage::route(heights, 1024, 1024, 32.0, None).figures(heights, None);
-        assert_concave(&format!("seed {seed}"), &map);
-        assert_drained(&format!("seed {seed}"), &map);
-        // Breached, the low ground between the ranges drains to the edge.
-        let (world, mut grid) =
-            world_at_32_m_with("default", seed, |c| c.erosion.breach_depth = 50.0);
-        world.erode(&mut grid, &|_| {}).unwrap();
-        let heights = grid.heights();
-        let map = Drainage::route(heights, 1024, 1024, 32.0, None).figures(heights, None);
-        let label = format!("seed {seed}, breached");
+        let label = format!("seed {seed}");
         assert_concave(&label, &map);
         assert_drained(&label, &map);
         let hack = map.hack.expect("a Hack fit").slope;

@@ -203,8 +203,10 @@ fn eroded_default_world_golden_hash() {
     // when the preset's droplet lengths became metres (issue 34: 20 m and 120 m, at this 8 m
     // cell a brush of 3 cells and runs of 15 steps, not 5 and 30), and from
     // 0x16ec_9ec3_c268_3844 when the preset's desert became arid (`rainfall = 0.2`; issue 34:
-    // the flats at any size); the droplets' own bytes are held below.
-    let expected = 0x2083_0db2_15a2_4f09_u64;
+    // the flats at any size), and from 0x2083_0db2_15a2_4f09 when closed basins began to drain
+    // through broad valleys (`breach_depth = 50`, `breach_cell = 256` by default; issue 34:
+    // whole-map drainage); the droplets' own bytes are held below.
+    let expected = 0xddf9_2a29_8a1d_4156_u64;
     assert_eq!(got, expected, "expected {expected:#018x}, got {got:#018x}");
     // The droplets, settling and thermal erosion alone, as the explorer's and `tiles`' erosion
     // tiles run them. Changed from 0x48ae_7bd9_347f_b184 when droplets stopped digging below the
@@ -295,6 +297,26 @@ fn bad_erosion_parameters_name_their_field() {
             "hardness = 2.0\nbreach_depth = -5.0",
             "biome[2].breach_depth",
         ),
+        (
+            "breach_depth = 50.0 ",
+            "breach_depth = -1.0 ",
+            "erosion.breach_depth",
+        ),
+        (
+            "breach_depth = 50.0 ",
+            "breach_depth = nan ",
+            "erosion.breach_depth",
+        ),
+        (
+            "breach_cell = 256.0 ",
+            "breach_cell = 0.5 ",
+            "erosion.breach_cell",
+        ),
+        (
+            "breach_cell = 256.0 ",
+            "breach_cell = 2e4 ",
+            "erosion.breach_cell",
+        ),
         ("rainfall = 0.2 ", "rainfall = -0.5 ", "biome[1].rainfall"),
         ("rainfall = 0.2 ", "rainfall = nan ", "biome[1].rainfall"),
         ("rainfall = 0.2 ", "rainfall = 11.0 ", "biome[1].rainfall"),
@@ -309,8 +331,6 @@ fn bad_erosion_parameters_name_their_field() {
     for (line, field) in [
         ("max_lifetime = 0", "erosion.max_lifetime"),
         ("radius = 17", "erosion.radius"),
-        ("breach_depth = -1.0", "erosion.breach_depth"),
-        ("breach_depth = nan", "erosion.breach_depth"),
     ] {
         let cells = text.replacen("[erosion]\n", &format!("[erosion]\n{line}\n"), 1);
         match WorldConfig::from_toml_str(&cells) {
@@ -377,6 +397,7 @@ fn any_config() -> impl Strategy<Value = ErosionConfig> {
             fill_after: c.0 % 2 == 0,
             fill_depth: 0.5 * c.5,
             breach_depth: 0.0,
+            breach_cell: 256.0,
             fluvial: FluvialConfig {
                 enabled: c.0 % 3 == 0,
                 cell: 3.0 * f64::from(c.0),
@@ -518,12 +539,12 @@ fn assert_drains_without_pitting(
     }
 }
 
-/// Issue 14 (part 1), on the issue's own world with the default erosion (fluvial pass,
-/// droplets, settling, thermal steps, last filling; the preset's desert arid): the plains and
-/// the desert within the issue's 2x of their un-eroded |Laplacian| p99. Measured: plains
-/// 0.83x, desert 0.94x (0.86x and 1.65x before the desert became arid; 3.6x and 4.6x before
-/// the sediment settled). With the closed basins breached (`breach_depth = 50`) 1.29x and
-/// 1.88x here, but the plains 2.2x to 7.2x at other sizes (below).
+/// Issue 14 (part 1), on the issue's own world with the default erosion (closed basins
+/// breached on a 256 m grid, fluvial pass, droplets, settling, thermal steps, last filling;
+/// the preset's desert arid): the plains and the desert within the issue's 2x of their
+/// un-eroded |Laplacian| p99. Measured: plains 1.00x, desert 1.03x (0.83x and 0.94x without
+/// the breach; 0.86x and 1.65x before the desert became arid; breached on the fluvial pass's
+/// 32 m grid, whose cuts are gorges, 1.29x and 1.88x).
 #[test]
 fn erosion_drains_the_default_world_without_pitting_it() {
     assert_drains_without_pitting(ErosionConfig::default(), &[1024], 2.0, 2.0);
@@ -531,13 +552,14 @@ fn erosion_drains_the_default_world_without_pitting_it() {
 
 /// Issue 34: issue 14's flats at other sizes from the origin, with the default erosion. The
 /// plains and the desert stay within 2x of their un-eroded |Laplacian| p99 at 512, 896 and
-/// 1280, the desert at 768. Measured (plains, desert): 512 1.71x and 1.01x, 768 2.24x and
-/// 1.08x (the plains not held: their own p99 there is 0.0021 1/m, a 4 m cell bent by 3 cm, and
-/// the fluvial pass's valley through them, a few metres deep and smooth, bends them more), 896
-/// 1.57x and 1.06x, 1280 1.42x and 0.92x; before the desert became arid it read 4.48x at 512,
-/// 2.29x at 768, 2.86x at 896. Breached (`breach_depth = 50`): 2.43x and 1.25x, 2.67x and 1.32x, 2.17x and
-/// 2.10x, 7.18x and 2.17x. The mountains' flow p99 falls at these sizes (399 to 376 cells at
-/// 512, 429 to 369 at 1280), which issue 14's test holds only on its own world.
+/// 1280, the desert at 768. Measured (plains, desert): 512 1.62x and 1.08x, 768 2.19x and
+/// 1.12x (the plains not held: their own p99 there is 0.0021 1/m, a 4 m cell bent by 3 cm, and
+/// the fluvial pass's valley through them, a few metres deep and smooth, bends them more;
+/// 2.24x without the breach), 896 1.83x and 1.16x, 1280 1.33x and 1.03x. Before the desert
+/// became arid it read 4.48x at 512, 2.29x at 768, 2.86x at 896; breached on the 32 m grid the
+/// plains read 2.43x, 2.67x, 2.17x and 7.18x. The mountains' flow p99 falls at these sizes
+/// (399 to 372 cells at 512, 357 to 309 at 768, 429 to 392 at 1280), which issue 14's test
+/// holds only on its own world.
 #[test]
 fn the_flats_stay_flat_at_other_sizes() {
     for size in [512, 768, 896, 1280] {

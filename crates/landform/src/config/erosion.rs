@@ -100,16 +100,22 @@ pub struct ErosionConfig {
     pub fill_depth: f64,
     /// The deepest cut, metres, 0 to 10^6 (0: none), by which the outlet of a closed basin
     /// is lowered, as a lake's outflow incises its sill until it drains (breaching: Soille
-    /// 2004, Lindsay 2016): on the fluvial pass's grid (`fluvial.cell`), before the fluvial
-    /// pass and again after the thermal steps, each basin drains through a valley cut in its
+    /// 2004, Lindsay 2016): on a grid of `breach_cell` metres, before the fluvial pass and
+    /// again after the thermal steps, each basin drains through a valley cut in its
     /// rim from its lowest point, and one that needs a deeper cut keeps a lake behind a sill
     /// lowered this far (per biome: `[[biome]] breach_depth`). Without it the low ground
     /// between a world's ranges and hills is a chain of closed basins, lakes at their spill
     /// level. For finite fields (`generate`, `export`); the explorer's and `tiles`' erosion
-    /// tiles leave it out. By default 0 (off): at 50 m the default world's Hack exponent comes
-    /// to real land's (0.48 and 0.51 at 32 km, 0.38 and 0.44 without), but at 4 m the valleys
-    /// it lets rivers cut across the plains roughen them past issue 14's bound at most sizes.
+    /// tiles leave it out. By default 50: the default world's Hack exponent at 32 km comes to
+    /// real land's (0.47 and 0.48 on two seeds, 0.37 and 0.44 without).
     pub breach_depth: f64,
+    /// Side, metres, 1 to 10^4, of the grid the breach cuts on (a field of larger cells is cut
+    /// on its own cells): its valleys are about three of these wide, their walls no steeper
+    /// than the rim they cut allows over that width. On the 32 m grid of the fluvial pass the
+    /// cuts are gorges whose walls the droplets gully (the default world's plains at 4 m to
+    /// 2.2x-7.2x their un-eroded |Laplacian| p99); at 256 m, broad valleys (1.0x-2.2x). By
+    /// default 256 m.
+    pub breach_cell: f64,
     /// Stream-power fluvial erosion on a coarse grid before the droplets
     /// (`[erosion.fluvial]`): valleys and river networks at the kilometre scale, for finite
     /// fields (`generate`, `export`) and tiled ranges (`tiles`, through
@@ -233,7 +239,8 @@ impl Default for ErosionConfig {
             fill_pits: false,
             fill_after: true,
             fill_depth: 2.0,
-            breach_depth: 0.0,
+            breach_depth: 50.0,
+            breach_cell: 256.0,
             fluvial: FluvialConfig::default(),
         }
     }
@@ -280,9 +287,10 @@ impl ErosionConfig {
     pub(crate) fn check(&self) -> Result<(), FieldError> {
         // Upper bounds keep the droplet physics finite in f32; `true` includes the bound.
         const BIG: f64 = 1e6;
-        let ranges: [(&'static str, f64, Bound, Bound); 22] = [
+        let ranges: [(&'static str, f64, Bound, Bound); 23] = [
             ("fill_depth", self.fill_depth, (0.0, true), (BIG, true)),
             ("breach_depth", self.breach_depth, (0.0, true), (BIG, true)),
+            ("breach_cell", self.breach_cell, (1.0, true), (1e4, true)),
             (
                 "droplets_per_cell",
                 self.droplets_per_cell,

@@ -192,7 +192,7 @@ pub fn erode(
     let breaches =
         config.breach_depth > 0.0 || climate.breach.is_some_and(|b| b.iter().any(|&d| d > 0.0));
     // The grid the breach cuts on, and the lowest each of its nodes may go (both passes').
-    let floor = Coarse::over(field, config.fluvial.cell)
+    let floor = Coarse::over(field, config.breach_cell)
         .filter(|_| breaches)
         .map(|coarse| {
             let floor = coarse.average(&|i| f64::from(before[i]) - depth(i));
@@ -1108,6 +1108,7 @@ mod tests {
             thermal_iterations: 0,
             settle_iterations: 0,
             breach_depth: 20.0,
+            breach_cell: 8.0,
             fluvial: crate::config::FluvialConfig {
                 enabled: false,
                 cell: 8.0,
