@@ -734,8 +734,8 @@ impl<'a> Shower<'a> {
 
 /// One tile of an endless world's rain ([`crate::join::ErosionTiles`]): the config's droplets
 /// for the cells of the `core` of a `width x height` window (its first cell and size; the
-/// window's `hardness`, `humidity` and rain multiplier per cell), starting in the core and running
-/// on the whole window, which is larger than the core by at least a droplet's reach on every
+/// window's `hardness`, `humidity` and rain multiplier per cell), starting in the core and
+/// running on the whole window, which is larger than the core by at least a droplet's reach on every
 /// side, so none reaches the window's edge. The same droplet physics as [`erode`]'s, with one
 /// sequence of droplets drawn from `seed` (no rounds: the tile runs all its rain at once).
 /// Returns the sediment lost, in metres (cell areas).

@@ -396,7 +396,12 @@ impl<'w> ErosionTiles<'w> {
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
         let side = self.rain_window((0, 0)).size[0] as usize;
-        let block = 4 * (self.block * self.block) as usize;
+        let planes = if self.world.rains() {
+            GROUND_PLANES
+        } else {
+            GROUND_PLANES - 1
+        };
+        let block = planes * (self.block * self.block) as usize;
         (self.capacity * self.tile_size().pow(2)
             + self.rain_capacity * side * side
             + self.ground_capacity() * block)

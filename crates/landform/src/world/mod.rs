@@ -678,8 +678,8 @@ impl World {
     }
 
     /// Erodes a generated grid in place with the config's `[erosion]` settings: rainfall follows
-    /// the humidity map and the biomes' `rainfall`, and each cell wears by its biomes' hardness (weight-blended). Returns the
-    /// erosion and deposition masks and the flow map. `progress` gets droplets finished.
+    /// the humidity map and the biomes' `rainfall`, and each cell wears by its biomes' hardness
+    /// (weight-blended). Returns the erosion and deposition masks and the flow map. `progress` gets droplets finished.
     ///
     /// # Errors
     /// If the erosion settings are out of range (a validated config's never are).
