@@ -35,7 +35,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
             })?;
     }
     let erosion_bytes = if args.erosion {
-        crate::generate::erosion_bytes_per_sample(&config)
+        crate::generate::erosion_bytes_per_sample(&config, args.world.cell_of(&config))
     } else {
         0
     };

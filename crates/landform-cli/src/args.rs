@@ -381,6 +381,12 @@ impl WorldArgs {
         Ok(config)
     }
 
+    /// Metres between samples: `--cell`, or the config's.
+    #[must_use]
+    pub fn cell_of(&self, config: &WorldConfig) -> f64 {
+        self.cell.unwrap_or(config.cell)
+    }
+
     /// The region the flags ask for, for a command that needs `per_sample` bytes a sample,
     /// refused over the memory limit unless `--force` and over the memory the machine has free.
     ///
@@ -388,8 +394,7 @@ impl WorldArgs {
     /// Bad input (exit code 2).
     pub fn region_with(&self, config: &WorldConfig, per_sample: usize) -> Result<Region, Failure> {
         let (width, height) = self.size;
-        let cell = self.cell.unwrap_or(config.cell);
-        let region = Region::new(self.origin, cell, width, height)
+        let region = Region::new(self.origin, self.cell_of(config), width, height)
             .map_err(|e| Failure::input(anyhow!("--{e}")))?;
         let estimate = (width as u64)
             .saturating_mul(height as u64)

@@ -33,16 +33,29 @@ pub fn progress_bar(total: u64, what: &str) -> ProgressBar {
 /// Bytes a sample erosion needs beside the grid (see [`run`]).
 pub const EROSION_BYTES_PER_SAMPLE: usize = 24;
 
-/// Bytes a sample the breach of closed basins (`erosion.breach_depth`) needs besides: the
-/// biomes' depths (f32), and on a field as coarse as the breach's grid (`erosion.breach_cell`,
-/// one node a sample) the breach's floors, heights, copy and parents (f64 each) and its flags.
-pub const BREACH_BYTES_PER_SAMPLE: usize = 48;
+/// Bytes each node of the breach's grid (`erosion.breach_cell`) needs: its floor, heights,
+/// copy and parent (f64 each) and its flags.
+pub const BREACH_BYTES_PER_NODE: usize = 44;
 
-/// Bytes a sample erosion with `config`'s settings needs beside the grid.
+/// Bytes a sample erosion with `config`'s settings needs beside the grid, at `cell` metres
+/// between samples: where it breaches, its grid's nodes, shared by the samples under each (one
+/// a sample on a field as coarse as the grid), and the biomes' depths (f32) where one sets its
+/// own; the biomes' rain multiplier (f32) where one sets `rainfall`.
 #[must_use]
-pub fn erosion_bytes_per_sample(config: &landform::WorldConfig) -> usize {
-    let breaches = config.breaches(config.erosion.breach_depth);
-    EROSION_BYTES_PER_SAMPLE + if breaches { BREACH_BYTES_PER_SAMPLE } else { 0 }
+pub fn erosion_bytes_per_sample(config: &landform::WorldConfig, cell: f64) -> usize {
+    let breach = if config.breaches(config.erosion.breach_depth) {
+        let step = (config.erosion.breach_cell / cell).max(1.0);
+        let depths = if config.breach_varies() { 4 } else { 0 };
+        depths + (BREACH_BYTES_PER_NODE as f64 / (step * step)).ceil() as usize
+    } else {
+        0
+    };
+    let rain = if config.biomes.iter().any(|b| b.rainfall != 1.0) {
+        4
+    } else {
+        0
+    };
+    EROSION_BYTES_PER_SAMPLE + breach + rain
 }
 
 /// Runs `landform generate`.
@@ -55,7 +68,8 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
     // deposition masks, the flow map and the erodibility plane: 24 bytes a sample (and the
     // breach's planes where it breaches); its lakes and rivers the water's routing.
     let erosion_bytes = if args.erosion {
-        erosion_bytes_per_sample(&config) + crate::drainage::ROUTING_BYTES_PER_SAMPLE
+        erosion_bytes_per_sample(&config, args.world.cell_of(&config))
+            + crate::drainage::ROUTING_BYTES_PER_SAMPLE
     } else {
         0
     };
@@ -178,4 +192,30 @@ pub fn run(args: &GenerateArgs) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The breach's grid is shared by the samples under each node: at the default 256 m grid
+    /// a sample of 8 m carries a byte of it, one of 512 m (coarser than the grid) all 44; the
+    /// biomes' depths are a plane only where a biome sets its own, the rain only where one
+    /// sets `rainfall` (the default preset's desert does).
+    #[test]
+    fn erosion_memory_counts_what_the_breach_and_the_rain_allocate() {
+        let mut config = landform::WorldConfig::preset("default").unwrap();
+        let rain = 4;
+        assert_eq!(erosion_bytes_per_sample(&config, 8.0), 24 + 1 + rain);
+        assert_eq!(erosion_bytes_per_sample(&config, 512.0), 24 + 44 + rain);
+        config.biomes[3].breach_depth = Some(10.0);
+        assert_eq!(erosion_bytes_per_sample(&config, 8.0), 24 + 4 + 1 + rain);
+        config.biomes[3].breach_depth = None;
+        config.erosion.breach_depth = 0.0;
+        assert_eq!(erosion_bytes_per_sample(&config, 8.0), 24 + rain);
+        for b in &mut config.biomes {
+            b.rainfall = 1.0;
+        }
+        assert_eq!(erosion_bytes_per_sample(&config, 8.0), 24);
+    }
 }

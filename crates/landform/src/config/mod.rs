@@ -127,6 +127,13 @@ impl WorldConfig {
                 .any(|b| b.breach_depth.is_some_and(|d| d > 0.0))
     }
 
+    /// Whether a biome sets its own `breach_depth`: erosion then needs a plane of the depths
+    /// (else `erosion.breach_depth` holds everywhere).
+    #[must_use]
+    pub fn breach_varies(&self) -> bool {
+        self.biomes.iter().any(|b| b.breach_depth.is_some())
+    }
+
     /// Parses and validates a TOML config.
     ///
     /// # Errors

@@ -714,10 +714,9 @@ impl World {
     ) -> Result<ErosionMaps, ErosionError> {
         let erodibility = self.erodibility(grid);
         let soil = self.soil(grid, settings.soil_depth);
-        // The biomes' breach depths, where any breaches.
-        let breach = self
-            .config
-            .breaches(settings.breach_depth)
+        // The biomes' breach depths, where any breaches and a biome sets its own (else the
+        // erosion's depth holds everywhere, and no plane is made).
+        let breach = (self.config.breaches(settings.breach_depth) && self.config.breach_varies())
             .then(|| self.breach_depths(grid, settings.breach_depth));
         let rain = self.rains().then(|| self.rain(grid));
         let region = *grid.region();
