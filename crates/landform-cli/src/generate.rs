@@ -50,11 +50,7 @@ pub fn erosion_bytes_per_sample(config: &landform::WorldConfig, cell: f64) -> us
     } else {
         0
     };
-    let rain = if config.biomes.iter().any(|b| b.rainfall != 1.0) {
-        4
-    } else {
-        0
-    };
+    let rain = if config.rains() { 4 } else { 0 };
     EROSION_BYTES_PER_SAMPLE + breach + rain
 }
 

@@ -134,6 +134,13 @@ impl WorldConfig {
         self.biomes.iter().any(|b| b.breach_depth.is_some())
     }
 
+    /// Whether a biome's `rainfall` differs from 1: erosion then needs a plane of the rain
+    /// multiplier (else the humidity's rain falls as it is).
+    #[must_use]
+    pub fn rains(&self) -> bool {
+        self.biomes.iter().any(|b| b.rainfall != 1.0)
+    }
+
     /// Parses and validates a TOML config.
     ///
     /// # Errors

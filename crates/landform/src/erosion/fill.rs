@@ -87,18 +87,10 @@ pub fn fill_shallow(
         while let Some(i) = stack.pop() {
             cells.push(i);
             deepest = deepest.max(filled[i] - heights[i]);
-            let (c, r) = ((i % w) as isize, (i / w) as isize);
-            for dr in -1..=1isize {
-                for dc in -1..=1isize {
-                    let (nc, nr) = (c + dc, r + dr);
-                    if nc < 0 || nr < 0 || nc >= w as isize || nr >= h as isize {
-                        continue;
-                    }
-                    let n = nr as usize * w + nc as usize;
-                    if !seen[n] && filled[n] > heights[n] {
-                        seen[n] = true;
-                        stack.push(n);
-                    }
+            for n in neighbours(i, w, h) {
+                if !seen[n] && filled[n] > heights[n] {
+                    seen[n] = true;
+                    stack.push(n);
                 }
             }
         }
@@ -114,12 +106,13 @@ pub fn fill_shallow(
 
 /// Breaches closed basins instead of filling them (after Soille 2004, with the depth limit of
 /// Lindsay 2016): a Priority-Flood from the outlets (the edge and `outlet` cells) where a pit
-/// (a cell no neighbour of which is lower) reached below the cell it was reached from lowers that
-/// cell's path back towards the outlets, each step `epsilon` metres below the one upstream, until the path meets ground
-/// already lower. A basin drains through the valley so cut in its rim; no cell of the path is
-/// cut below `lowest` (per cell, metres), so a basin that needs more keeps what is left below
-/// its lowered sill (a lake's bed). Never raises a cell; ties are broken by cell index, so the result depends only on the
-/// inputs. Returns how many cells were lowered.
+/// (a cell no neighbour of which is lower) reached below the cell it was reached from lowers
+/// that cell's path back towards the outlets, each step `epsilon` metres below the one
+/// upstream, until the path meets ground already lower. A basin drains through the valley so
+/// cut in its rim; no cell of the path is cut below `lowest` (per cell, metres), so a basin
+/// that needs more keeps what is left below its lowered sill (a lake's bed). Never raises a
+/// cell; ties are broken by cell index, so the result depends only on the inputs. Returns how
+/// many cells were lowered.
 ///
 /// # Panics
 /// If `outlet` or `lowest` is not `w * h` long.

@@ -563,14 +563,9 @@ fn fluvial_pass(
     let erodibility = climate
         .erodibility
         .map(|e| coarse.average(&|i| f64::from(e[i])));
-    let rainfall = match (climate.humidity, climate.rain) {
-        (Some(hum), None) => Some(coarse.average(&|i| fluvial_rain(humidity_rainfall, hum[i]))),
-        (Some(hum), Some(rain)) => {
-            Some(coarse.average(&|i| fluvial_rain(humidity_rainfall, hum[i]) * f64::from(rain[i])))
-        }
-        (None, Some(rain)) => Some(coarse.average(&|i| f64::from(rain[i]))),
-        (None, None) => None,
-    };
+    let rainfall = (climate.humidity.is_some() || climate.rain.is_some()).then(|| {
+        coarse.average(&|i| fluvial_rain_at(humidity_rainfall, climate.humidity, climate.rain, i))
+    });
     let mut grid = fluvial::FluvialGrid {
         w: coarse.cw,
         h: coarse.ch,
@@ -600,8 +595,20 @@ fn fluvial_pass(
 
 /// The fluvial pass's rain on ground of `humidity` (mean about 1): even rain where
 /// `humidity_rainfall` is 0, proportional to humidity where it is 1.
-pub(crate) fn fluvial_rain(humidity_rainfall: f64, humidity: f32) -> f64 {
+fn fluvial_rain(humidity_rainfall: f64, humidity: f32) -> f64 {
     ((1.0 - humidity_rainfall) + humidity_rainfall * 2.0 * f64::from(humidity)).max(0.0)
+}
+
+/// The fluvial pass's rain on cell `i`: [`fluvial_rain`] of its `humidity` (1 without one)
+/// times its `rain` multiplier (1 without one).
+pub(crate) fn fluvial_rain_at(
+    humidity_rainfall: f64,
+    humidity: Option<&[f32]>,
+    rain: Option<&[f32]>,
+    i: usize,
+) -> f64 {
+    humidity.map_or(1.0, |h| fluvial_rain(humidity_rainfall, h[i]))
+        * rain.map_or(1.0, |r| f64::from(r[i]))
 }
 
 /// The four nodes (clamped to `0..len`) and uniform cubic B-spline weights of a point `t` in
@@ -735,8 +742,8 @@ impl<'a> Shower<'a> {
 /// One tile of an endless world's rain ([`crate::join::ErosionTiles`]): the config's droplets
 /// for the cells of the `core` of a `width x height` window (its first cell and size; the
 /// window's `hardness`, `humidity` and rain multiplier per cell), starting in the core and
-/// running on the whole window, which is larger than the core by at least a droplet's reach on every
-/// side, so none reaches the window's edge. The same droplet physics as [`erode`]'s, with one
+/// running on the whole window, which is larger than the core by at least a droplet's reach
+/// on every side, so none reaches the window's edge. The same droplet physics as [`erode`]'s, with one
 /// sequence of droplets drawn from `seed` (no rounds: the tile runs all its rain at once).
 /// Returns the sediment lost, in metres (cell areas).
 #[allow(clippy::too_many_arguments)]

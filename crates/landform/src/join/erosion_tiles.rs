@@ -396,16 +396,21 @@ impl<'w> ErosionTiles<'w> {
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
         let side = self.rain_window((0, 0)).size[0] as usize;
-        let planes = if self.world.rains() {
-            GROUND_PLANES
-        } else {
-            GROUND_PLANES - 1
-        };
-        let block = planes * (self.block * self.block) as usize;
+        let block = self.ground_planes() * (self.block * self.block) as usize;
         (self.capacity * self.tile_size().pow(2)
             + self.rain_capacity * side * side
             + self.ground_capacity() * block)
             * 4
+    }
+
+    /// Planes a ground block holds: [`GROUND_PLANES`], less the rain multiplier where every
+    /// biome's `rainfall` is 1.
+    fn ground_planes(&self) -> usize {
+        if self.world.rains() {
+            GROUND_PLANES
+        } else {
+            GROUND_PLANES - 1
+        }
     }
 
     /// Ground blocks kept: enough for the windows being made, a quarter of the rain tiles'
@@ -533,7 +538,7 @@ impl<'w> ErosionTiles<'w> {
             if let Some(v) = &self.valleys {
                 v.apply(grid.heights_mut(), first, d);
             }
-            let mut planes = Vec::with_capacity(GROUND_PLANES * d * d);
+            let mut planes = Vec::with_capacity(self.ground_planes() * d * d);
             planes.extend_from_slice(grid.heights());
             planes.extend_from_slice(&grid.layout()[LayoutMap::Humidity.index()]);
             planes.extend_from_slice(&self.world.erodibility(&grid));
@@ -547,11 +552,19 @@ impl<'w> ErosionTiles<'w> {
 
     /// The un-eroded ground over `window` from the ground blocks under it (each sample made
     /// once, however many windows hold it): heights (the valleys cut), humidity, erodibility,
-    /// soil and rain multiplier (0 where the blocks hold none).
+    /// soil and rain multiplier (empty where the blocks hold none).
     fn ground(&self, window: Window) -> Result<[Vec<f32>; GROUND_PLANES], JoinError> {
         let [w, h] = window.size.map(|v| v as usize);
         let d = self.block;
-        let mut out: [Vec<f32>; GROUND_PLANES] = std::array::from_fn(|_| vec![0.0; w * h]);
+        // The rain plane only where the blocks hold one.
+        let held = self.ground_planes();
+        let mut out: [Vec<f32>; GROUND_PLANES] = std::array::from_fn(|k| {
+            if k < held {
+                vec![0.0; w * h]
+            } else {
+                Vec::new()
+            }
+        });
         let blocks = |a: usize| {
             window.first[a].div_euclid(d)..=(window.first[a] + window.size[a] - 1).div_euclid(d)
         };

@@ -9,7 +9,7 @@
 //! reads them at its own samples, so neighbours agree on their shared edge. The droplet tiles
 //! ([`super::ErosionTiles::with_valleys`]) then erode the valley-cut ground.
 
-use crate::erosion::{bspline_taps, fluvial, fluvial_rain};
+use crate::erosion::{bspline_taps, fluvial, fluvial_rain_at};
 use crate::world::World;
 use crate::LayoutMap;
 
@@ -74,12 +74,15 @@ impl Valleys {
             .map(|&e| f64::from(e))
             .collect();
         let rain = world.rains().then(|| world.rain(&grid));
-        let rainfall: Vec<f64> = grid.layout()[LayoutMap::Humidity.index()]
-            .iter()
-            .enumerate()
-            .map(|(i, &hum)| {
-                let r = fluvial_rain(config.erosion.humidity_rainfall, hum);
-                rain.as_ref().map_or(r, |rain| r * f64::from(rain[i]))
+        let humidity = &grid.layout()[LayoutMap::Humidity.index()];
+        let rainfall: Vec<f64> = (0..humidity.len())
+            .map(|i| {
+                fluvial_rain_at(
+                    config.erosion.humidity_rainfall,
+                    Some(humidity),
+                    rain.as_deref(),
+                    i,
+                )
             })
             .collect();
         let mut coarse = fluvial::FluvialGrid {

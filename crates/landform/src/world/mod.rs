@@ -679,7 +679,8 @@ impl World {
 
     /// Erodes a generated grid in place with the config's `[erosion]` settings: rainfall follows
     /// the humidity map and the biomes' `rainfall`, and each cell wears by its biomes' hardness
-    /// (weight-blended). Returns the erosion and deposition masks and the flow map. `progress` gets droplets finished.
+    /// (weight-blended). Returns the erosion and deposition masks and the flow map. `progress`
+    /// gets droplets finished.
     ///
     /// # Errors
     /// If the erosion settings are out of range (a validated config's never are).
@@ -767,10 +768,10 @@ impl World {
     }
 
     /// Whether any biome's `rainfall` differs from 1 (else [`Self::rain`] is 1 everywhere, up
-    /// to rounding, and erosion takes the humidity's rain as it is).
+    /// to rounding, and erosion takes the humidity's rain as it is): [`WorldConfig::rains`].
     #[must_use]
     pub fn rains(&self) -> bool {
-        self.biomes().iter().any(|b| b.rainfall != 1.0)
+        self.config.rains()
     }
 
     /// A value per biome, blended by `grid`'s weights at each of its samples (summed in config

@@ -318,6 +318,7 @@ fn relief_source(config: &WorldConfig) -> String {
         b.hardness = 1.0;
         b.soil_depth = None;
         b.breach_depth = None;
+        b.rainfall = 1.0;
         b.species.clear();
         b.texture = None;
         if b.shape != Shape::Uplift {
